@@ -14,9 +14,13 @@ import gymnasium
 import mujoco
 
 
-def rate(xml: str, steps: int) -> float:
+def rate(xml: str, steps: int, integrator: str | None = None) -> float:
+    """Best-of-3 step rate at dt = 1 ms after 1 s of settling; `integrator` ("Euler",
+    "RK4", "implicit", "implicitfast") overrides the file's."""
     model = mujoco.MjModel.from_xml_path(xml)
     model.opt.timestep = 0.001
+    if integrator is not None:
+        model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integrator.upper()}")
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     for _ in range(1000):  # settle onto the floor, warm caches

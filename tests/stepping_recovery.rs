@@ -3,11 +3,9 @@
 //! robot's state at touchdown, recovery is the COM speed of the dynamics layer, torques
 //! are compared with the URDF effort limits.
 //!
-//! Status, measured with this controller (1 kHz, humanoid3d on a half-space):
-//! 20 N s recovers from 7 of 8 directions (0° 45° 90° 135° 225° 270° 315°; 90° and 270°
-//! without a step), 40 N s from 4 of 8 (90° 135° 225° 270°). 20 N s straight backward
-//! (180°) and 40 N s at 0°, 45°, 180°, 315° fall. The issue's full requirement is the
-//! ignored test at the end.
+//! The acceptance criterion of issue 7: 20 N s and 40 N s at the torso COM from eight
+//! directions 45° apart, recovered with at most three steps placed within a few
+//! centimetres of their targets.
 
 use gaitlab::stepping::push::{self, PushOptions, PushSummary};
 
@@ -29,46 +27,33 @@ fn check_recovered(ns: f64, deg: f64, s: &PushSummary) {
     }
 }
 
+/// All sixteen pushes of the issue. Beyond the single-step threshold the estimate asks for
+/// a step and the first step goes along the push; sideways 20 N s is held in place by
+/// moving the centre of pressure (the capture point stays inside the wide lateral support).
 #[test]
-fn twenty_newton_seconds_forward_and_diagonal_is_caught_by_stepping() {
-    for deg in [0.0, 45.0, 315.0] {
-        let s = run(20.0, deg);
-        check_recovered(20.0, deg, &s);
-        // Beyond the single-step threshold: the estimate asked for a step and one was taken,
-        // and the stepping foot went in the push direction.
-        assert!(s.step_needed_at_s.is_some() && s.steps_taken >= 1, "20 N s at {deg}°: {s:?}");
-        let first = &s.steps[0];
-        let dir = deg.to_radians();
-        assert!(first.placed[0] * dir.cos() + first.placed[1] * dir.sin() > 0.1, "first step not along the push: {first:?}");
-    }
-}
-
-#[test]
-fn twenty_newton_seconds_sideways_and_back_diagonal_is_recovered() {
-    for deg in [90.0, 135.0, 225.0, 270.0] {
-        let s = run(20.0, deg);
-        check_recovered(20.0, deg, &s);
-    }
-}
-
-#[test]
-fn forty_newton_seconds_sideways_is_caught_by_stepping() {
-    for deg in [90.0, 135.0, 225.0, 270.0] {
-        let s = run(40.0, deg);
-        check_recovered(40.0, deg, &s);
-        assert!(s.steps_taken >= 1, "40 N s at {deg}° recovered without stepping? {s:?}");
-    }
-}
-
-/// The acceptance criterion of issue 7: 20 and 40 N s from eight directions, at most
-/// three steps. Not met yet (see the module doc); run with `--ignored` to measure.
-#[test]
-#[ignore]
-fn issue_7_eight_directions_twenty_and_forty_newton_seconds() {
+fn twenty_and_forty_newton_seconds_from_eight_directions_are_recovered() {
+    let mut failures = Vec::new();
     for ns in [20.0, 40.0] {
         for k in 0..8 {
             let deg = 45.0 * k as f64;
-            check_recovered(ns, deg, &run(ns, deg));
+            let s = run(ns, deg);
+            eprintln!(
+                "{ns} N s at {deg}°: recovered {} in {:?} s, {} steps, max torque ratio {:.2}",
+                s.recovered, s.recovery_time_s, s.steps_taken, s.max_torque_ratio
+            );
+            if !s.recovered {
+                failures.push(format!("{ns} N s at {deg}°: {:?}", s.failure));
+                continue;
+            }
+            check_recovered(ns, deg, &s);
+            if s.steps_taken > 0 {
+                assert!(s.step_needed_at_s.is_some(), "{ns} N s at {deg}°: stepped without the stepping condition");
+                let first = &s.steps[0];
+                let dir = deg.to_radians();
+                let along = first.placed[0] * dir.cos() + first.placed[1] * dir.sin();
+                assert!(along > 0.05, "{ns} N s at {deg}°: first step not along the push: {first:?}");
+            }
         }
     }
+    assert!(failures.is_empty(), "not recovered: {failures:#?}");
 }

@@ -7,6 +7,11 @@
 //! (pad forces, joint springs), `Step` (the Rapier step) and `WriteBack`
 //! (`Transform`s of [`SimBody`] entities, [`PadTelemetry`] messages).
 //! It adds no `MinimalPlugins`/`DefaultPlugins`: the app brings its own time.
+//! [`stepping`] hosts a balancing, stepping humanoid ([`HumanoidPlugin`]).
+
+pub mod stepping;
+
+pub use stepping::{HumanoidPlugin, HumanoidSim, Push, StepTelemetry};
 
 use bevy::prelude::*;
 

@@ -12,6 +12,7 @@
 
 pub mod portrait;
 pub mod reduced;
+pub mod stepping;
 
 use std::path::Path;
 

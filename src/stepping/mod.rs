@@ -43,7 +43,7 @@ pub mod telemetry;
 
 use std::collections::HashMap;
 
-use nalgebra::{DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use thiserror::Error;
 
 use crate::dynamics::{Dynamics, DynamicsError, JointType};
@@ -146,6 +146,12 @@ impl Humanoid {
     /// Spawns `model` in `world` standing with `joints` (by name), the root upright at the
     /// origin and lowered until its lowest pad is `START_CLEARANCE` above z = 0.
     pub fn spawn(world: &mut World, model: &Model, joints: HashMap<String, f64>) -> Result<Humanoid> {
+        Humanoid::spawn_at(world, model, joints, Vector2::zeros())
+    }
+
+    /// [`Humanoid::spawn`] with the root moved horizontally by `offset` (world x, y; m), so
+    /// that several humanoids can stand in one world.
+    pub fn spawn_at(world: &mut World, model: &Model, joints: HashMap<String, f64>, offset: Vector2<f64>) -> Result<Humanoid> {
         if !matches!(model.bodies.first().map(|b| &b.joint.kind), Some(JointKind::Floating)) {
             return Err(SteppingError::Invalid(format!("model '{}' has no floating root", model.name)));
         }
@@ -169,7 +175,7 @@ impl Humanoid {
             return Err(SteppingError::Invalid(format!("model '{}' has no pads", model.name)));
         }
         let start = StartPose {
-            base: Isometry3::from_parts(Translation3::new(0.0, 0.0, START_CLEARANCE - lowest), UnitQuaternion::identity()),
+            base: Isometry3::from_parts(Translation3::new(offset.x, offset.y, START_CLEARANCE - lowest), UnitQuaternion::identity()),
             joints,
         };
         let robot = spawn_model(world, model, &start)?;

@@ -12,8 +12,8 @@ use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
-use super::stance::StanceController;
-use super::swing::{StepEvent, Stepper};
+use super::stance::{StanceController, StanceGains};
+use super::swing::{StepEvent, StepParams, Stepper};
 use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
 use crate::sim::dim3::World;
@@ -62,11 +62,23 @@ pub struct PushOptions {
     pub max_time_s: f64,
     /// Step when the 3DFPE and capture point leave the support polygon.
     pub stepping: bool,
+    /// Stepping and stance parameters.
+    pub step_params: StepParams,
+    pub stance_gains: StanceGains,
 }
 
 impl Default for PushOptions {
     fn default() -> Self {
-        PushOptions { model: None, impulse_ns: 10.0, direction_deg: 0.0, settle_s: 1.0, max_time_s: 5.0, stepping: true }
+        PushOptions {
+            model: None,
+            impulse_ns: 10.0,
+            direction_deg: 0.0,
+            settle_s: 1.0,
+            max_time_s: 5.0,
+            stepping: true,
+            step_params: StepParams::default(),
+            stance_gains: StanceGains::default(),
+        }
     }
 }
 
@@ -137,6 +149,8 @@ pub fn run(opts: &PushOptions) -> Result<PushSummary> {
     let (mut world, h) = standing_world(&model)?;
     let (q, _) = h.state(&world)?;
     let mut stepper = Stepper::new(&h, &q)?;
+    stepper.params = opts.step_params;
+    stepper.stance.gains = opts.stance_gains;
     if !opts.stepping {
         stepper.params.max_steps = 0;
     }

@@ -54,6 +54,10 @@ pub struct StanceGains {
     /// In double support each foot carries at least this fraction of the vertical force,
     /// so that neither lifts off unasked.
     pub min_share: f64,
+    /// Largest yaw couple asked of a foot, as an effective radius times its normal force
+    /// (m): the pads' friction couple about the foot's COP is about μ times the load times
+    /// the pads' distance from it.
+    pub spin_radius: f64,
 }
 
 impl Default for StanceGains {
@@ -69,6 +73,7 @@ impl Default for StanceGains {
             cop_margin: 0.8,
             friction: 0.5,
             min_share: 0.05,
+            spin_radius: 0.02,
         }
     }
 }
@@ -230,7 +235,7 @@ impl StanceController {
             }
             for (i, w, p) in shares {
                 let fi = f * w;
-                let spin = (mz * w).clamp(-0.02 * fi.z, 0.02 * fi.z);
+                let spin = (mz * w).clamp(-g.spin_radius * fi.z, g.spin_radius * fi.z);
                 let point = Point3::new(p[0], p[1], 0.0);
                 let local = poses[h.feet[i].body].inverse() * point;
                 let jac = d.frame_jacobian(q, h.feet[i].body, &local)?;

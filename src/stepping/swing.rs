@@ -21,7 +21,7 @@
 //!   after half the swing; the stance controller then re-targets the COM over the middle of
 //!   the new double support.
 
-use nalgebra::{DVector, Point3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Point3, UnitQuaternion, Vector3};
 
 use super::stance::{StanceCommand, StanceController};
 use super::telemetry::{self, BalanceTelemetry};
@@ -39,12 +39,17 @@ pub struct StepParams {
     pub max_reach: f64,
     /// The target is moved this far beyond the estimate, along the step (m).
     pub overshoot: f64,
+    /// The COM target is lowered by up to this much during a swing of full reach (m).
+    pub crouch: f64,
+    /// The target is moved this far outboard, to the swing foot's own side (m).
+    pub lateral_margin: f64,
     /// Smallest lateral distance of the swing foot centre from the stance foot centre (m).
     pub min_width: f64,
-    /// Swing foot position stiffness (N/m) and damping (N s/m).
+    /// Swing foot position gains of the computed-torque swing, per unit mass: stiffness
+    /// (1/s²) and damping (1/s).
     pub foot_kp: f64,
     pub foot_kd: f64,
-    /// Swing foot orientation stiffness (N m/rad) and damping (N m s/rad).
+    /// Swing foot orientation gains, per unit inertia (1/s², 1/s).
     pub foot_kr: f64,
     pub foot_dr: f64,
     /// The swing reference ends this far below the standing foot height (m).
@@ -66,11 +71,13 @@ impl Default for StepParams {
             clearance: 0.05,
             max_reach: 0.7,
             overshoot: 0.02,
+            lateral_margin: 0.03,
+            crouch: 0.1,
             min_width: 0.14,
-            foot_kp: 6000.0,
-            foot_kd: 150.0,
-            foot_kr: 40.0,
-            foot_dr: 0.8,
+            foot_kp: 900.0,
+            foot_kd: 60.0,
+            foot_kr: 900.0,
+            foot_dr: 60.0,
             touchdown_depth: 0.012,
             settle_time: 0.1,
             max_steps: 3,
@@ -181,6 +188,10 @@ impl Stepper {
         let mut d = Vector3::new(goal.x - s.x, goal.y - s.y, 0.0);
         // Self-collision: stay on the swing foot's own side (left is +y).
         let side = if foot == 0 { 1.0 } else { -1.0 };
+        // Land a little outboard of the estimate, so that it falls between the feet rather
+        // than on the new foot's outer edge (lateral falls diverge fastest: the stance COP
+        // is on the wrong side of the COM).
+        d.y += side * p.lateral_margin;
         if side * d.y < p.min_width {
             d.y = side * p.min_width;
         }
@@ -213,6 +224,15 @@ impl Stepper {
     /// One control step (read state, torques, optional push, world step). Returns the
     /// telemetry and the largest commanded and applied torque ratios.
     pub fn step(&mut self, world: &mut World, h: &Humanoid, push: Option<&Vector3<f64>>) -> Result<(BalanceTelemetry, f64, f64)> {
+        let out = self.control(world, h, push)?;
+        world.step()?;
+        Ok(out)
+    }
+
+    /// [`Stepper::step`] without the world step: reads the state, applies this humanoid's
+    /// torques (and the push) for the coming step. Several humanoids in one world each call
+    /// this, then the world steps once.
+    pub fn control(&mut self, world: &mut World, h: &Humanoid, push: Option<&Vector3<f64>>) -> Result<(BalanceTelemetry, f64, f64)> {
         let (q, v) = h.state(world)?;
         let tel = telemetry::measure(world, h, &q, &v)?;
         let t = world.time();
@@ -272,7 +292,6 @@ impl Stepper {
         if let Some(i) = push {
             super::push::apply_push(world, h, i)?;
         }
-        world.step()?;
         let ratio = |t: &[f64]| h.actuated.iter().zip(t).map(|(a, t)| t.abs() / a.effort).fold(0.0, f64::max);
         Ok((tel, ratio(&cmd.torques), ratio(&applied)))
     }
@@ -289,22 +308,37 @@ impl Stepper {
         target: [f64; 2],
     ) -> Result<StanceCommand> {
         let p = &self.params;
-        let single = &self.stance;
+        // Long steps need a lower hip: the COM target sinks with the square of the step
+        // length relative to the reach, so the swing leg can reach the ground.
+        let mut single = self.stance.clone();
+        let reach = ((target[0] - start.x).powi(2) + (target[1] - start.y).powi(2)).sqrt() / p.max_reach;
+        single.com_target.z -= p.crouch * reach.min(1.0).powi(2);
         let mut contact = [true, true];
         contact[foot] = false;
         let mut cmd = single.command(h, q, v, contact)?;
         // Reference of the hindfoot origin: minimum jerk in (x, y), clearance bump in z,
         // ending `touchdown_depth` below the standing height so that the pads load, and
         // descending further if the swing runs late.
-        let s = (elapsed / p.swing_time).clamp(0.0, 1.0);
-        let (sm, dsm) = (s * s * s * (10.0 - 15.0 * s + 6.0 * s * s), 30.0 * s * s * (1.0 - s) * (1.0 - s) / p.swing_time);
+        let period = p.swing_time;
+        let s = (elapsed / period).clamp(0.0, 1.0);
+        let sm = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+        let dsm = 30.0 * s * s * (1.0 - s) * (1.0 - s) / period;
+        let ddsm = (60.0 * s - 180.0 * s * s + 120.0 * s * s * s) / (period * period);
         let off = self.foot_rotation[foot] * self.foot_center[foot];
         let goal = Vector3::new(target[0] - off.x, target[1] - off.y, self.foot_height - p.touchdown_depth);
-        let late = ((elapsed - p.swing_time) / p.swing_time).max(0.0);
-        let z = start.z + (goal.z - start.z) * sm + p.clearance * (std::f64::consts::PI * s).sin() - p.touchdown_depth * 4.0 * late;
-        let dz = (goal.z - start.z) * dsm + p.clearance * std::f64::consts::PI * (std::f64::consts::PI * s).cos() / p.swing_time * f64::from(s < 1.0);
-        let xr = Vector3::new(start.x + (goal.x - start.x) * sm, start.y + (goal.y - start.y) * sm, z);
-        let vr = Vector3::new((goal.x - start.x) * dsm, (goal.y - start.y) * dsm, dz);
+        let late = ((elapsed - period) / period).max(0.0);
+        let pi = std::f64::consts::PI;
+        let swinging = f64::from(s < 1.0);
+        let bump = (p.clearance * (pi * s).sin(), p.clearance * pi / period * (pi * s).cos() * swinging, -p.clearance * (pi / period).powi(2) * (pi * s).sin());
+        let d = goal - start.coords;
+        let xr = start.coords + d * sm + Vector3::new(0.0, 0.0, bump.0 - p.touchdown_depth * 4.0 * late);
+        let vr = d * dsm + Vector3::new(0.0, 0.0, bump.1);
+        let ar = d * ddsm + Vector3::new(0.0, 0.0, bump.2);
+        // Computed torque on the swing leg (Eqs. 5.76–5.77): the task acceleration
+        // `a* = a_ref + Kp e + Kd ė` of the hindfoot frame, mapped to the leg's joint
+        // accelerations through its 6×6 Jacobian (pelvis acceleration taken as zero), times
+        // the leg's block of the mass matrix. The stance command already holds the bias
+        // forces, so the leg's torques become its inverse dynamics.
         let body = h.feet[foot].body;
         let origin = Point3::origin();
         let pose = h.dynamics.body_pose(q, body)?;
@@ -312,14 +346,25 @@ impl Stepper {
         let x = pose.translation.vector;
         let xd = Vector3::new(vel[0], vel[1], vel[2]);
         let w = Vector3::new(vel[3], vel[4], vel[5]);
-        let f = (xr - x) * p.foot_kp + (vr - xd) * p.foot_kd;
+        let a_lin = ar + (xr - x) * p.foot_kp + (vr - xd) * p.foot_kd;
         let e = (pose.rotation * self.foot_rotation[foot].inverse()).scaled_axis();
-        let m = -e * p.foot_kr - w * p.foot_dr;
+        let a_ang = -e * p.foot_kr - w * p.foot_dr;
+        let jdv = h.dynamics.frame_jacobian_dot_times_v(q, v, body, &origin)?;
+        let task = nalgebra::Vector6::new(a_lin.x, a_lin.y, a_lin.z, a_ang.x, a_ang.y, a_ang.z) - jdv;
         let jac = h.dynamics.frame_jacobian(q, body, &origin)?;
-        let wrench = [f.x, f.y, f.z, m.x, m.y, m.z];
-        for &k in &self.legs[foot] {
-            let c = h.actuated[k].v_index;
-            cmd.torques[k] += (0..6).map(|r| jac[(r, c)] * wrench[r]).sum::<f64>();
+        let leg = &self.legs[foot];
+        let cols: Vec<usize> = leg.iter().map(|&k| h.actuated[k].v_index).collect();
+        let n = cols.len();
+        let jl = DMatrix::from_fn(6, n, |r, c| jac[(r, cols[c])]);
+        // Damped least squares: bounded joint accelerations near a straight knee.
+        let jjt = &jl * jl.transpose() + DMatrix::identity(6, 6) * 1e-2;
+        let qdd = match jjt.cholesky() {
+            Some(ch) => jl.transpose() * ch.solve(&DVector::from_column_slice(task.as_slice())),
+            None => DVector::zeros(n),
+        };
+        let mass = h.dynamics.mass_matrix(q)?;
+        for (i, &k) in leg.iter().enumerate() {
+            cmd.torques[k] += (0..n).map(|j| mass[(cols[i], cols[j])] * qdd[j]).sum::<f64>();
         }
         Ok(cmd)
     }
