@@ -14,11 +14,20 @@
 //!   not change with the crate, to compare runs on a shared machine.
 //!
 //! After the benchmarks a summary reads this run's criterion estimates and prints step
-//! rates and ratios, plus one `stepping-summary-json:` line for `scripts/`.
+//! rates and ratios, plus one `stepping-summary-json:` line for `scripts/`. Benchmarks run
+//! one after another, so a change of machine load between them shows up in their ratios;
+//! the crowd ratios are therefore also timed interleaved (rounds of N = 1, 4, 16 and the
+//! reference, median of the per-round ratios) when the crowd benchmarks run.
+//!
+//! With `GAITLAB_STEPPING_SERVE=1` the binary instead reads `<workload> <steps>` lines
+//! (`crowd1`, `crowd4`, `crowd16`, `swing`, `reference`) from stdin and answers each with the
+//! seconds those steps took, so that `scripts/bench_humanoid_vs_mujoco.py` can alternate it
+//! with MuJoCo in one run.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::hint::black_box;
+use std::io::{BufRead, Write};
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
@@ -217,6 +226,126 @@ impl<'m> Swings<'m> {
     }
 }
 
+/// The reference workload: an LU solve of a fixed, well-conditioned 23×23 system.
+struct Reference {
+    m: DMatrix<f64>,
+    rhs: DVector<f64>,
+}
+
+impl Reference {
+    fn new() -> Reference {
+        let m = DMatrix::from_fn(23, 23, |i, j| if i == j { 30.0 } else { ((i * 7 + j * 3) % 11) as f64 / 11.0 });
+        Reference { m, rhs: DVector::from_fn(23, |i, _| i as f64) }
+    }
+
+    fn run(&self) -> Option<DVector<f64>> {
+        black_box(&self.m).clone().lu().solve(black_box(&self.rhs))
+    }
+}
+
+/// Workloads built on first use and timed on demand, for interleaved timing.
+struct Workloads<'m> {
+    model: &'m Model,
+    crowds: BTreeMap<usize, Crowd>,
+    swings: Option<Swings<'m>>,
+    reference: Reference,
+}
+
+impl<'m> Workloads<'m> {
+    fn new(model: &'m Model) -> Workloads<'m> {
+        Workloads { model, crowds: BTreeMap::new(), swings: None, reference: Reference::new() }
+    }
+
+    /// Time of `steps` control steps of `what` (`crowdN`, `swing`) or reference solves.
+    fn run(&mut self, what: &str, steps: usize) -> Result<Duration, String> {
+        if what == "swing" {
+            let sw = self.swings.get_or_insert_with(|| Swings::new(self.model));
+            return Ok((0..steps).map(|_| sw.next()).sum());
+        }
+        if what == "reference" {
+            let t = Instant::now();
+            for _ in 0..steps {
+                black_box(self.reference.run());
+            }
+            return Ok(t.elapsed());
+        }
+        let n: usize = what.strip_prefix("crowd").and_then(|n| n.parse().ok()).ok_or_else(|| format!("unknown workload '{what}'"))?;
+        let model = self.model;
+        let crowd = self.crowds.entry(n).or_insert_with(|| Crowd::new(model, n));
+        let t = Instant::now();
+        for _ in 0..steps {
+            crowd.step();
+        }
+        Ok(t.elapsed())
+    }
+}
+
+/// Serve mode: `<workload> <steps>` per stdin line, seconds per stdout line.
+fn serve(model: &Model) {
+    let mut w = Workloads::new(model);
+    let stdin = std::io::stdin();
+    let mut out = std::io::stdout();
+    for line in stdin.lock().lines() {
+        let line = line.unwrap();
+        let mut it = line.split_whitespace();
+        let (Some(what), Some(steps)) = (it.next(), it.next().and_then(|s| s.parse::<usize>().ok())) else {
+            writeln!(out, "error: expected '<workload> <steps>', got '{line}'").unwrap();
+            out.flush().unwrap();
+            continue;
+        };
+        match w.run(what, steps) {
+            Ok(d) => writeln!(out, "{:.9}", d.as_secs_f64()).unwrap(),
+            Err(e) => writeln!(out, "error: {e}").unwrap(),
+        }
+        out.flush().unwrap();
+    }
+}
+
+/// Crowd ratios timed in alternating rounds, so that load changes hit every size alike.
+fn interleaved(model: &Model) -> serde_json::Map<String, serde_json::Value> {
+    const ROUNDS: usize = 12;
+    const HUMANOID_STEPS: usize = 48;
+    const REFERENCE_SOLVES: usize = 4000;
+    let mut w = Workloads::new(model);
+    for n in CROWDS {
+        w.run(&format!("crowd{n}"), 1).unwrap();
+    }
+    let mut per: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+    let mut reference = Vec::new();
+    for _ in 0..ROUNDS {
+        for n in CROWDS {
+            let steps = HUMANOID_STEPS / n;
+            let t = w.run(&format!("crowd{n}"), steps).unwrap().as_secs_f64();
+            per.entry(n).or_default().push(t / (steps * n) as f64);
+        }
+        reference.push(w.run("reference", REFERENCE_SOLVES).unwrap().as_secs_f64() / REFERENCE_SOLVES as f64);
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut json = serde_json::Map::new();
+    let one = per[&1].clone();
+    eprintln!("interleaved, {ROUNDS} rounds of {HUMANOID_STEPS} humanoid steps per size (median of per-round ratios):");
+    for n in CROWDS {
+        let ratios: Vec<f64> = per[&n].iter().zip(&one).map(|(t, t1)| t / t1).collect();
+        let (lo, hi) = ratios.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(*r), b.max(*r)));
+        let to_ref: Vec<f64> = per[&n].iter().zip(&reference).map(|(t, r)| t / r).collect();
+        let r = median(ratios);
+        let t = median(per[&n].clone());
+        eprintln!(
+            "  N = {n:>2}: {:.1} µs per humanoid step ({:.0} humanoid steps/s), per-humanoid time / N=1 {r:.3} (rounds {lo:.3} to {hi:.3}), {:.1} × reference",
+            t * 1e6,
+            1.0 / t,
+            median(to_ref)
+        );
+        json.insert(format!("interleaved_crowd_{n}_per_humanoid_s"), serde_json::json!(t));
+        json.insert(format!("interleaved_crowd_{n}_over_1"), serde_json::json!(r));
+    }
+    json.insert("interleaved_reference_s".into(), serde_json::json!(median(reference)));
+    json
+}
+
 fn benches(c: &mut Criterion, model: &Model, splits: &RefCell<BTreeMap<usize, Split>>, swing_stats: &RefCell<Option<String>>) {
     let mut g = c.benchmark_group("stepping");
     g.throughput(Throughput::Elements(1));
@@ -307,9 +436,8 @@ fn benches(c: &mut Criterion, model: &Model, splits: &RefCell<BTreeMap<usize, Sp
         }
     }
 
-    let m = DMatrix::from_fn(23, 23, |i, j| if i == j { 30.0 } else { ((i * 7 + j * 3) % 11) as f64 / 11.0 });
-    let rhs = DVector::from_fn(23, |i, _| i as f64);
-    g.bench_function("reference_lu23", |b| b.iter(|| black_box(&m).clone().lu().solve(black_box(&rhs))));
+    let reference = Reference::new();
+    g.bench_function("reference_lu23", |b| b.iter(|| reference.run()));
     g.finish();
 }
 
@@ -341,9 +469,8 @@ fn estimate(dir: &std::path::Path, id: &str, since: SystemTime) -> Option<f64> {
     Some(ns * 1e-9)
 }
 
-fn summary(dir: &std::path::Path, since: SystemTime) {
+fn summary(dir: &std::path::Path, since: SystemTime, mut json: serde_json::Map<String, serde_json::Value>) {
     let est = |id: &str| estimate(dir, &format!("stepping/{id}"), since);
-    let mut json = serde_json::Map::new();
     let mut put = |k: &str, v: f64| {
         json.insert(k.to_string(), serde_json::json!(v));
     };
@@ -389,10 +516,42 @@ fn summary(dir: &std::path::Path, since: SystemTime) {
     println!("stepping-summary-json: {}", serde_json::Value::Object(json));
 }
 
+/// Whether to run the interleaved crowd check: a real benchmark run (not `--test`,
+/// `--list` or `--profile-time`) whose filter, if any, names the crowd benchmarks.
+fn wants_interleaved() -> bool {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if !args.iter().any(|a| a == "--bench") || args.iter().any(|a| matches!(a.as_str(), "--test" | "--list" | "--profile-time")) {
+        return false;
+    }
+    // Criterion's options that take a value; the first other bare argument is the filter.
+    let valued = [
+        "--warm-up-time", "--measurement-time", "--sample-size", "--nresamples", "--noise-threshold", "--confidence-level",
+        "--significance-level", "--save-baseline", "--baseline", "--baseline-lenient", "--load-baseline", "--color",
+        "--output-format", "--plotting-backend", "--format",
+    ];
+    let mut filter = None;
+    let mut skip = false;
+    for a in &args {
+        if skip {
+            skip = false;
+        } else if valued.contains(&a.as_str()) {
+            skip = true;
+        } else if !a.starts_with('-') {
+            filter = Some(a.clone());
+            break;
+        }
+    }
+    filter.is_none_or(|f| f.contains("crowd") || f == "stepping" || f == "stepping/")
+}
+
 fn main() {
     let since = SystemTime::now();
     let dir = output_directory();
     let model = load_humanoid(None).unwrap();
+    if std::env::var_os("GAITLAB_STEPPING_SERVE").is_some() {
+        serve(&model);
+        return;
+    }
     let splits = RefCell::new(BTreeMap::new());
     let swing_stats = RefCell::new(None);
     let mut c = Criterion::default().output_directory(&dir).configure_from_args();
@@ -404,5 +563,6 @@ fn main() {
     if let Some(s) = &*swing_stats.borrow() {
         eprintln!("{s}");
     }
-    summary(&dir, since);
+    let json = if wants_interleaved() { interleaved(&model) } else { serde_json::Map::new() };
+    summary(&dir, since, json);
 }

@@ -5,6 +5,7 @@ mod contact;
 mod model;
 mod output;
 mod reduced;
+mod stepping;
 
 use clap::{Parser, Subcommand};
 
@@ -31,6 +32,10 @@ pub enum Command {
     Model(model::ModelArgs),
     /// Load a URDF and print its multibody tree, dofs, mass, COM and pads.
     Inspect(model::InspectArgs),
+    /// Push the 3D humanoid at the torso and let it recover, stepping where the 3DFPE says (Ch. 7).
+    Push(stepping::PushArgs),
+    /// Quiet standing of the 3D humanoid on its pads.
+    Stand(stepping::StandArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -42,5 +47,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::EulerPendulum(a) => balance::euler_pendulum(&a),
         Command::Model(a) => model::model(&a),
         Command::Inspect(a) => model::inspect(&a),
+        Command::Push(a) => stepping::push(&a),
+        Command::Stand(a) => stepping::stand(&a),
     }
 }

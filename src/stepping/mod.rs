@@ -38,6 +38,7 @@
 
 pub mod push;
 pub mod stance;
+pub mod stand;
 pub mod swing;
 pub mod telemetry;
 

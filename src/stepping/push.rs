@@ -145,6 +145,22 @@ pub fn control_step(
 
 /// Stand, push, recover (stepping when the estimate says so, if `opts.stepping`).
 pub fn run(opts: &PushOptions) -> Result<PushSummary> {
+    run_with(opts, |_, _, _, _| {})
+}
+
+/// [`run`], calling `observe(world, humanoid, telemetry, steps so far)` after every step
+/// (settling included), e.g. to record it.
+pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &BalanceTelemetry, &[StepEvent])) -> Result<PushSummary> {
+    for (name, value, ok) in [
+        ("impulse (N s)", opts.impulse_ns, opts.impulse_ns >= 0.0),
+        ("direction (degrees)", opts.direction_deg, true),
+        ("settle time (s)", opts.settle_s, opts.settle_s >= 0.0),
+        ("run time (s)", opts.max_time_s, opts.max_time_s > 0.0),
+    ] {
+        if !value.is_finite() || !ok {
+            return Err(SteppingError::Invalid(format!("push {name} {value} must be finite and not negative")));
+        }
+    }
     let model = load_humanoid(opts.model.as_deref())?;
     let (mut world, h) = standing_world(&model)?;
     let (q, _) = h.state(&world)?;
@@ -156,7 +172,8 @@ pub fn run(opts: &PushOptions) -> Result<PushSummary> {
     }
     let settle_steps = (opts.settle_s / world.dt()).round() as usize;
     for _ in 0..settle_steps {
-        stepper.step(&mut world, &h, None)?;
+        let (tel, _, _) = stepper.step(&mut world, &h, None)?;
+        observe(&world, &h, &tel, &stepper.steps);
     }
     let (q, _) = h.state(&world)?;
     let c0 = h.dynamics.center_of_mass(&q)?;
@@ -192,6 +209,7 @@ pub fn run(opts: &PushOptions) -> Result<PushSummary> {
                 break;
             }
         };
+        observe(&world, &h, &tel, &stepper.steps);
         let t = tel.time - t_push;
         s.max_torque_ratio = s.max_torque_ratio.max(cmd);
         s.max_applied_ratio = s.max_applied_ratio.max(app);

@@ -1,0 +1,138 @@
+//! `push` and `stand`: the 3D humanoid's balance and push recovery (Ch. 7, issue 7).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use gaitlab::sim::dim3::World;
+use gaitlab::stepping::push::{self, PushOptions};
+use gaitlab::stepping::stand::{self, StandOptions};
+use gaitlab::stepping::{BalanceTelemetry, Humanoid, StepEvent};
+
+use super::output::{OutputArgs, Recorder};
+
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct PushArgs {
+    /// Humanoid URDF with a floating root and pads (default urdf/humanoid3d.urdf).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Impulse at the torso COM (N s).
+    #[arg(long, value_name = "NS")]
+    pub impulse: f64,
+    /// Push direction from the model's forward (+x) axis, counter-clockwise about the
+    /// vertical (degrees; 90 pushes to the left).
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    pub direction: f64,
+    /// Quiet standing before the push (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub settle: f64,
+    /// Longest run after the push (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f64,
+    /// Never step: balance by the centre of pressure alone.
+    #[arg(long)]
+    pub no_step: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct StandArgs {
+    /// Humanoid URDF with a floating root and pads (default urdf/humanoid3d.urdf).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 10.0)]
+    pub seconds: f64,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Bodies and pads are recorded every this many steps; the balance telemetry every step.
+const SNAPSHOT_EVERY: usize = 10;
+
+/// A per-step observer that records to Rerun (if asked) and keeps the first error.
+fn recorder_observer<'a>(
+    rec: &'a Option<Recorder>,
+    error: &'a mut Option<String>,
+) -> impl FnMut(&World, &Humanoid, &BalanceTelemetry, &[StepEvent]) + 'a {
+    let mut logged_steps = 0;
+    let mut k = 0usize;
+    move |world, h, tel, steps| {
+        #[cfg(feature = "rerun")]
+        if let Some(rec) = rec {
+            use gaitlab::record::stepping::{log_balance, log_skeleton, log_step_event};
+            let go = || -> Result<(), gaitlab::record::RecordError> {
+                log_balance(rec, tel, steps)?;
+                for e in &steps[logged_steps..] {
+                    log_step_event(rec, e)?;
+                }
+                if k % SNAPSHOT_EVERY == 0 {
+                    rec.log_snapshot(&world.snapshot())?;
+                    log_skeleton(rec, world, h)?;
+                }
+                Ok(())
+            };
+            if let Err(e) = go() {
+                error.get_or_insert(e.to_string());
+            }
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (rec, &error, world, h, tel);
+        logged_steps = steps.len();
+        k += 1;
+    }
+}
+
+fn progress(seconds: f64, json: bool) -> indicatif::ProgressBar {
+    let steps = (seconds / gaitlab::sim::DEFAULT_DT).round() as u64;
+    let bar = if json || seconds < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
+    bar
+}
+
+pub fn push(a: &PushArgs) -> anyhow::Result<()> {
+    let opts = PushOptions {
+        model: a.model.clone(),
+        impulse_ns: a.impulse,
+        direction_deg: a.direction,
+        settle_s: a.settle,
+        max_time_s: a.seconds,
+        stepping: !a.no_step,
+        ..PushOptions::default()
+    };
+    let rec = a.output.recorder("gaitlab push")?;
+    let mut error = None;
+    let bar = progress(a.settle + a.seconds, a.output.json);
+    let summary = {
+        let mut observe = recorder_observer(&rec, &mut error);
+        push::run_with(&opts, |w, h, t, s| {
+            bar.inc(1);
+            observe(w, h, t, s)
+        })?
+    };
+    bar.finish_and_clear();
+    if let Some(e) = error {
+        anyhow::bail!("recording failed: {e}");
+    }
+    a.output.print(&summary)
+}
+
+pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
+    let opts = StandOptions { model: a.model.clone(), seconds: a.seconds, ..StandOptions::default() };
+    let rec = a.output.recorder("gaitlab stand")?;
+    let mut error = None;
+    let bar = progress(a.seconds, a.output.json);
+    let summary = {
+        let mut observe = recorder_observer(&rec, &mut error);
+        stand::run_with(&opts, |w, h, t, s| {
+            bar.inc(1);
+            observe(w, h, t, s)
+        })?
+    };
+    bar.finish_and_clear();
+    if let Some(e) = error {
+        anyhow::bail!("recording failed: {e}");
+    }
+    a.output.print(&summary)
+}
