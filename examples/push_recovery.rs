@@ -21,7 +21,7 @@ use gaitlab::record::stepping::{log_balance, log_skeleton, log_step_event};
 const FIRST_PUSH: f64 = 1.0;
 const PUSH_EVERY: f64 = 3.0;
 const PUSHES: usize = 4;
-const IMPULSE_NS: f64 = 15.0;
+const IMPULSE_NS: f64 = 20.0;
 const TURN_DEG: f64 = 135.0;
 /// Bodies and pads are recorded every this many fixed steps (the telemetry every step).
 const SNAPSHOT_EVERY: u64 = 10;

@@ -1,99 +1,182 @@
 #!/usr/bin/env python3
 """Issue 7 speed target, timed in one run on one machine: gaitlab's humanoid3d control step
-(`cargo bench --bench stepping`: telemetry, controller, pads, Rapier) against MuJoCo's
-gymnasium humanoid.xml (23 dof) at the same 1 ms step.
+(benches/stepping.rs: telemetry, controller, pads, Rapier) against MuJoCo's gymnasium
+humanoid.xml (23 dof) at the same 1 ms step.
 
-Order: build the bench (untimed), MuJoCo, the Rust benchmarks, MuJoCo again (so a change
-of machine load between the two shows), then step rates and ratios.
+1. Build the bench (untimed).
+2. Interleaved rounds: MuJoCo and gaitlab chunks of about 0.2 s alternate (the bench binary
+   in its serve mode, `GAITLAB_STEPPING_SERVE=1`, kept running), and the ratio of step rates
+   is taken per round; the median over rounds is reported. A change of machine load then hits
+   both engines alike.
+3. Unless `--no-criterion`: MuJoCo, `cargo bench --bench stepping` (criterion, all stepping
+   benchmarks), MuJoCo again, and the criterion figures against the mean of the two.
 
     pip install mujoco gymnasium
-    python3 scripts/bench_humanoid_vs_mujoco.py [--steps 20000] [--measurement-time 3]
-        [--filter 'stepping/(stand|swing|crowd/)']
+    python3 scripts/bench_humanoid_vs_mujoco.py [--rounds 8] [--no-criterion]
+        [--steps 10000] [--filter REGEX] [--warm-up-time 1] [--measurement-time 3]
 
 MuJoCo is timed with humanoid.xml as shipped (RK4, PGS, 50 iterations) with only the
-timestep set to 1 ms, and once more with the Euler integrator (gaitlab's Rapier step is one
-symplectic-Euler substep). The humanoid has no controller in MuJoCo: it falls in the 1 s of
+timestep set to 1 ms, and also with the Euler integrator (gaitlab's Rapier step is one
+symplectic-Euler substep). MuJoCo's humanoid has no controller: it falls during the 1 s of
 settling and is timed lying on the floor.
 """
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
+import tempfile
+import time
 
 import gymnasium
+import mujoco
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_mujoco import rate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TAG = "stepping-summary-json:"
+INTEGRATORS = {"as shipped (RK4)": None, "Euler": "Euler"}
 
 
 def load() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
-def mujoco_rates(xml: str, steps: int) -> dict:
-    return {"as shipped (RK4)": rate(xml, steps), "Euler": rate(xml, steps, integrator="Euler")}
+def build() -> str:
+    """Builds the bench with cargo (bench profile = release) and returns its executable."""
+    cmd = ["cargo", "bench", "--bench", "stepping", "--no-run", "--message-format=json-render-diagnostics"]
+    out = subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.PIPE, text=True).stdout
+    for line in out.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "stepping" and msg.get("executable"):
+            return msg["executable"]
+    sys.exit("cargo built no 'stepping' bench executable")
 
 
-def gaitlab(args) -> dict:
+class MuJoCo:
+    """humanoid.xml at dt = 1 ms after 1 s of settling, stepped in timed chunks."""
+
+    def __init__(self, xml: str, integrator):
+        self.model = mujoco.MjModel.from_xml_path(xml)
+        self.model.opt.timestep = 0.001
+        if integrator is not None:
+            self.model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integrator.upper()}")
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, self.data)
+        self.chunk(1000)
+
+    def chunk(self, steps: int) -> float:
+        m, d = self.model, self.data
+        t = time.perf_counter()
+        for _ in range(steps):
+            mujoco.mj_step(m, d)
+        return time.perf_counter() - t
+
+
+class Gaitlab:
+    """The bench binary in serve mode."""
+
+    def __init__(self, exe: str):
+        env = dict(os.environ, GAITLAB_STEPPING_SERVE="1")
+        self.log = tempfile.TemporaryFile(mode="w+")
+        self.p = subprocess.Popen([exe], cwd=ROOT, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True)
+
+    def chunk(self, what: str, steps: int) -> float:
+        self.p.stdin.write(f"{what} {steps}\n")
+        self.p.stdin.flush()
+        line = self.p.stdout.readline().strip()
+        if not line or line.startswith("error"):
+            self.log.seek(0)
+            sys.exit(f"gaitlab serve: {line or 'no answer'}\n{self.log.read()[-2000:]}")
+        return float(line)
+
+    def close(self):
+        self.p.stdin.close()
+        self.p.wait()
+
+
+def interleaved(exe: str, xml: str, rounds: int) -> None:
+    # (name, humanoids per step, steps per chunk): chunks of roughly 0.2 s.
+    ours = [("crowd1", "standing", 1, 600), ("swing", "during a swing", 1, 600), ("crowd16", "16 in one world", 16, 40)]
+    theirs = {name: (MuJoCo(xml, integ), steps) for (name, integ), steps in zip(INTEGRATORS.items(), (1000, 3000))}
+    g = Gaitlab(exe)
+    for what, _, _, _ in ours:  # set up (settle, first push) untimed
+        g.chunk(what, 1)
+    rates = {k: [] for k in list(theirs) + [o[0] for o in ours]}
+    for r in range(rounds):
+        jobs = [("mj", k) for k in theirs] + [("gl", o) for o in ours]
+        jobs = jobs[r % len(jobs):] + jobs[: r % len(jobs)]  # rotate the order each round
+        for kind, job in jobs:
+            if kind == "mj":
+                sim, steps = theirs[job]
+                rates[job].append(steps / sim.chunk(steps))
+            else:
+                what, _, n, steps = job
+                rates[what].append(n * steps / g.chunk(what, steps))
+    g.close()
+    med = statistics.median
+    print(f"\ninterleaved, {rounds} rounds (load average now {load()}); steps/s per humanoid, median over rounds")
+    for k in theirs:
+        print(f"  MuJoCo humanoid.xml, {k:<22} {med(rates[k]):>9,.0f}  ({1e6 / med(rates[k]):.1f} µs)")
+    print(f"  {'gaitlab humanoid3d':<42} {'steps/s':>9}  " + "  ".join(f"{'/ MuJoCo ' + k:>26}" for k in theirs))
+    for what, label, _, _ in ours:
+        cells = []
+        for k in theirs:
+            ratios = [a / b for a, b in zip(rates[what], rates[k])]
+            cells.append(f"{med(ratios):>12.3f} ({min(ratios):.3f}-{max(ratios):.3f})")
+        print(f"  {label:<42} {med(rates[what]):>9,.0f}  " + "  ".join(f"{c:>26}" for c in cells))
+
+
+def criterion_run(a, xml: str) -> None:
+    print(f"\nload average {load()}; MuJoCo, best of 3 x {a.steps}", flush=True)
+    before = {k: rate(xml, a.steps, integrator=v) for k, v in INTEGRATORS.items()}
     cmd = ["cargo", "bench", "--bench", "stepping", "--"]
-    if args.filter:
-        cmd.append(args.filter)
-    cmd += ["--warm-up-time", str(args.warm_up_time), "--measurement-time", str(args.measurement_time)]
-    print("$ " + " ".join(cmd), flush=True)
+    if a.filter:
+        cmd.append(a.filter)
+    cmd += ["--warm-up-time", str(a.warm_up_time), "--measurement-time", str(a.measurement_time)]
+    print(f"load average {load()}; $ {' '.join(cmd)}", flush=True)
     p = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    summary = None
+    g = None
     for line in p.stdout:
         if line.startswith(TAG):
-            summary = json.loads(line[len(TAG):])
+            g = json.loads(line[len(TAG):])
         elif line.strip() and not line.startswith("Benchmarking "):
             print("  " + line.rstrip(), flush=True)
-    if p.wait() != 0 or summary is None:
+    if p.wait() != 0 or g is None:
         sys.exit(f"cargo bench failed (exit {p.returncode}) or printed no summary")
-    return summary
-
-
-def main() -> None:
-    p = argparse.ArgumentParser()
-    p.add_argument("--steps", type=int, default=20000, help="MuJoCo steps per timed repeat")
-    p.add_argument("--filter", default="", help="criterion filter (regex) for the stepping bench")
-    p.add_argument("--warm-up-time", type=float, default=1.0)
-    p.add_argument("--measurement-time", type=float, default=3.0)
-    a = p.parse_args()
-    xml = os.path.join(os.path.dirname(gymnasium.__file__), "envs", "mujoco", "assets", "humanoid.xml")
-
-    print(f"load average {load()}; building the bench (untimed)", flush=True)
-    subprocess.run(["cargo", "bench", "--bench", "stepping", "--no-run"], cwd=ROOT, check=True)
-
-    print(f"load average {load()}; MuJoCo humanoid.xml, dt = 1 ms, best of 3 x {a.steps}", flush=True)
-    before = mujoco_rates(xml, a.steps)
-    print(f"load average {load()}; gaitlab", flush=True)
-    g = gaitlab(a)
     print(f"load average {load()}; MuJoCo again", flush=True)
-    after = mujoco_rates(xml, a.steps)
-    print(f"load average {load()}\n")
-
-    print("MuJoCo humanoid.xml (23 dof), steps/s: before / after the Rust run")
+    after = {k: rate(xml, a.steps, integrator=v) for k, v in INTEGRATORS.items()}
+    print(f"load average {load()}\n\nMuJoCo humanoid.xml (23 dof), steps/s before / after the criterion run")
     for k in before:
         print(f"  {k:<17} {before[k]:>9,.0f} / {after[k]:>9,.0f}  ({1e6 / before[k]:.1f} / {1e6 / after[k]:.1f} µs)")
     ref = {k: (before[k] + after[k]) / 2 for k in before}
     rows = [("stand", "standing", 1), ("swing", "during a swing", 1)]
     rows += [(f"crowd_{n}", f"{n} in one world, per humanoid", n) for n in (1, 4, 16)]
-    print("\ngaitlab humanoid3d (23 dof), steps/s per humanoid; ratio to MuJoCo (mean of before and after), > 1 is faster")
+    print("criterion: gaitlab humanoid3d steps/s per humanoid; / MuJoCo (mean of before and after)")
     print(f"  {'':<34} {'steps/s':>9}  " + "  ".join(f"{k:>17}" for k in ref))
     for key, what, n in rows:
         t = g.get(f"{key}_s")
-        if t is None:
-            continue
-        r = n / t
-        print(f"  {what:<34} {r:>9,.0f}  " + "  ".join(f"{r / v:>17.3f}" for v in ref.values()))
-    if "crowd_1_s" in g:
-        for n in (4, 16):
-            if f"crowd_{n}_s" in g:
-                print(f"  crowd time per humanoid, N={n} / N=1: {g[f'crowd_{n}_s'] / (n * g['crowd_1_s']):.3f}")
+        if t is not None:
+            print(f"  {what:<34} {n / t:>9,.0f}  " + "  ".join(f"{n / t / v:>17.3f}" for v in ref.values()))
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--rounds", type=int, default=8, help="interleaved rounds")
+    p.add_argument("--no-criterion", action="store_true", help="skip the criterion run")
+    p.add_argument("--steps", type=int, default=10000, help="MuJoCo steps per timed repeat around the criterion run")
+    p.add_argument("--filter", default="", help="criterion filter (regex) for the stepping bench")
+    p.add_argument("--warm-up-time", type=float, default=1.0)
+    p.add_argument("--measurement-time", type=float, default=3.0)
+    a = p.parse_args()
+    xml = os.path.join(os.path.dirname(gymnasium.__file__), "envs", "mujoco", "assets", "humanoid.xml")
+    print(f"load average {load()}; building the bench (untimed)", flush=True)
+    exe = build()
+    interleaved(exe, xml, a.rounds)
+    if not a.no_criterion:
+        criterion_run(a, xml)
 
 
 if __name__ == "__main__":

@@ -107,6 +107,10 @@ pub struct PushSummary {
     pub max_torque_ratio: f64,
     /// Largest |applied torque| / effort limit (≤ 1 by saturation).
     pub max_applied_ratio: f64,
+    /// Largest |commanded torque| of each actuated joint after the push (N m, before
+    /// saturation), and its effort limit.
+    pub peak_joint_torque_nm: std::collections::BTreeMap<String, f64>,
+    pub effort_limit_nm: std::collections::BTreeMap<String, f64>,
     /// Why the run stopped early, if it blew up or fell.
     pub failure: Option<String>,
     /// Every step taken, with its target and timing.
@@ -193,6 +197,8 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
         max_com_excursion_m: 0.0,
         max_torque_ratio: 0.0,
         max_applied_ratio: 0.0,
+        peak_joint_torque_nm: h.actuated.iter().map(|a| (a.name.clone(), 0.0)).collect(),
+        effort_limit_nm: h.actuated.iter().map(|a| (a.name.clone(), a.effort)).collect(),
         failure: None,
         steps: Vec::new(),
     };
@@ -213,6 +219,11 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
         let t = tel.time - t_push;
         s.max_torque_ratio = s.max_torque_ratio.max(cmd);
         s.max_applied_ratio = s.max_applied_ratio.max(app);
+        for (a, t) in h.actuated.iter().zip(&stepper.last_torques) {
+            if let Some(p) = s.peak_joint_torque_nm.get_mut(&a.name) {
+                *p = p.max(t.abs());
+            }
+        }
         s.max_instability = s.max_instability.max(tel.instability.unwrap_or(0.0));
         if tel.capture_distance.is_finite() {
             s.max_capture_distance_m = s.max_capture_distance_m.max(tel.capture_distance);

@@ -54,6 +54,9 @@ pub struct StepParams {
     pub foot_dr: f64,
     /// The swing reference ends this far below the standing foot height (m).
     pub touchdown_depth: f64,
+    /// After a touchdown the COM target is the capture point clamped into the double
+    /// support shrunk about its centre to this fraction.
+    pub restand_scale: f64,
     /// Double stance after a touchdown before the step condition is looked at again (s).
     pub settle_time: f64,
     /// At most this many steps.
@@ -79,6 +82,7 @@ impl Default for StepParams {
             foot_kr: 900.0,
             foot_dr: 60.0,
             touchdown_depth: 0.012,
+            restand_scale: 0.8,
             settle_time: 0.1,
             max_steps: 3,
             confirm_steps: 10,
@@ -127,6 +131,9 @@ pub struct Stepper {
     legs: [Vec<usize>; 2],
     /// Consecutive control steps the step condition has held.
     needed_for: usize,
+    /// Torques commanded in the last control step (per `Humanoid::actuated`, before
+    /// saturation at the effort limits).
+    pub last_torques: Vec<f64>,
 }
 
 fn centroid(ps: &[Point3<f64>]) -> Point3<f64> {
@@ -156,7 +163,7 @@ impl Stepper {
                 .map(|(k, _)| k)
                 .collect()
         });
-        Ok(Stepper { stance, params: StepParams::default(), steps: Vec::new(), phase: Phase::Stand, foot_rotation, foot_height: height, foot_center, legs, needed_for: 0 })
+        Ok(Stepper { stance, params: StepParams::default(), steps: Vec::new(), phase: Phase::Stand, foot_rotation, foot_height: height, foot_center, legs, needed_for: 0, last_torques: Vec::new() })
     }
 
     /// Whether a foot is swinging now.
@@ -267,10 +274,16 @@ impl Stepper {
                         capture_at_contact: [tel.capture_point.x, tel.capture_point.y],
                     });
                     // Re-stand: the COM goes to the capture point, clamped into the new
-                    // double support (shrunk), so it is not pulled back against its motion.
-                    let mut pts: Vec<[f64; 2]> = h.foot_polygon(&q, 0, self.stance.gains.cop_margin)?;
-                    pts.extend(h.foot_polygon(&q, 1, self.stance.gains.cop_margin)?);
-                    let goal = super::stance::clamp_to_polygon([tel.capture_point.x, tel.capture_point.y], &super::stance::hull(&pts));
+                    // double support shrunk about its centre by `restand_scale`, so it is
+                    // neither pulled back against its motion nor parked on an edge.
+                    let mut pts: Vec<[f64; 2]> = h.foot_polygon(&q, 0, 1.0)?;
+                    pts.extend(h.foot_polygon(&q, 1, 1.0)?);
+                    let support = super::stance::hull(&pts);
+                    let n = support.len().max(1) as f64;
+                    let mid = support.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                    let k = self.params.restand_scale;
+                    let shrunk: Vec<[f64; 2]> = support.iter().map(|p| [mid[0] + k * (p[0] - mid[0]), mid[1] + k * (p[1] - mid[1])]).collect();
+                    let goal = super::stance::clamp_to_polygon([tel.capture_point.x, tel.capture_point.y], &shrunk);
                     self.stance.com_target.x = goal[0];
                     self.stance.com_target.y = goal[1];
                     self.phase = Phase::Settle { since: t };
@@ -293,7 +306,9 @@ impl Stepper {
             super::push::apply_push(world, h, i)?;
         }
         let ratio = |t: &[f64]| h.actuated.iter().zip(t).map(|(a, t)| t.abs() / a.effort).fold(0.0, f64::max);
-        Ok((tel, ratio(&cmd.torques), ratio(&applied)))
+        let out = (tel, ratio(&cmd.torques), ratio(&applied));
+        self.last_torques = cmd.torques;
+        Ok(out)
     }
 
     #[allow(clippy::too_many_arguments)]
