@@ -65,22 +65,10 @@ impl Crowd {
         let mut com_start = Vec::new();
         for k in 0..n {
             let offset = Vector2::new(0.0, SPACING * k as f64);
-            let mut h = Humanoid::spawn_at(&mut world, model, standing_joints(), offset).unwrap();
+            let h = Humanoid::spawn_at(&mut world, model, standing_joints(), offset).unwrap();
             let (q, _) = h.state(&world).unwrap();
             let stepper = Stepper::new(&h, &q).unwrap();
             com_start.push(h.dynamics.center_of_mass(&q).unwrap().z);
-            // `StanceController::apply` finds joints by name (the first match in
-            // `World::joints`), and every humanoid has the same names: give the later
-            // ones their own. Names are read only at construction otherwise (stepper legs,
-            // lumbar joints), which is done by now.
-            if k > 0 {
-                for &j in &world.robots[h.robot].joints {
-                    world.joints[j].name.push_str(&format!("#{k}"));
-                }
-                for a in &mut h.actuated {
-                    a.name.push_str(&format!("#{k}"));
-                }
-            }
             humans.push((h, stepper));
         }
         let mut crowd = Crowd { world, humans, com_start };

@@ -122,6 +122,23 @@ fn check(legs: [LegTask; 2], sharing: Sharing) {
         }
         assert!((w1 * sol.tau[0][0] - w0 * sol.tau[1][0]).abs() < 1e-6);
     }
+    // Ground-wrench sharing: both stance feet have their COP the same distance
+    // from their centre (the middle of the two pad bottoms).
+    if sharing == Sharing::GroundWrench && feet.len() == 2 {
+        let centre = |k: usize| {
+            let xs: Vec<f64> = ["hindfoot", "forefoot"]
+                .iter()
+                .map(|name| {
+                    let b = d.body_index(&format!("{name}_{}", ["l", "r"][k])).unwrap();
+                    let pad = &model.bodies[b].pads[0];
+                    (d.body_pose(&q, b).unwrap() * pad.center).x
+                })
+                .collect();
+            0.5 * (xs[0] + xs[1])
+        };
+        let (c0, c1) = (sol.cop[0].unwrap(), sol.cop[1].unwrap());
+        assert!(((c0 - centre(0)) - (c1 - centre(1))).abs() < 1e-9, "COP offsets {} {}", c0 - centre(0), c1 - centre(1));
+    }
     if feet.len() == 2 {
         let jc = d.com_jacobian(&q).unwrap();
         // COM acceleration by finite difference of the COM velocity along the motion.
@@ -151,6 +168,8 @@ fn single_stance_flat_foot() {
 fn double_stance_load_sharing() {
     check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::HipWrench);
     check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundForce);
+    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
+    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
 }
 
 /// Static double stance at the standing start with flat feet (each pinned at

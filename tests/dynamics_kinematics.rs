@@ -160,6 +160,48 @@ fn com_jacobian_matches_finite_differences_of_the_com() {
     assert!((wb.com - d.center_of_mass(&q).unwrap()).norm() < 1e-14);
 }
 
+/// `Kinematics` (one forward pass) against the per-call `Dynamics` methods on humanoid3d at
+/// a random state, and its one-pass COM Jacobian against the mass-weighted sum of the
+/// bodies' COM point Jacobians (Eq. C.34), the definition `com_jacobian` used to evaluate.
+#[test]
+fn one_pass_kinematics_match_the_per_call_methods_on_humanoid3d() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/humanoid3d.urdf");
+    let model = gaitlab::model::load_file(&path, &gaitlab::model::LoadOptions::default()).unwrap();
+    let d = Dynamics::new(&model).unwrap();
+    let (q, v) = random_state(&d, 23, 2.0);
+    let k = d.kinematics(&q, Some(&v)).unwrap();
+
+    let m = d.total_mass();
+    let mut reference = nalgebra::DMatrix::zeros(3, d.nv());
+    for (i, b) in model.bodies.iter().enumerate() {
+        if b.inertia.mass > 0.0 {
+            reference += d.point_jacobian(&q, i, &b.inertia.com).unwrap() * (b.inertia.mass / m);
+        }
+    }
+    let jc = k.com_jacobian().unwrap();
+    let err = (&jc - &reference).amax();
+    assert!(err < 1e-12, "one-pass COM Jacobian differs from Σ (m_i/m) J_i by {err:e}");
+    assert!(d.com_jacobian(&q).unwrap() == jc);
+
+    // Every query of the shared pass gives what the per-call method gives.
+    assert_eq!(k.center_of_mass().unwrap(), d.center_of_mass(&q).unwrap());
+    assert_eq!(k.poses(), d.forward_kinematics(&q).unwrap().as_slice());
+    assert_eq!(k.segment_states(), d.segment_states(&q, &v).unwrap());
+    assert_eq!(k.mass_matrix(), d.mass_matrix(&q).unwrap());
+    assert_eq!(k.bias_forces().unwrap(), d.bias_forces(&q, &v).unwrap());
+    let p = Point3::new(0.03, -0.02, 0.05);
+    for body in 0..d.num_bodies() {
+        assert_eq!(k.frame_jacobian(body, &p).unwrap(), d.frame_jacobian(&q, body, &p).unwrap());
+        assert_eq!(k.frame_velocity(body, &p).unwrap(), d.frame_velocity(&q, &v, body, &p).unwrap());
+        assert_eq!(k.frame_jacobian_dot_times_v(body, &p).unwrap(), d.frame_jacobian_dot_times_v(&q, &v, body, &p).unwrap());
+    }
+    // At rest: zero velocities, and the bias forces are the gravity forces.
+    let rest = d.kinematics(&q, None).unwrap();
+    assert_eq!(rest.v(), &DVector::zeros(d.nv()));
+    assert_eq!(rest.bias_forces().unwrap(), d.gravity_forces(&q).unwrap());
+    assert!(matches!(k.frame_jacobian(99, &p), Err(DynamicsError::BodyOutOfRange { index: 99, .. })));
+}
+
 #[test]
 fn bad_state_is_an_error_naming_the_value() {
     let d = Dynamics::new(&chain3d(0.0)).unwrap();

@@ -35,7 +35,8 @@ fn push_changes_whole_body_momentum_by_the_impulse() {
         let impulse = horizontal_impulse(ns, deg);
         let (q0, v0) = h.state(&world).unwrap();
         let p0 = h.dynamics.momentum_about(&q0, &v0, &Point3::origin()).unwrap().0;
-        let cmd = ctl.command(&h, &q0, &v0, telemetry::feet_in_contact(&world, &h)).unwrap();
+        let k0 = h.dynamics.kinematics(&q0, Some(&v0)).unwrap();
+        let cmd = ctl.command(&h, &k0, telemetry::feet_in_contact(&world, &h)).unwrap();
         StanceController::apply(&mut world, &h, &cmd).unwrap();
         apply_push(&mut world, &h, &impulse).unwrap();
         world.step().unwrap();
@@ -74,7 +75,8 @@ fn capture_point_after_a_forward_push_is_eq_7_50() {
         let impulse = horizontal_impulse(ns, 0.0);
         control_step(&mut world, &h, &ctl, Some(&impulse)).unwrap();
         let (q1, v1) = h.state(&world).unwrap();
-        let tel = telemetry::measure(&world, &h, &q1, &v1).unwrap();
+        let k1 = h.dynamics.kinematics(&q1, Some(&v1)).unwrap();
+        let tel = telemetry::measure(&world, &h, &k1).unwrap();
         assert!(tel.step_direction.x > 0.99, "step direction {:?} is not forward", tel.step_direction);
         let m = h.mass();
         let c = h.dynamics.center_of_mass(&q1).unwrap();
@@ -86,7 +88,7 @@ fn capture_point_after_a_forward_push_is_eq_7_50() {
         );
         // Front edge of the feet from the pad geometry.
         let front = (0..2)
-            .flat_map(|i| h.pad_centers(&q1, i).unwrap())
+            .flat_map(|i| h.pad_centers(&k1, i))
             .map(|p| p.x)
             .fold(f64::NEG_INFINITY, f64::max);
         assert_eq!(predicted > front, !tel.capture_distance.is_sign_negative(), "{ns} N s: front {front}, cp {predicted}");

@@ -15,6 +15,14 @@ pub enum ContactLaw {
 }
 
 impl ContactLaw {
+    /// The law's friction parameters.
+    pub fn friction(&self) -> &super::Friction {
+        match self {
+            ContactLaw::Volumetric(p) => &p.friction,
+            ContactLaw::HuntCrossley { law, .. } => &law.friction,
+        }
+    }
+
     pub fn radius(&self) -> f64 {
         match self {
             ContactLaw::Volumetric(p) => p.radius,
@@ -61,6 +69,8 @@ pub struct PadForce {
     pub spin_torque: Vector3<f64>,
     /// Tangential velocity of the application point (m/s).
     pub slip_velocity: Vector3<f64>,
+    /// Radius at which the spin couple acts (m; 0 for a point contact).
+    pub spin_radius: f64,
 }
 
 impl PadForce {
@@ -107,6 +117,7 @@ pub fn evaluate(law: &ContactLaw, c: &ContactPoint) -> PadForce {
                 rolling_torque,
                 spin_torque: if w_n == 0.0 { Vector3::zeros() } else { spin_torque },
                 slip_velocity: slip,
+                spin_radius: cap.spin_radius,
             }
         }
         ContactLaw::HuntCrossley { radius, law } => {

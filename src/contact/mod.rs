@@ -8,12 +8,14 @@ pub mod cap;
 pub mod friction;
 pub mod hunt_crossley;
 pub mod law;
+pub mod stiction;
 pub mod volumetric;
 
 pub use cap::{SphereCap, sphere_cap};
 pub use friction::{Friction, cubic_step};
 pub use hunt_crossley::HuntCrossley;
 pub use law::{ContactLaw, ContactPoint, PadForce, evaluate};
+pub use stiction::{StickState, Stiction};
 pub use volumetric::VolumetricPad;
 
 /// Errors from invalid contact parameters.

@@ -169,9 +169,10 @@ pub enum LegTask {
     /// A rigid foot pinned at `cop` like a rolling `Stance` foot, but turning
     /// with the prescribed angular acceleration `foot_acc` (rad/s², counter-
     /// clockwise) instead of freely: the heel rocker lowered under control.
-    /// Only in double stance, where the foot row replaces the hip-torque
-    /// sharing row (Eq. 5.67); a free, nearly massless foot on one pin makes
-    /// the control model ill-conditioned.
+    /// Only in double stance, where the foot row replaces the hip-torque (or
+    /// ground-moment) sharing row (Eq. 5.67), and with both feet rolling the
+    /// second foot's row replaces the horizontal force share; a free, nearly
+    /// massless foot on one pin makes the control model ill-conditioned.
     Rolling { cop: [f64; 2], load: f64, foot_acc: f64 },
 }
 
@@ -212,6 +213,15 @@ pub enum Sharing {
     /// swing (used for push-off, where Eqs. 5.65–5.67 would still leave the
     /// leg's own weight on its foot).
     GroundForce,
+    /// Ground forces in proportion to the loads as in [`Sharing::GroundForce`],
+    /// and the ground moments about each foot's centre (the middle of its two
+    /// pad bottoms) too, in place of the hip torques: `w₁ M₀ − w₀ M₁ = 0`, so
+    /// both feet have their centre of pressure the same distance from their
+    /// centre. Eq. 5.67 says nothing about where each foot's COP goes, so with
+    /// the COM between the feet one foot could be driven onto its toe or heel
+    /// although a solution with both COPs inside the feet exists; and a foot
+    /// whose load share goes to zero keeps no ground couple.
+    GroundWrench,
 }
 
 /// Solution of the control model at one instant.
@@ -227,6 +237,9 @@ pub struct Solution {
     pub ground: [Option<[f64; 2]>; 2],
     /// Force (x, z) each leg applies to the torso at the hip.
     pub hip_force: [[f64; 2]; 2],
+    /// Centre of pressure (world x) of the pin forces under each stance foot:
+    /// where on the ground (z = 0) their resultant has no moment.
+    pub cop: [Option<f64>; 2],
 }
 
 /// The measured velocity made consistent with the control model's stance
@@ -273,6 +286,20 @@ fn local_point(d: &Dynamics, q: &DVector<f64>, body: usize, p: &Point3<f64>) -> 
     Ok(d.body_pose(q, body)?.inverse() * p)
 }
 
+/// Row `row` of the control model: the rolling foot of leg `k` turns with
+/// angular acceleration `foot_acc` (counter-clockwise; θ̈ = −α_y).
+#[allow(clippy::too_many_arguments)]
+fn foot_row(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>, k: usize, foot_acc: f64, a: &mut DMatrix<f64>, b: &mut DVector<f64>, row: usize) -> Result<()> {
+    let hf = map.legs[k].hindfoot;
+    let jf = d.frame_jacobian(q, hf, &Point3::origin())?;
+    let jfdv = d.frame_jacobian_dot_times_v(q, v, hf, &Point3::origin())?;
+    for i in 0..map.nv {
+        a[(row, i)] = -jf[(4, i)];
+    }
+    b[row] = foot_acc + jfdv[4];
+    Ok(())
+}
+
 /// Solves the control model for the six joint torques that give the torso the
 /// commanded accelerations `torso_acc` (world x, z of the HAT COM and θ̈).
 pub fn solve(
@@ -287,7 +314,7 @@ pub fn solve(
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
     let rolling: Vec<(usize, f64)> = (0..2).filter_map(|k| on_ground(&legs[k]).and_then(|g| g.3).map(|a| (k, a))).collect();
-    if !rolling.is_empty() && (stance.len() != 2 || rolling.len() != 1) {
+    if !rolling.is_empty() && stance.len() != 2 {
         return Err(ControlError::Singular("a rolling foot needs double stance with the other foot on the ground".into()));
     }
     if stance.is_empty() {
@@ -317,6 +344,8 @@ pub fn solve(
     b.rows_mut(0, nv).copy_from(&(passive - h));
     let mut row = nv;
     let mut pins = Vec::new();
+    // World pin points and foot centre (x) of each stance foot.
+    let mut pin_points: [(Vec<Point3<f64>>, f64); 2] = [(Vec::new(), 0.0), (Vec::new(), 0.0)];
     let mut col = nv + 6;
     for (c, &k) in stance.iter().enumerate() {
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { unreachable!() };
@@ -327,6 +356,9 @@ pub fn solve(
             vec![(leg.hindfoot, local_point(d, q, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
+        let world: Vec<Point3<f64>> = points.iter().map(|(b, lp)| d.body_pose(q, *b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
+        let centre = leg.flat_pins(d, q)?.iter().map(|(b, lp)| d.body_pose(q, *b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
+        pin_points[k] = (world, centre);
         // Pin rows (x, z) of each point.
         for (body, lp) in &points {
             let jf = d.point_jacobian(q, *body, lp)?;
@@ -391,7 +423,11 @@ pub fn solve(
         let (w0, w1) = if total > 1e-9 { (load(0) / total, load(1) / total) } else { (0.5, 0.5) };
         // HipWrench: F_k = λ_k + m_k g − (A_k q̈ + c_k);  w1 F_0 − w0 F_1 = 0.
         // GroundForce: w1 λ_0 − w0 λ_1 = 0.
+        // With two rolling feet the second foot row replaces the horizontal share.
         for (r, axis) in [0usize, 2].into_iter().enumerate() {
+            if r == 0 && rolling.len() == 2 {
+                continue;
+            }
             for (k, w) in [(0usize, w1), (1, -w0)] {
                 let (ak, ck) = &leg_acc[k];
                 let &(_, col, n) = pins.iter().find(|p| p.0 == k).expect("stance");
@@ -407,15 +443,22 @@ pub fn solve(
             }
             row += 1;
         }
+        for &(k, foot_acc) in rolling.iter().skip(1) {
+            foot_row(d, map, q, v, k, foot_acc, &mut a, &mut b, row)?;
+            row += 1;
+        }
         if let Some(&(k, foot_acc)) = rolling.first() {
-            // The rolling foot's angular acceleration (θ̈ = −α_y).
-            let hf = map.legs[k].hindfoot;
-            let jf = d.frame_jacobian(q, hf, &Point3::origin())?;
-            let jfdv = d.frame_jacobian_dot_times_v(q, v, hf, &Point3::origin())?;
-            for i in 0..nv {
-                a[(row, i)] = -jf[(4, i)];
+            foot_row(d, map, q, v, k, foot_acc, &mut a, &mut b, row)?;
+        } else if sharing == Sharing::GroundWrench {
+            // Ground moments about the foot centres: M_k = Σ (x_p − c_k) λ_z − z_p λ_x.
+            for (k, w) in [(0usize, w1), (1, -w0)] {
+                let &(_, col, _) = pins.iter().find(|p| p.0 == k).expect("stance");
+                let (points, c) = &pin_points[k];
+                for (p, x) in points.iter().enumerate() {
+                    a[(row, col + 2 * p)] -= w * x.z;
+                    a[(row, col + 2 * p + 1)] += w * (x.x - c);
+                }
             }
-            b[row] = foot_acc + jfdv[4];
         } else {
             // Hip torques (on the torso the reaction −τ_hip; the ratio is the same).
             a[(row, nv)] = w1;
@@ -447,5 +490,15 @@ pub fn solve(
         let l = lam.unwrap_or([0.0, 0.0]);
         hip_force[k] = [l[0] + map.legs[k].mass * g[0] - acc[0], l[1] + map.legs[k].mass * g[2] - acc[2]];
     }
-    Ok(Solution { tau, qdd, torso_acc, ground, hip_force })
+    let mut cop = [None, None];
+    for &(k, c, n) in &pins {
+        let (points, _) = &pin_points[k];
+        let (mut m, mut fz) = (0.0, 0.0);
+        for p in 0..n {
+            m += points[p].x * x[c + 2 * p + 1] - points[p].z * x[c + 2 * p];
+            fz += x[c + 2 * p + 1];
+        }
+        cop[k] = (fz.abs() > 1e-9).then(|| m / fz);
+    }
+    Ok(Solution { tau, qdd, torso_acc, ground, hip_force, cop })
 }

@@ -17,18 +17,25 @@
 //!
 //! # Status (measured, see `tests/control_*.rs` and [`walk`])
 //! - Quiet standing works (10 s, COM within 1 mm, pads carry the weight).
-//! - Single stance works (8.7 s on one foot after a blended lift-off, COM
-//!   within 7.2 mm, torso within 0.011 rad).
+//! - Single stance works (9 s on one foot after a blended lift-off, COM
+//!   within 1 mm, torso within 0.0005 rad), with the anchor stiction of
+//!   `contact::stiction` (the runner's default) and on Eq. 3.2's friction.
 //! - Stepping (`walk::Scenario::Step`) does **not** work yet: one step
 //!   lands and transfers load in double stance, then the model falls about
 //!   0.9 s after heel strike. Walking on the SLIP reference, the FPE stopping
 //!   step, the Bevy systems and the `gaitlab walk` command are not written.
 //!
-//! Three things were needed to make the torso controller stable on the
+//! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks
 //! the pads to their static compression with the COM over mid-foot; a flat
 //! foot is pinned at both pads with its arch spring free (a welded or one-pin
-//! rigid foot drove the arch into a fast rocking mode); and the measured
+//! rigid foot drove the arch into a fast rocking mode); a foot is flat only
+//! while *both* its pads are loaded, otherwise it is the one-pin rigid foot of
+//! Fig. 5.8E (pinning an unloaded pad lets the model pull on the ground: the
+//! foot being unloaded kept 15–56 N on its forefoot through a ground couple,
+//! the release jolted the stance leg onto its toe, and the heel landing back on
+//! anchored pads drove the arch to its joint limit and the ankle torque to
+//! 10⁴ N m); and the measured
 //! velocity is projected onto the stance constraints before the solve
 //! ([`feedback::project_velocity`]), so the pads' few-hundred-hertz rocking
 //! is not fed back through `J̇v`. Double-stance shares are planned, not

@@ -9,22 +9,25 @@
 //! plugin's `Sense → Control → Contact → Step` with the contact forces of the
 //! current pose available to the controller.
 //!
-//! # Scenarios and status (measured at 1 kHz, `Gains::sampled`)
+//! # Scenarios and status (measured at 1 kHz, `Gains::sampled`, anchor stiction)
 //! - [`Scenario::Stand`]: quiet standing in double stance, both feet flat
 //!   (pinned at both pads), equal planned shares. **Works**: 10 s standing,
-//!   HAT COM within 0.93 mm of its start (RMS 0.08 mm), torso within
-//!   0.0005 rad, pads carry 784.6 N of 784.8 N, peak torques ≈ 34 N m (ankle),
-//!   no saturation (`tests/control_stand.rs`, `examples/control_measure.rs`).
-//!   The knee and ankle torques drift slowly (≈ 4 N m/s) as the feet creep on
-//!   the regularised friction (no true stiction).
+//!   HAT COM within 0.97 mm of its start (in the first 50 ms; RMS 0.08 mm),
+//!   torso within 0.0005 rad, pads carry 784.8 N of 784.8 N, peak torques
+//!   ≈ 34 N m (ankle, at the start), no saturation, no torque drift
+//!   (`tests/control_stand.rs`, `examples/control_measure.rs`). On Eq. 3.2's
+//!   regularised friction (`stiction: None`) the feet creep and the knee and
+//!   ankle torques drift (≈ 4 N m/s).
 //! - [`Scenario::OneLeg`]: from standing, the leg's ground-force share is
 //!   ramped to zero (minimum jerk, `Sharing::GroundForce`), the leg lifts off
 //!   when its measured load is under 10 N and follows a swing planned from its
 //!   measured state; the other foot holds the torso in single stance.
-//!   **Works**: 8.7 s on one foot, COM error at most 7.2 mm (at lift-off),
-//!   RMS 1.2 mm, torso within 0.011 rad, no saturation. The lift-off still
-//!   shows a short hip-torque transient (≈ ±115 N m for a few ms): the
-//!   unloaded foot still carries 15–50 N when it is released.
+//!   **Works**: 9 s on one foot, COM error at most 0.97 mm (the start
+//!   settling; after lift-off under 0.1 mm), RMS 0.10 mm, torso within
+//!   0.0005 rad, peak stance ankle torque 64 N m, no saturation. The released
+//!   foot rolls on its forefoot pin as its heel unloads and carries 0 N at
+//!   lift-off (the end of the ramp), so the hip torques stay continuous and the
+//!   stance foot stays flat.
 //! - [`Scenario::Step`]: one step and stop. **Not working yet**. Measured
 //!   (`tests/control_step.rs`, ignored; 0.15 m step, knee −0.6 stance): lift
 //!   off at 1.3 s, planned swing, gentle heel strike at ≈ 1.7 s (≈ 36 N), then
@@ -108,6 +111,10 @@ pub struct WalkOptions {
     pub stance_knee: f64,
     /// Record a time series every this many steps (0: none).
     pub sample_every: usize,
+    /// The world's stiction model (default: the elastic anchor,
+    /// `contact::Stiction::default()`); `None` leaves Eq. 3.2's velocity-regularised
+    /// friction, on which the feet creep.
+    pub stiction: Option<crate::contact::Stiction>,
 }
 
 impl Default for WalkOptions {
@@ -121,6 +128,7 @@ impl Default for WalkOptions {
             ankle_back: 0.06,
             stance_knee: -0.3,
             sample_every: 0,
+            stiction: Some(crate::contact::Stiction::default()),
         }
     }
 }
@@ -311,6 +319,7 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
     let (model, d, map) = load_model(o)?;
     let start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
     let mut world = World::new(o.dt)?;
+    world.stiction = o.stiction;
     world.add_ground(GroundKind::HalfSpace);
     crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
     let weight = model.total_mass() * crate::sim::GRAVITY;
@@ -320,9 +329,6 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
     let mut target = TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: 0.0 };
     // After a touchdown: (leading leg, time, COM x from, COM x to).
     let mut landed: Option<(usize, f64, f64, f64)> = None;
-    // A landed foot that is not yet flat: its leg stays on a joint trajectory
-    // that lowers the forefoot (heel rocker), outside the stance model.
-    let mut lowering: Option<(usize, SwingTrajectory)> = None;
 
     let mut machine = PhaseMachine::standing();
     let mut swing_plan: Option<(usize, SwingTrajectory)> = None;
@@ -357,9 +363,14 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
         let (q, v) = read_state(&world, &d)?;
         let fl = foot_loads(&world);
         let (loads, cop) = (fl.load, fl.cop);
-        // Foot model: welded flat while its heel or forefoot carries load; a
-        // foot whose pads have unloaded turns about its COP pin.
-        let flat = [0, 1].map(|k| fl.pads[k].iter().any(|&f| f > PAD_LOADED_N));
+        // Foot model: flat (pinned at both pads) only while both its heel and
+        // forefoot carry load; a foot with one pad loaded is the rigid foot
+        // pinned at its COP (Fig. 5.8E). Pinning an unloaded pad lets the model
+        // pull on the ground: a foot being unloaded keeps a ground couple that
+        // the zero-force share cannot remove (its forefoot carried 15–56 N to
+        // the end of the ramp, then a hip-torque step at release), and a stance
+        // foot rolled onto its forefoot is modelled as still flat.
+        let flat = [0, 1].map(|k| fl.pads[k].iter().all(|&f| f > PAD_LOADED_N));
         // Planned shares of the double-stance load (Eqs. 5.65–5.67 weights):
         // equal in quiet standing. (Measured loads as weights feed back on
         // themselves: the more loaded leg is told to push harder.)
@@ -390,25 +401,21 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
         }
         // After touchdown: the leading leg's ground-force share ramps 0 → 1
         // (continuous with swing, where it carried nothing) while the COM
-        // reference moves to the middle of the new base of support.
+        // reference moves to the middle of the new base of support; the feet
+        // share the ground moments too (`Sharing::GroundWrench`), so neither
+        // foot is driven onto its toe or heel while the other has room.
         if let (Some((lead, t_td, x0, x1)), Scenario::Step { shift_s, .. }) = (landed, o.scenario) {
             let r = (t - t_td) / shift_s;
             let (b, db, ddb) = min_jerk(r);
             if r < 1.0 {
                 scale[lead] = b;
-                sharing = Sharing::GroundForce;
             }
+            sharing = Sharing::GroundWrench;
             target.com[0] = x0 + (x1 - x0) * b;
             target.com_vel[0] = if r < 1.0 { (x1 - x0) * db / shift_s } else { 0.0 };
             target.com_acc[0] = if r < 1.0 { (x1 - x0) * ddb / (shift_s * shift_s) } else { 0.0 };
         }
         let swing_phase = swing_plan.map(|(_, p)| p.phase(t)).unwrap_or(0.0);
-        if let Some((leg, _)) = lowering {
-            if flat[leg] && fl.pads[leg].iter().all(|&f| f > PAD_LOADED_N) {
-                lowering = None;
-
-            }
-        }
         match machine.update(loads, swing_phase, release) {
             Transition::LiftOff(leg) => {
                 let lm = &map.legs[leg];
@@ -431,15 +438,6 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
             Transition::Touchdown(lead) => {
                 s.double_stance_phases += 1;
                 s.steps_completed += 1;
-                if let Some((leg, _)) = swing_plan {
-                    let lm = &map.legs[leg];
-                    let qj = [0, 1, 2].map(|j| q[lm.q[j]]);
-                    let vj = [0, 1, 2].map(|j| v[lm.v[j]]);
-                    let aj = last_qdd.as_ref().map(|a| [0, 1, 2].map(|j| a[lm.v[j]])).unwrap_or([0.0; 3]);
-                    // Lower the foot to flat (ankle turned back by the heel-strike toe-up angle).
-                    let goal = [qj[0], qj[1], qj[2] - HEEL_STRIKE_TOE_UP];
-                    lowering = Some((leg, SwingTrajectory::plan(t, 0.15, qj, vj, aj, goal, [0.0; 3])));
-                }
                 swing_plan = None;
                 // COM reference: to the middle of the two ankles.
                 let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
@@ -449,13 +447,21 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
             Transition::None => {}
         }
 
+        // In double stance after a touchdown, a foot that is not flat (the
+        // landing foot on its heel, or either foot rocked onto a pad) is turned
+        // back to flat under control: a foot on one pin turns freely in the
+        // control model, an uncontrolled mode that let the landed foot tip
+        // toe-up about its heel and the trailing foot roll over its toe. (The
+        // foot rows replace the moment share, then the horizontal force share.)
+        let after_touchdown = matches!(machine.phase, Phase::Double { .. }) && landed.is_some();
+        let rolling = [0, 1].map(|k| after_touchdown && !flat[k]);
+
         // Leg tasks.
         let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
         for k in 0..2 {
             let swinging = matches!(machine.phase, Phase::Single { stance } if stance != k);
-            let lowered = lowering.filter(|(leg, _)| *leg == k);
-            legs[k] = if lowered.is_some() {
-                // Heel rocker: pinned at the COP, the foot turned down to flat
+            legs[k] = if rolling[k] {
+                // Heel or toe rocker: pinned at the COP, the foot turned to flat
                 // by a critically damped PD on its angle (ω = 20 rad/s).
                 let hf = map.legs[k].hindfoot;
                 let phi = -d.body_pose(&q, hf)?.rotation.scaled_axis().y;

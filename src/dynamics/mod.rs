@@ -2,9 +2,12 @@
 //!
 //! Everything here is a pure function of the model (wrapped once in [`Dynamics`]),
 //! the joint coordinates `q` and the joint velocities `v`; no state is kept between
-//! calls. The algorithms work with spatial vectors expressed in the world frame at the
-//! world origin (Featherstone's notation, angular part first internally), so Jacobians
-//! and whole-body quantities need no frame bookkeeping.
+//! calls. Many queries at one state can share a single forward pass through
+//! [`Dynamics::kinematics`]: the returned [`Kinematics`] (poses, velocities, Jacobians,
+//! COM, mass matrix, bias forces) gives the same numbers as the methods of `Dynamics`
+//! that take `(q, v)`. The algorithms work with spatial vectors expressed in the world
+//! frame at the world origin (Featherstone's notation, angular part first internally), so
+//! Jacobians and whole-body quantities need no frame bookkeeping.
 //!
 //! # State layout (`q`: `nq` numbers, `v`: `nv` numbers)
 //! Joints are laid out in body order (the model's topological order); each joint's
@@ -40,7 +43,7 @@ mod whole_body;
 
 use thiserror::Error;
 
-pub use kinematics::ExternalWrench;
+pub use kinematics::{ExternalWrench, Kinematics};
 pub use layout::{planar_axes, JointSlot, JointType, StateLayout, QUATERNION_TOLERANCE};
 pub use rigid::Dynamics;
 pub use whole_body::{

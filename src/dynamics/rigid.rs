@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Vector3};
 
-use super::kinematics::ExternalWrench;
+use super::kinematics::{ExternalWrench, Kinematics};
 use super::layout::{joint_kinematics, read_quat, JointModel, JointType, StateLayout, Subspace};
 use super::spatial::{cross_force, cross_motion, inertia_at_origin, motion_to_world, sv, SVec};
 use super::{check_finite, DynamicsError, Result};
@@ -40,6 +40,7 @@ pub struct Dynamics {
 
 /// Result of the forward pass: world poses, world-origin motion subspaces, spatial
 /// velocities and velocity-product accelerations of every body.
+#[derive(Clone, Debug)]
 pub(super) struct Pass {
     pub poses: Vec<Isometry3<f64>>,
     pub s: Vec<Subspace>,
@@ -429,5 +430,18 @@ impl Dynamics {
             }
         }
         Ok(out)
+    }
+}
+
+impl Kinematics<'_> {
+    /// Joint-space mass matrix `M(q)`, see [`Dynamics::mass_matrix`].
+    pub fn mass_matrix(&self) -> DMatrix<f64> {
+        self.dynamics.crba(&self.pass)
+    }
+
+    /// Bias forces `C(q, v)`, see [`Dynamics::bias_forces`] (gravity forces when made
+    /// without `v`).
+    pub fn bias_forces(&self) -> Result<DVector<f64>> {
+        self.dynamics.rnea(&self.pass, None, true, &[])
     }
 }

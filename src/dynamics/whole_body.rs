@@ -7,6 +7,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Unit, Vector3};
 
+use super::kinematics::Kinematics;
 use super::rigid::Dynamics;
 use super::spatial::{ang, lin};
 use super::{check_finite, DynamicsError, Result};
@@ -155,25 +156,7 @@ pub fn potential_energy(segs: &[SegmentState], gravity: &Vector3<f64>) -> Result
 impl Dynamics {
     /// Plain per-segment states (one per body, body order) at `(q, v)`.
     pub fn segment_states(&self, q: &DVector<f64>, v: &DVector<f64>) -> Result<Vec<SegmentState>> {
-        let p = self.pass(q, Some(v))?;
-        Ok(self
-            .bodies
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let x = &p.poses[i];
-                let r = x.rotation.to_rotation_matrix();
-                let c = x * Point3::from(b.com);
-                let w = ang(&p.vel[i]);
-                SegmentState {
-                    mass: b.mass,
-                    com: c,
-                    inertia: r.matrix() * b.inertia * r.matrix().transpose(),
-                    velocity: lin(&p.vel[i]) + w.cross(&c.coords),
-                    angular_velocity: w,
-                }
-            })
-            .collect())
+        Ok(self.kinematics(q, Some(v))?.segment_states())
     }
 
     /// The equivalent single body at `(q, v)` (Eqs. C.32–C.36).
@@ -183,28 +166,12 @@ impl Dynamics {
 
     /// Whole-body COM (Eq. C.33).
     pub fn center_of_mass(&self, q: &DVector<f64>) -> Result<Point3<f64>> {
-        let m = self.total_mass();
-        if !(m > 0.0) {
-            return Err(DynamicsError::ZeroTotalMass(m));
-        }
-        let coms = self.body_coms(q)?;
-        let s = coms.iter().zip(&self.bodies).fold(Vector3::zeros(), |a, (c, b)| a + c.coords * b.mass);
-        Ok(Point3::from(s / m))
+        self.kinematics(q, None)?.center_of_mass()
     }
 
     /// COM Jacobian (3 × nv): `v_cm = J_cm v` (Eq. C.34).
     pub fn com_jacobian(&self, q: &DVector<f64>) -> Result<DMatrix<f64>> {
-        let m = self.total_mass();
-        if !(m > 0.0) {
-            return Err(DynamicsError::ZeroTotalMass(m));
-        }
-        let mut j = DMatrix::zeros(3, self.nv());
-        for (i, b) in self.bodies.iter().enumerate() {
-            if b.mass > 0.0 {
-                j += self.point_jacobian(q, i, &Point3::from(b.com))? * (b.mass / m);
-            }
-        }
-        Ok(j)
+        self.kinematics(q, None)?.com_jacobian()
     }
 
     /// Linear momentum and angular momentum about a world point, from the spatial
@@ -227,5 +194,65 @@ impl Dynamics {
     pub fn potential_energy(&self, q: &DVector<f64>) -> Result<f64> {
         let coms = self.body_coms(q)?;
         Ok(coms.iter().zip(&self.bodies).map(|(c, b)| -b.mass * self.gravity.dot(&c.coords)).sum())
+    }
+}
+
+impl Kinematics<'_> {
+    /// Plain per-segment states (one per body, body order).
+    pub fn segment_states(&self) -> Vec<SegmentState> {
+        let p = &self.pass;
+        self.dynamics
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let x = &p.poses[i];
+                let r = x.rotation.to_rotation_matrix();
+                let c = x * Point3::from(b.com);
+                let w = ang(&p.vel[i]);
+                SegmentState {
+                    mass: b.mass,
+                    com: c,
+                    inertia: r.matrix() * b.inertia * r.matrix().transpose(),
+                    velocity: lin(&p.vel[i]) + w.cross(&c.coords),
+                    angular_velocity: w,
+                }
+            })
+            .collect()
+    }
+
+    /// Whole-body COM (Eq. C.33).
+    pub fn center_of_mass(&self) -> Result<Point3<f64>> {
+        let m = self.dynamics.total_mass();
+        if !(m > 0.0) {
+            return Err(DynamicsError::ZeroTotalMass(m));
+        }
+        let s = self.body_coms().iter().zip(&self.dynamics.bodies).fold(Vector3::zeros(), |a, (c, b)| a + c.coords * b.mass);
+        Ok(Point3::from(s / m))
+    }
+
+    /// COM Jacobian (3 × nv): `v_cm = J_cm v` (Eq. C.34), the mass-weighted sum of the
+    /// bodies' COM point Jacobians `Σ (m_i / m) J_i`. Each body adds its share to the
+    /// columns of the joints between it and the root, read from this pass (bodies in
+    /// order, so the sums are those of adding the full point Jacobians one by one).
+    pub fn com_jacobian(&self) -> Result<DMatrix<f64>> {
+        let m = self.dynamics.total_mass();
+        if !(m > 0.0) {
+            return Err(DynamicsError::ZeroTotalMass(m));
+        }
+        let mut j = DMatrix::zeros(3, self.dynamics.nv());
+        for (i, b) in self.dynamics.bodies.iter().enumerate() {
+            if b.mass > 0.0 {
+                let c = (self.pass.poses[i] * Point3::from(b.com)).coords;
+                let share = b.mass / m;
+                for (col, s) in self.columns(i) {
+                    let vc = lin(&s) + ang(&s).cross(&c);
+                    for r in 0..3 {
+                        j[(r, col)] += vc[r] * share;
+                    }
+                }
+            }
+        }
+        Ok(j)
     }
 }

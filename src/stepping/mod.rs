@@ -27,7 +27,7 @@
 //!   (with 1–2 steps; **straight backward, 180°, falls**), 40 N s from 4 of 8 (90°, 135°,
 //!   225°, 270°; **0°, 45°, 180°, 315° fall**). Feet land within 5 cm of their targets.
 //!   During steps the commanded torques exceed the effort limits (up to ~3× in recovered
-//!   runs) and are saturated by `World::apply_joint_torque`.
+//!   runs) and are saturated by `World::apply_joint_torque_at`.
 //! * Not written yet: the `gaitlab push` / `gaitlab stand` commands, the Bevy systems and
 //!   message-driven pushes, Rerun logging of the telemetry, the Bevy example, the
 //!   criterion bench, gait termination from walking.
@@ -47,7 +47,7 @@ use std::collections::HashMap;
 use nalgebra::{DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use thiserror::Error;
 
-use crate::dynamics::{Dynamics, DynamicsError, JointType};
+use crate::dynamics::{Dynamics, DynamicsError, JointType, Kinematics};
 use crate::model::{JointKind, Model, ModelError, StartPose};
 use crate::sim::dim3::{World, spawn_model};
 use crate::sim::{DEFAULT_DT, GroundKind, SimError};
@@ -107,6 +107,8 @@ pub struct Foot {
 #[derive(Clone, Debug)]
 pub struct Actuated {
     pub name: String,
+    /// Index into `World::joints` (names repeat when several humanoids share a world).
+    pub world_joint: usize,
     /// Offsets in `q` and `v` (the dynamics layout).
     pub q_index: usize,
     pub v_index: usize,
@@ -231,10 +233,13 @@ impl Humanoid {
             }
             let effort = b.joint.effort.unwrap_or(0.0);
             if effort > 0.0 {
+                let world_joint = world.robots[robot].tree[slot.body]
+                    .world_joint
+                    .ok_or_else(|| SteppingError::Invalid(format!("joint '{}' not in the world", slot.name)))?;
                 if slot.name.starts_with("lumbar") {
                     lumbar.push(actuated.len());
                 }
-                actuated.push(Actuated { name: slot.name.clone(), q_index: slot.q_offset, v_index: slot.v_offset, effort });
+                actuated.push(Actuated { name: slot.name.clone(), world_joint, q_index: slot.q_offset, v_index: slot.v_offset, effort });
             }
         }
         Ok(Humanoid { model: model.clone(), dynamics, robot, feet, torso, actuated, lumbar })
@@ -251,10 +256,10 @@ impl Humanoid {
         self.feet[foot].pads.iter().filter_map(|p| forces.get(p.world_pad)).map(|f| f.normal_force.z).sum()
     }
 
-    /// World centres of a foot's pads at `q`.
-    pub fn pad_centers(&self, q: &DVector<f64>, foot: usize) -> Result<Vec<Point3<f64>>> {
-        let poses = self.dynamics.forward_kinematics(q)?;
-        Ok(self.feet[foot].pads.iter().map(|p| poses[p.body] * p.center).collect())
+    /// World centres of a foot's pads in the kinematic state `k` (of `self.dynamics`).
+    pub fn pad_centers(&self, k: &Kinematics, foot: usize) -> Vec<Point3<f64>> {
+        let poses = k.poses();
+        self.feet[foot].pads.iter().map(|p| poses[p.body] * p.center).collect()
     }
 
     /// Total mass (kg).

@@ -135,9 +135,10 @@ pub fn control_step(
     push: Option<&Vector3<f64>>,
 ) -> Result<(BalanceTelemetry, f64, f64)> {
     let (q, v) = h.state(world)?;
-    let tel = telemetry::measure(world, h, &q, &v)?;
-    let contact = if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &q)? };
-    let cmd = ctl.command(h, &q, &v, contact)?;
+    let k = h.dynamics.kinematics(&q, Some(&v))?;
+    let tel = telemetry::measure(world, h, &k)?;
+    let contact = if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &k) };
+    let cmd = ctl.command(h, &k, contact)?;
     let applied = StanceController::apply(world, h, &cmd)?;
     if let Some(i) = push {
         apply_push(world, h, i)?;

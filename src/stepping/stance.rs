@@ -4,7 +4,7 @@
 //!
 //! Each step, with `(q, v)` read from the world:
 //! 1. Desired net ground force `F = m (g k + Kp (c* − c) − Kd ċ)` (whole-body COM `c`,
-//!    COM Jacobian from `dynamics::com_jacobian`), with `F_z ≥ 0.3 m g` and the
+//!    COM Jacobian from `Kinematics::com_jacobian`), with `F_z ≥ 0.3 m g` and the
 //!    horizontal part inside a friction cone.
 //! 2. Desired moment about the COM `M = −K_R e_R − D_R ω` from the torso orientation
 //!    error (rotation vector of `R R*ᵀ`); the lumbar joints hold the pelvis to the torso
@@ -22,11 +22,13 @@
 //!    plus the lumbar PD and a small joint damping. In static equilibrium the floating-base rows of `h − Σ Jᵀ W` vanish,
 //!    so the pads then carry exactly `W`.
 //!
-//! Torques are saturated at each joint's effort limit by `World::apply_joint_torque`.
+//! Everything is read from one [`Kinematics`] per control step (one forward pass).
+//! Torques are saturated at each joint's effort limit by `World::apply_joint_torque_at`.
 
 use nalgebra::{DVector, Point3, UnitQuaternion, Vector3};
 
 use super::{Humanoid, Result};
+use crate::dynamics::Kinematics;
 use crate::sim::GRAVITY;
 use crate::sim::dim3::World;
 
@@ -64,7 +66,7 @@ impl Default for StanceGains {
     fn default() -> Self {
         StanceGains {
             com_kp: Vector3::new(30.0, 30.0, 150.0),
-            com_kd: Vector3::new(11.0, 11.0, 25.0),
+            com_kd: Vector3::new(11.0, 11.0, 40.0),
             trunk_kp: 600.0,
             trunk_kd: 120.0,
             lumbar_kp: 800.0,
@@ -152,14 +154,14 @@ impl StanceController {
     /// Targets from the current state: the COM over the midpoint of the two feet's pad
     /// polygons at its present height, the torso upright with its present yaw.
     pub fn new(h: &Humanoid, q: &DVector<f64>) -> Result<StanceController> {
-        let d = &h.dynamics;
-        let c = d.center_of_mass(q)?;
+        let k = h.dynamics.kinematics(q, None)?;
+        let c = k.center_of_mass()?;
         let mid = {
-            let a = centroid(&h.foot_polygon(q, 0, 1.0)?);
-            let b = centroid(&h.foot_polygon(q, 1, 1.0)?);
+            let a = centroid(&h.foot_polygon(&k, 0, 1.0));
+            let b = centroid(&h.foot_polygon(&k, 1, 1.0));
             [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]
         };
-        let poses = d.forward_kinematics(q)?;
+        let poses = k.poses();
         let yaw = |r: &UnitQuaternion<f64>| UnitQuaternion::from_euler_angles(0.0, 0.0, r.euler_angles().2);
         Ok(StanceController {
             gains: StanceGains::default(),
@@ -168,14 +170,15 @@ impl StanceController {
         })
     }
 
-    /// Torques for the feet marked in `contact` (left, right) at `(q, v)`.
-    pub fn command(&self, h: &Humanoid, q: &DVector<f64>, v: &DVector<f64>, contact: [bool; 2]) -> Result<StanceCommand> {
-        let d = &h.dynamics;
+    /// Torques for the feet marked in `contact` (left, right) in the state `k` (of
+    /// `h.dynamics`, with velocities).
+    pub fn command(&self, h: &Humanoid, k: &Kinematics, contact: [bool; 2]) -> Result<StanceCommand> {
+        let (q, v) = (k.q(), k.v());
         let g = &self.gains;
-        let m = d.total_mass();
-        let c = d.center_of_mass(q)?;
+        let m = h.dynamics.total_mass();
+        let c = k.center_of_mass()?;
         let vc: Vector3<f64> = {
-            let x = d.com_jacobian(q)? * v;
+            let x = k.com_jacobian()? * v;
             Vector3::new(x[0], x[1], x[2])
         };
         let e = self.com_target - c;
@@ -187,20 +190,20 @@ impl StanceController {
             f.x *= s;
             f.y *= s;
         }
-        let poses = d.forward_kinematics(q)?;
+        let poses = k.poses();
         let origin = Point3::origin();
-        let wt = d.frame_velocity(q, v, h.torso, &origin)?;
+        let wt = k.frame_velocity(h.torso, &origin)?;
         let et = (poses[h.torso].rotation * self.torso_target.inverse()).scaled_axis();
         let moment = -et * g.trunk_kp - Vector3::new(wt[3], wt[4], wt[5]) * g.trunk_kd;
         let height = c.z.max(0.05);
         let wanted = [c.x - (moment.y + height * f.x) / f.z, c.y + (moment.x - height * f.y) / f.z];
 
-        let mut tau = d.bias_forces(q, v)?;
+        let mut tau = k.bias_forces()?;
         let mut foot_cops = [None, None];
         let down: Vec<usize> = (0..2).filter(|&i| contact[i]).collect();
         let mut cop = wanted;
         if !down.is_empty() {
-            let polys: Vec<Vec<[f64; 2]>> = down.iter().map(|&i| h.foot_polygon(q, i, g.cop_margin)).collect::<Result<_>>()?;
+            let polys: Vec<Vec<[f64; 2]>> = down.iter().map(|&i| h.foot_polygon(k, i, g.cop_margin)).collect();
             let all: Vec<[f64; 2]> = polys.iter().flatten().copied().collect();
             cop = clamp_to_polygon(wanted, &hull(&all));
             // The COP is the input: the horizontal force that, applied there, still gives
@@ -238,7 +241,7 @@ impl StanceController {
                 let spin = (mz * w).clamp(-g.spin_radius * fi.z, g.spin_radius * fi.z);
                 let point = Point3::new(p[0], p[1], 0.0);
                 let local = poses[h.feet[i].body].inverse() * point;
-                let jac = d.frame_jacobian(q, h.feet[i].body, &local)?;
+                let jac = k.frame_jacobian(h.feet[i].body, &local)?;
                 let wrench = DVector::from_column_slice(&[fi.x, fi.y, fi.z, 0.0, 0.0, spin]);
                 tau -= jac.transpose() * wrench;
                 foot_cops[i] = Some(point);
@@ -248,9 +251,9 @@ impl StanceController {
             .actuated
             .iter()
             .enumerate()
-            .map(|(k, a)| {
+            .map(|(j, a)| {
                 let mut t = tau[a.v_index] - g.joint_damping * v[a.v_index];
-                if h.lumbar.contains(&k) {
+                if h.lumbar.contains(&j) {
                     t += -g.lumbar_kp * q[a.q_index] - g.lumbar_kd * v[a.v_index];
                 }
                 t
@@ -268,17 +271,17 @@ impl StanceController {
     /// Applies a command to the world (saturated at the effort limits); returns the applied
     /// torques.
     pub fn apply(world: &mut World, h: &Humanoid, cmd: &StanceCommand) -> Result<Vec<f64>> {
-        h.actuated.iter().zip(&cmd.torques).map(|(a, t)| Ok(world.apply_joint_torque(&a.name, *t)?)).collect()
+        h.actuated.iter().zip(&cmd.torques).map(|(a, t)| Ok(world.apply_joint_torque_at(a.world_joint, *t)?)).collect()
     }
 }
 
 impl Humanoid {
-    /// A foot's pad polygon on the ground (x, y) at `q`: the hull of its pad centres,
-    /// shrunk about its centroid to `scale`.
-    pub fn foot_polygon(&self, q: &DVector<f64>, foot: usize, scale: f64) -> Result<Vec<[f64; 2]>> {
-        let pts: Vec<[f64; 2]> = self.pad_centers(q, foot)?.iter().map(|p| [p.x, p.y]).collect();
+    /// A foot's pad polygon on the ground (x, y) in the state `k`: the hull of its pad
+    /// centres, shrunk about its centroid to `scale`.
+    pub fn foot_polygon(&self, k: &Kinematics, foot: usize, scale: f64) -> Vec<[f64; 2]> {
+        let pts: Vec<[f64; 2]> = self.pad_centers(k, foot).iter().map(|p| [p.x, p.y]).collect();
         let hl = hull(&pts);
         let c = centroid(&hl);
-        Ok(hl.iter().map(|p| [c[0] + scale * (p[0] - c[0]), c[1] + scale * (p[1] - c[1])]).collect())
+        hl.iter().map(|p| [c[0] + scale * (p[0] - c[0]), c[1] + scale * (p[1] - c[1])]).collect()
     }
 }

@@ -5,27 +5,34 @@
 //!
 //! * Target: the midpoint of the FPE and the capture point (the capture point alone when
 //!   no single step stops the body), carried forward to the expected touchdown by the
-//!   linear-inverted-pendulum growth of the capture point about the stance foot and moved
-//!   [`StepParams::overshoot`] further along the step, clamped for reachability (at most
-//!   [`StepParams::max_reach`] from the stance foot) and for self-collision (the swing foot
-//!   stays at least [`StepParams::min_width`] to its own side of the stance foot). It is
-//!   re-estimated during the first 80 % of the swing, then frozen.
+//!   linear-inverted-pendulum growth of the capture point about the stance foot, moved
+//!   [`StepParams::overshoot`] further along the step and [`StepParams::lateral_margin`]
+//!   outboard (lateral falls diverge fastest, so the estimate should land between the
+//!   feet), clamped for reachability (at most [`StepParams::max_reach`] from the stance
+//!   foot) and for self-collision (the swing foot stays at least [`StepParams::min_width`]
+//!   to its own side of the stance foot). It is re-estimated during the first 80 % of the
+//!   swing, then frozen.
 //! * Swing foot: for the first step the foot on the side of the fall when the fall is mostly
 //!   lateral, else the less loaded one; then the feet alternate (a lateral fall is caught by
 //!   bringing the trailing foot in and stepping out again, never by crossing the legs).
 //! * Swing: minimum-jerk in the horizontal plane with a `sin(π s)` clearance bump, tracked by
-//!   a task-space PD on the hindfoot frame through the swing leg's Jacobian transpose; the
-//!   stance leg runs the stance controller on one foot (its COP saturates at the foot's
-//!   edge, so the body falls toward the step as the FPE assumes, trunk held upright).
-//! * Touchdown when the swing foot's pads carry [`super::telemetry::FOOT_CONTACT_FORCE`]
-//!   after half the swing; the stance controller then re-targets the COM over the middle of
-//!   the new double support.
+//!   computed torque on the swing leg (Eqs. 5.76–5.77: reference acceleration plus PD,
+//!   through the leg's damped-least-squares Jacobian inverse and its block of the mass
+//!   matrix); the stance leg runs the stance controller on one foot (its COP saturates at
+//!   the foot's edge, so the body falls toward the step as the FPE assumes, trunk held
+//!   upright), with the COM target lowered by up to [`StepParams::crouch`] for long steps
+//!   so that the swing leg can reach the ground.
+//! * Touchdown after 80 % of the swing when the swing foot's pads carry
+//!   [`super::telemetry::FOOT_CONTACT_FORCE`] or its lowest pad is within
+//!   [`StepParams::touchdown_height`] of the ground; the stance controller then re-targets
+//!   the COM to the capture point clamped into the new double support.
 
 use nalgebra::{DMatrix, DVector, Point3, UnitQuaternion, Vector3};
 
 use super::stance::{StanceCommand, StanceController};
 use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result};
+use crate::dynamics::Kinematics;
 use crate::sim::dim3::World;
 
 /// Parameters of the stepping controller.
@@ -52,6 +59,12 @@ pub struct StepParams {
     /// Swing foot orientation gains, per unit inertia (1/s², 1/s).
     pub foot_kr: f64,
     pub foot_dr: f64,
+    /// Damped-least-squares damping λ² of the swing leg's Jacobian (m²): bounds the joint
+    /// accelerations near a straight knee at the price of slower tracking there.
+    pub ik_damping: f64,
+    /// A swinging foot whose lowest pad is this close to the ground after 80 % of the
+    /// swing counts as down (m): the stance controller then loads it.
+    pub touchdown_height: f64,
     /// The swing reference ends this far below the standing foot height (m).
     pub touchdown_depth: f64,
     /// After a touchdown the COM target is the capture point clamped into the double
@@ -82,6 +95,8 @@ impl Default for StepParams {
             foot_kr: 900.0,
             foot_dr: 60.0,
             touchdown_depth: 0.012,
+            touchdown_height: 0.005,
+            ik_damping: 1e-2,
             restand_scale: 0.8,
             settle_time: 0.1,
             max_steps: 3,
@@ -143,14 +158,15 @@ fn centroid(ps: &[Point3<f64>]) -> Point3<f64> {
 impl Stepper {
     pub fn new(h: &Humanoid, q: &DVector<f64>) -> Result<Stepper> {
         let stance = StanceController::new(h, q)?;
-        let poses = h.dynamics.forward_kinematics(q)?;
+        let k = h.dynamics.kinematics(q, None)?;
+        let poses = k.poses();
         let mut foot_rotation = [UnitQuaternion::identity(); 2];
         let mut foot_center = [Vector3::zeros(); 2];
         let mut height = 0.0;
         for i in 0..2 {
             let x = poses[h.feet[i].body];
             foot_rotation[i] = x.rotation;
-            let c = centroid(&h.pad_centers(q, i)?);
+            let c = centroid(&h.pad_centers(&k, i));
             foot_center[i] = x.rotation.inverse() * (c - Point3::from(x.translation.vector));
             height += x.translation.vector.z / 2.0;
         }
@@ -180,10 +196,10 @@ impl Stepper {
     /// expected touchdown with the linear-inverted-pendulum growth of the capture point about
     /// the stance foot, `ξ(t) = p + (ξ₀ − p) e^{ω t}`, `ω = √(g/h)` (the FPE is moved by the
     /// same amount).
-    pub fn choose_target(&self, h: &Humanoid, q: &DVector<f64>, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> Result<[f64; 2]> {
+    pub fn choose_target(&self, h: &Humanoid, k: &Kinematics, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> Result<[f64; 2]> {
         let p = &self.params;
         let stance = 1 - foot;
-        let s = centroid(&h.pad_centers(q, stance)?);
+        let s = centroid(&h.pad_centers(k, stance));
         let cp = tel.capture_point;
         let omega = (crate::sim::GRAVITY / tel.com.z.max(0.1)).sqrt();
         let growth = (omega * remaining.max(0.0)).exp() - 1.0;
@@ -241,9 +257,11 @@ impl Stepper {
     /// this, then the world steps once.
     pub fn control(&mut self, world: &mut World, h: &Humanoid, push: Option<&Vector3<f64>>) -> Result<(BalanceTelemetry, f64, f64)> {
         let (q, v) = h.state(world)?;
-        let tel = telemetry::measure(world, h, &q, &v)?;
+        // One forward pass for everything below.
+        let k = h.dynamics.kinematics(&q, Some(&v))?;
+        let tel = telemetry::measure(world, h, &k)?;
         let t = world.time();
-        let on_ground = telemetry::feet_on_ground(world, h, &q)?;
+        let on_ground = telemetry::feet_on_ground(world, h, &k);
         // Phase transitions.
         match self.phase.clone() {
             Phase::Stand => {
@@ -253,17 +271,18 @@ impl Stepper {
                 if self.needed_for >= self.params.confirm_steps && self.steps.len() < self.params.max_steps && world.steps() > 0 {
                     self.needed_for = 0;
                     let foot = self.pick_foot(h, world, &tel);
-                    let target = self.choose_target(h, &q, &tel, foot, self.params.swing_time)?;
-                    let start = Point3::from(h.dynamics.body_pose(&q, h.feet[foot].body)?.translation.vector);
+                    let target = self.choose_target(h, &k, &tel, foot, self.params.swing_time)?;
+                    let start = Point3::from(k.poses()[h.feet[foot].body].translation.vector);
                     self.phase = Phase::Swing { foot, t0: t, decided_at: t, start, target };
                 }
             }
             Phase::Swing { foot, t0, decided_at, start, target } => {
                 let s = (t - t0) / self.params.swing_time;
-                let target = if s < 0.8 { self.choose_target(h, &q, &tel, foot, (1.0 - s) * self.params.swing_time)? } else { target };
+                let target = if s < 0.8 { self.choose_target(h, &k, &tel, foot, (1.0 - s) * self.params.swing_time)? } else { target };
                 let load = h.foot_load(world, foot);
-                if s > 0.8 && load > telemetry::FOOT_CONTACT_FORCE {
-                    let placed = centroid(&h.pad_centers(&q, foot)?);
+                let low = telemetry::lowest_pad(h, &k, foot);
+                if s > 0.8 && (load > telemetry::FOOT_CONTACT_FORCE || low < self.params.touchdown_height) {
+                    let placed = centroid(&h.pad_centers(&k, foot));
                     self.steps.push(StepEvent {
                         foot: h.feet[foot].side,
                         decided_at,
@@ -276,8 +295,8 @@ impl Stepper {
                     // Re-stand: the COM goes to the capture point, clamped into the new
                     // double support shrunk about its centre by `restand_scale`, so it is
                     // neither pulled back against its motion nor parked on an edge.
-                    let mut pts: Vec<[f64; 2]> = h.foot_polygon(&q, 0, 1.0)?;
-                    pts.extend(h.foot_polygon(&q, 1, 1.0)?);
+                    let mut pts: Vec<[f64; 2]> = h.foot_polygon(&k, 0, 1.0);
+                    pts.extend(h.foot_polygon(&k, 1, 1.0));
                     let support = super::stance::hull(&pts);
                     let n = support.len().max(1) as f64;
                     let mid = support.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
@@ -298,8 +317,8 @@ impl Stepper {
             }
         }
         let cmd = match self.phase.clone() {
-            Phase::Swing { foot, t0, start, target, .. } => self.swing_command(h, &q, &v, foot, t - t0, &start, target)?,
-            _ => self.stance.command(h, &q, &v, if world.steps() == 0 { [true, true] } else { on_ground })?,
+            Phase::Swing { foot, t0, start, target, .. } => self.swing_command(h, &k, foot, t - t0, &start, target)?,
+            _ => self.stance.command(h, &k, if world.steps() == 0 { [true, true] } else { on_ground })?,
         };
         let applied = StanceController::apply(world, h, &cmd)?;
         if let Some(i) = push {
@@ -315,8 +334,7 @@ impl Stepper {
     fn swing_command(
         &self,
         h: &Humanoid,
-        q: &DVector<f64>,
-        v: &DVector<f64>,
+        k: &Kinematics,
         foot: usize,
         elapsed: f64,
         start: &Point3<f64>,
@@ -330,7 +348,7 @@ impl Stepper {
         single.com_target.z -= p.crouch * reach.min(1.0).powi(2);
         let mut contact = [true, true];
         contact[foot] = false;
-        let mut cmd = single.command(h, q, v, contact)?;
+        let mut cmd = single.command(h, k, contact)?;
         // Reference of the hindfoot origin: minimum jerk in (x, y), clearance bump in z,
         // ending `touchdown_depth` below the standing height so that the pads load, and
         // descending further if the swing runs late.
@@ -356,28 +374,28 @@ impl Stepper {
         // forces, so the leg's torques become its inverse dynamics.
         let body = h.feet[foot].body;
         let origin = Point3::origin();
-        let pose = h.dynamics.body_pose(q, body)?;
-        let vel = h.dynamics.frame_velocity(q, v, body, &origin)?;
+        let pose = k.body_pose(body)?;
+        let vel = k.frame_velocity(body, &origin)?;
         let x = pose.translation.vector;
         let xd = Vector3::new(vel[0], vel[1], vel[2]);
         let w = Vector3::new(vel[3], vel[4], vel[5]);
         let a_lin = ar + (xr - x) * p.foot_kp + (vr - xd) * p.foot_kd;
         let e = (pose.rotation * self.foot_rotation[foot].inverse()).scaled_axis();
         let a_ang = -e * p.foot_kr - w * p.foot_dr;
-        let jdv = h.dynamics.frame_jacobian_dot_times_v(q, v, body, &origin)?;
+        let jdv = k.frame_jacobian_dot_times_v(body, &origin)?;
         let task = nalgebra::Vector6::new(a_lin.x, a_lin.y, a_lin.z, a_ang.x, a_ang.y, a_ang.z) - jdv;
-        let jac = h.dynamics.frame_jacobian(q, body, &origin)?;
+        let jac = k.frame_jacobian(body, &origin)?;
         let leg = &self.legs[foot];
         let cols: Vec<usize> = leg.iter().map(|&k| h.actuated[k].v_index).collect();
         let n = cols.len();
         let jl = DMatrix::from_fn(6, n, |r, c| jac[(r, cols[c])]);
         // Damped least squares: bounded joint accelerations near a straight knee.
-        let jjt = &jl * jl.transpose() + DMatrix::identity(6, 6) * 1e-2;
+        let jjt = &jl * jl.transpose() + DMatrix::identity(6, 6) * p.ik_damping;
         let qdd = match jjt.cholesky() {
             Some(ch) => jl.transpose() * ch.solve(&DVector::from_column_slice(task.as_slice())),
             None => DVector::zeros(n),
         };
-        let mass = h.dynamics.mass_matrix(q)?;
+        let mass = k.mass_matrix();
         for (i, &k) in leg.iter().enumerate() {
             cmd.torques[k] += (0..n).map(|j| mass[(cols[i], cols[j])] * qdd[j]).sum::<f64>();
         }

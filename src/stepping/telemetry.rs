@@ -3,10 +3,11 @@
 //! (Eqs. 7.43–7.51), the support polygon of the pads in contact and the Sec. 8.2
 //! instability measure.
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 
 use super::{Humanoid, Result};
 use crate::balance::{self, FpeOptions, GroundPlane, Segment, SupportPolygon};
+use crate::dynamics::Kinematics;
 use crate::sim::GRAVITY;
 use crate::sim::dim3::World;
 
@@ -46,11 +47,10 @@ pub struct BalanceTelemetry {
     pub feet_in_contact: [bool; 2],
 }
 
-/// Equivalent single body of the humanoid at `(q, v)` (massless bodies skipped).
-pub fn equivalent_pendulum(h: &Humanoid, q: &DVector<f64>, v: &DVector<f64>) -> Result<balance::EquivalentPendulum> {
-    let segs: Vec<Segment> = h
-        .dynamics
-        .segment_states(q, v)?
+/// Equivalent single body of the humanoid in the state `k` (massless bodies skipped).
+pub fn equivalent_pendulum(k: &Kinematics) -> Result<balance::EquivalentPendulum> {
+    let segs: Vec<Segment> = k
+        .segment_states()
         .into_iter()
         .filter(|s| s.mass > 0.0)
         .map(|s| Segment { mass: s.mass, com: s.com.coords, inertia: s.inertia, velocity: s.velocity, angular_velocity: s.angular_velocity })
@@ -58,17 +58,18 @@ pub fn equivalent_pendulum(h: &Humanoid, q: &DVector<f64>, v: &DVector<f64>) -> 
     Ok(balance::equivalent_pendulum(&segs)?)
 }
 
-/// Telemetry at `(q, v)` with the pad forces of the world's last step.
-pub fn measure(world: &World, h: &Humanoid, q: &DVector<f64>, v: &DVector<f64>) -> Result<BalanceTelemetry> {
+/// Telemetry in the state `k` (of `h.dynamics`, with velocities) with the pad forces of
+/// the world's last step.
+pub fn measure(world: &World, h: &Humanoid, k: &Kinematics) -> Result<BalanceTelemetry> {
     let ground = GroundPlane::z_up();
-    let body = equivalent_pendulum(h, q, v)?;
+    let body = equivalent_pendulum(k)?;
     let est = balance::fpe_3d(&body.body_state(), &ground, GRAVITY, &FpeOptions::default())?;
     let feet_in_contact = feet_in_contact(world, h);
-    let on_ground = feet_on_ground(world, h, q)?;
+    let on_ground = feet_on_ground(world, h, k);
     let mut contacts = Vec::new();
     for (i, down) in on_ground.iter().enumerate() {
         if *down {
-            contacts.extend(h.pad_centers(q, i)?.iter().map(|p| Vector3::new(p.x, p.y, 0.0)));
+            contacts.extend(h.pad_centers(k, i).iter().map(|p| Vector3::new(p.x, p.y, 0.0)));
         }
     }
     let base = BalanceTelemetry {
@@ -116,20 +117,15 @@ pub fn feet_in_contact(world: &World, h: &Humanoid) -> [bool; 2] {
 pub const ON_GROUND_HEIGHT: f64 = 0.01;
 
 /// Feet that are loaded or whose lowest pad is within [`ON_GROUND_HEIGHT`] of the ground
-/// (z = 0): the feet that can take load within a few milliseconds.
-pub fn feet_on_ground(world: &World, h: &Humanoid, q: &DVector<f64>) -> Result<[bool; 2]> {
+/// (z = 0) in the state `k`: the feet that can take load within a few milliseconds.
+pub fn feet_on_ground(world: &World, h: &Humanoid, k: &Kinematics) -> [bool; 2] {
     let loaded = feet_in_contact(world, h);
-    let mut out = [false; 2];
-    for i in 0..2 {
-        let low = h
-            .pad_centers(q, i)?
-            .iter()
-            .zip(&h.feet[i].pads)
-            .map(|(c, p)| c.z - p.radius)
-            .fold(f64::INFINITY, f64::min);
-        out[i] = loaded[i] || low < ON_GROUND_HEIGHT;
-    }
-    Ok(out)
+    [0, 1].map(|i| loaded[i] || lowest_pad(h, k, i) < ON_GROUND_HEIGHT)
+}
+
+/// Height of the lowest point of a foot's pads above z = 0 in the state `k` (m).
+pub fn lowest_pad(h: &Humanoid, k: &Kinematics, foot: usize) -> f64 {
+    h.pad_centers(k, foot).iter().zip(&h.feet[foot].pads).map(|(c, p)| c.z - p.radius).fold(f64::INFINITY, f64::min)
 }
 
 /// Support polygon of the individual pads in contact, from their centres of pressure

@@ -83,6 +83,11 @@ pub struct World {
     pub robots: Vec<super::multibody::Robot>,
     names: Vec<(RigidBodyHandle, String)>,
     pad_forces: Vec<PadForce>,
+    /// Each pad's stick state (parallel to `pads`), when `stiction` is on.
+    pad_stick: Vec<contact::StickState>,
+    /// Sticking as an elastic anchor (see `contact::stiction`); `None` leaves Eq. 3.2's
+    /// velocity-regularised friction alone, which chatters on light bodies at 1 ms.
+    pub stiction: Option<contact::Stiction>,
     time: f64,
     steps: u64,
     /// Stop when any body's speed exceeds this (m/s or rad/s): a blown-up run.
@@ -109,6 +114,8 @@ impl World {
             robots: Vec::new(),
             names: Vec::new(),
             pad_forces: Vec::new(),
+            pad_stick: Vec::new(),
+            stiction: Some(contact::Stiction::default()),
             time: 0.0,
             steps: 0,
             speed_limit: 100.0,
@@ -203,9 +210,32 @@ impl World {
     /// couples to the pads' bodies (plain rigid bodies or multibody links).
     pub fn contact_pass(&mut self) {
         self.pad_forces.clear();
+        self.pad_stick.resize(self.pads.len(), contact::StickState::default());
+        let dt = self.dt();
         for i in 0..self.pads.len() {
             let pad = &self.pads[i];
-            let f = contact::evaluate(&pad.law, &self.pad_contact(pad));
+            let point = self.pad_contact(pad);
+            let mut f = contact::evaluate(&pad.law, &point);
+            match (&self.stiction, f.in_contact()) {
+                (Some(params), true) => {
+                    let n = point.normal;
+                    let s = contact::stiction::stick(
+                        params,
+                        pad.law.friction(),
+                        &n,
+                        f.normal_force.norm(),
+                        &f.slip_velocity,
+                        point.angular_velocity.dot(&n),
+                        f.spin_radius,
+                        &self.pad_stick[i],
+                        dt,
+                    );
+                    f.friction_force = s.force;
+                    f.spin_torque = n.into_inner() * s.spin;
+                    self.pad_stick[i] = s.state;
+                }
+                _ => self.pad_stick[i] = contact::StickState::default(),
+            }
             let rb = &mut self.physics.bodies[pad.body];
             if f.in_contact() {
                 rb.add_force_at_point(lift::to_vector(&f.force()), lift::to_point(&f.point), true);
@@ -287,9 +317,16 @@ impl World {
     /// Applies a torque (force) to a named joint for the coming step, saturated
     /// at its effort limit; returns what was applied.
     pub fn apply_joint_torque(&mut self, name: &str, tau: f64) -> Result<f64, SimError> {
-        finite("joint torque", tau)?;
         let index = self.joint_index(name)?;
-        let limit = self.joints[index].effort.unwrap_or(f64::INFINITY);
+        self.apply_joint_torque_at(index, tau)
+    }
+
+    /// [`World::apply_joint_torque`] on joint `index` of `World::joints` (names repeat
+    /// when several robots share a model; `Robot::tree` holds each one's indices).
+    pub fn apply_joint_torque_at(&mut self, index: usize, tau: f64) -> Result<f64, SimError> {
+        finite("joint torque", tau)?;
+        let joint = self.joints.get(index).ok_or_else(|| SimError::UnknownJoint(format!("#{index}")))?;
+        let limit = joint.effort.unwrap_or(f64::INFINITY);
         let applied = tau.clamp(-limit, limit);
         self.apply_joint_effort(index, applied);
         Ok(applied)
