@@ -19,22 +19,23 @@
 //!   [`push::run`].
 //!
 //! # Status (measured; see `tests/stepping_*.rs`)
-//! * Quiet standing: 3 s on the pads, COM drift under 2 mm, pads carry the weight to 0.5 %,
-//!   no joint near its effort limit.
-//! * Pushes of 5 N s from eight directions: recovered in place, the stepping condition never
-//!   holds. 20 N s sideways (90°, 270°) too.
-//! * Stepping works for part of the issue's range: 20 N s recovers from 7 of 8 directions
-//!   (with 1–2 steps; **straight backward, 180°, falls**), 40 N s from 4 of 8 (90°, 135°,
-//!   225°, 270°; **0°, 45°, 180°, 315° fall**). Feet land within 5 cm of their targets.
-//!   During steps the commanded torques exceed the effort limits (up to ~3× in recovered
-//!   runs) and are saturated by `World::apply_joint_torque_at`.
-//! * Not written yet: the `gaitlab push` / `gaitlab stand` commands, the Bevy systems and
-//!   message-driven pushes, Rerun logging of the telemetry, the Bevy example, the
-//!   criterion bench, gait termination from walking.
-//! * Known engine-side effect (not in this module): with both feet down, the pads' lateral
-//!   friction alternates sign every step at the Coulomb limit (about ±390 N summed over the
-//!   pads) — the regularised friction (`v_s` = 5 mm/s) is stiffer than the explicit 1 ms
-//!   step allows for the feet's small effective mass. The COM is not disturbed measurably.
+//! * Quiet standing: COM sway under 1 mm over 10 s, the pads carry the weight to 1e-6
+//!   (`gaitlab stand --seconds 10 --json`), no joint near its effort limit.
+//! * Pushes of 5–12 N s from eight directions: recovered, in place except 10–12 N s
+//!   straight forward, where the capture point leaves the front of the feet and one step
+//!   follows; 15 N s: one step forward and diagonally forward, 2 of 8 not recovered
+//!   within 5 s (still oscillating, not fallen).
+//! * Issue 7's pushes, 20 N s and 40 N s from eight directions 45° apart: 15 of 16
+//!   recovered with one to three steps, each foot within 6 cm of its target;
+//!   **40 N s straight backward falls** (three steps, then it tips forward over the last
+//!   foot). Around it: 30 N s at the eight directions halfway between recovered 8/8;
+//!   35 N s 7/8 and 45 N s 6/8 (backward fails, and 45 N s sideways). Single cases flip
+//!   with small gain changes, so treat the boundary as rough.
+//! * Commanded torques exceed effort limits during steps (40 N s peaks: hip roll up to
+//!   2.8×, lumbar yaw 2.5×, hip pitch 1.4×; `PushSummary::peak_joint_torque_nm`); `World`
+//!   saturates them, so applied torques stay within limits.
+//! * After some steps the stance controller settles into a ~4.5 Hz vertical oscillation
+//!   (±250 N on a foot) that decays only slowly.
 
 pub mod push;
 pub mod stance;
