@@ -1,25 +1,41 @@
 //! One step and stop from quiet standing: lift-off, a planned swing to heel
 //! strike, touchdown, load transfer in double stance and the COM moved over
-//! the new base of support.
+//! the new base of support, on the anchor stiction (the runner's default) and
+//! on Eq. 3.2's regularised friction.
 //!
-//! NOT YET WORKING (ignored): lift-off, swing, a gentle heel strike at
-//! ≈ 1.7 s and load transfer in double stance work, with the COM within
-//! ≈ 1.5 mm of its moving reference until ≈ 2.25 s; then both feet unload,
-//! the torques spike and the model falls at ≈ 2.6 s (see `control::walk`).
-//! Run with `cargo test --release --test control_step -- --ignored --nocapture`.
+//! Works at these parameters; neighbouring ones can still fall (see
+//! `control::walk`, `Scenario::Step`).
 
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
 
-#[test]
-#[ignore = "stepping does not work yet: falls after heel strike"]
-fn one_step_and_stop() {
+fn check(stiction: Option<gaitlab::contact::Stiction>) {
     let scenario = Scenario::Step { leg: 1, release_s: 0.5, unload_s: 0.5, swing_s: 0.6, step_length: 0.15, shift_s: 0.8 };
-    let o = WalkOptions { duration_s: 4.0, scenario, sample_every: 50, stance_knee: -0.6, ..WalkOptions::default() };
+    let o = WalkOptions { duration_s: 4.0, scenario, sample_every: 50, stance_knee: -0.6, stiction, ..WalkOptions::default() };
     let s = walk::run(&o).unwrap();
     for x in &s.samples {
         eprintln!("t {:.2} {:?} com ({:.4}, {:.4}) ref ({:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}", x.t, x.phase, x.com[0], x.com[1], x.com_ref[0], x.torso, x.loads[0], x.loads[1], x.tau);
     }
     eprintln!("{}", serde_json::to_string_pretty(&s).unwrap());
     assert!(s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert!(!s.fell);
     assert_eq!(s.steps_completed, 1);
+    // The HAT COM follows its reference to the middle of the new base of support.
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.02, "torso error {} rad", s.max_torso_error_rad);
+    let last = s.samples.last().expect("samples");
+    assert!((last.com[0] - last.com_ref[0]).abs() < 0.005 && last.com_ref[0] > 0.05, "COM {:?} ref {:?}", last.com, last.com_ref);
+    // Both feet carry the body weight at the end, shared between them.
+    let rel = (s.final_mean_vertical_force_n - s.body_weight_n).abs() / s.body_weight_n;
+    assert!(rel < 0.02, "pads carry {} N of {} N", s.final_mean_vertical_force_n, s.body_weight_n);
+    assert!(last.loads.iter().all(|&f| f > 0.3 * s.body_weight_n), "loads {:?}", last.loads);
+}
+
+#[test]
+fn one_step_and_stop() {
+    check(WalkOptions::default().stiction);
+}
+
+#[test]
+fn one_step_and_stop_on_regularised_friction() {
+    check(None);
 }

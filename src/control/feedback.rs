@@ -170,9 +170,8 @@ pub enum LegTask {
     /// with the prescribed angular acceleration `foot_acc` (rad/s², counter-
     /// clockwise) instead of freely: the heel rocker lowered under control.
     /// Only in double stance, where the foot row replaces the hip-torque (or
-    /// ground-moment) sharing row (Eq. 5.67), and with both feet rolling the
-    /// second foot's row replaces the horizontal force share; a free, nearly
-    /// massless foot on one pin makes the control model ill-conditioned.
+    /// ground-moment) sharing row (Eq. 5.67); a free, nearly massless foot on
+    /// one pin makes the control model ill-conditioned.
     Rolling { cop: [f64; 2], load: f64, foot_acc: f64 },
 }
 
@@ -286,20 +285,6 @@ fn local_point(d: &Dynamics, q: &DVector<f64>, body: usize, p: &Point3<f64>) -> 
     Ok(d.body_pose(q, body)?.inverse() * p)
 }
 
-/// Row `row` of the control model: the rolling foot of leg `k` turns with
-/// angular acceleration `foot_acc` (counter-clockwise; θ̈ = −α_y).
-#[allow(clippy::too_many_arguments)]
-fn foot_row(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>, k: usize, foot_acc: f64, a: &mut DMatrix<f64>, b: &mut DVector<f64>, row: usize) -> Result<()> {
-    let hf = map.legs[k].hindfoot;
-    let jf = d.frame_jacobian(q, hf, &Point3::origin())?;
-    let jfdv = d.frame_jacobian_dot_times_v(q, v, hf, &Point3::origin())?;
-    for i in 0..map.nv {
-        a[(row, i)] = -jf[(4, i)];
-    }
-    b[row] = foot_acc + jfdv[4];
-    Ok(())
-}
-
 /// Solves the control model for the six joint torques that give the torso the
 /// commanded accelerations `torso_acc` (world x, z of the HAT COM and θ̈).
 pub fn solve(
@@ -314,7 +299,7 @@ pub fn solve(
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
     let rolling: Vec<(usize, f64)> = (0..2).filter_map(|k| on_ground(&legs[k]).and_then(|g| g.3).map(|a| (k, a))).collect();
-    if !rolling.is_empty() && stance.len() != 2 {
+    if !rolling.is_empty() && (stance.len() != 2 || rolling.len() != 1) {
         return Err(ControlError::Singular("a rolling foot needs double stance with the other foot on the ground".into()));
     }
     if stance.is_empty() {
@@ -423,11 +408,7 @@ pub fn solve(
         let (w0, w1) = if total > 1e-9 { (load(0) / total, load(1) / total) } else { (0.5, 0.5) };
         // HipWrench: F_k = λ_k + m_k g − (A_k q̈ + c_k);  w1 F_0 − w0 F_1 = 0.
         // GroundForce: w1 λ_0 − w0 λ_1 = 0.
-        // With two rolling feet the second foot row replaces the horizontal share.
         for (r, axis) in [0usize, 2].into_iter().enumerate() {
-            if r == 0 && rolling.len() == 2 {
-                continue;
-            }
             for (k, w) in [(0usize, w1), (1, -w0)] {
                 let (ak, ck) = &leg_acc[k];
                 let &(_, col, n) = pins.iter().find(|p| p.0 == k).expect("stance");
@@ -443,12 +424,15 @@ pub fn solve(
             }
             row += 1;
         }
-        for &(k, foot_acc) in rolling.iter().skip(1) {
-            foot_row(d, map, q, v, k, foot_acc, &mut a, &mut b, row)?;
-            row += 1;
-        }
         if let Some(&(k, foot_acc)) = rolling.first() {
-            foot_row(d, map, q, v, k, foot_acc, &mut a, &mut b, row)?;
+            // The rolling foot's angular acceleration (θ̈ = −α_y).
+            let hf = map.legs[k].hindfoot;
+            let jf = d.frame_jacobian(q, hf, &Point3::origin())?;
+            let jfdv = d.frame_jacobian_dot_times_v(q, v, hf, &Point3::origin())?;
+            for i in 0..nv {
+                a[(row, i)] = -jf[(4, i)];
+            }
+            b[row] = foot_acc + jfdv[4];
         } else if sharing == Sharing::GroundWrench {
             // Ground moments about the foot centres: M_k = Σ (x_p − c_k) λ_z − z_p λ_x.
             for (k, w) in [(0usize, w1), (1, -w0)] {

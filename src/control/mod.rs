@@ -20,10 +20,12 @@
 //! - Single stance works (9 s on one foot after a blended lift-off, COM
 //!   within 1 mm, torso within 0.0005 rad), with the anchor stiction of
 //!   `contact::stiction` (the runner's default) and on Eq. 3.2's friction.
-//! - Stepping (`walk::Scenario::Step`) does **not** work yet: one step
-//!   lands and transfers load in double stance, then the model falls about
-//!   0.9 s after heel strike. Walking on the SLIP reference, the FPE stopping
-//!   step, the Bevy systems and the `gaitlab walk` command are not written.
+//! - One step and stop (`walk::Scenario::Step`) works at the tested
+//!   parameters (COM within 2.8 mm, both feet flat and sharing the load
+//!   after the step) but is fragile: some neighbouring parameters fall when
+//!   both feet leave flat at once. Walking on the SLIP reference, the FPE
+//!   stopping step, the Bevy systems and the `gaitlab walk` command are not
+//!   written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks

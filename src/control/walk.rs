@@ -28,21 +28,33 @@
 //!   foot rolls on its forefoot pin as its heel unloads and carries 0 N at
 //!   lift-off (the end of the ramp), so the hip torques stay continuous and the
 //!   stance foot stays flat.
-//! - [`Scenario::Step`]: one step and stop. **Not working yet**. Measured
-//!   (`tests/control_step.rs`, ignored; 0.15 m step, knee −0.6 stance): lift
-//!   off at 1.3 s, planned swing, gentle heel strike at ≈ 1.7 s (≈ 36 N), then
-//!   double stance with real load transfer (≈ 620 N / 320 N at 2.0 s) and the
-//!   HAT COM within ≈ 1.5 mm of its moving reference until ≈ 2.25 s; at
-//!   ≈ 2.3 s both feet unload within a few steps, the torques spike and the
-//!   model falls at 2.63 s. Not yet diagnosed; suspects: the leading foot's
-//!   switch from `Rolling` to flat `Stance` (the control model changes its
-//!   constraint set in one step) and the trailing foot reaching its toe. With
-//!   the straighter stance (knee −0.3) the landing leg is near full extension
-//!   and the double-stance model is near-singular at heel strike.
-//!   A landed foot that is not yet flat is a [`feedback::LegTask::Rolling`]
-//!   foot (pinned, its rotation driven flat by PD), because a free one-pin
-//!   foot of 0.58 kg makes the control model ill-conditioned (torque spikes of
-//!   10⁴–10⁶ N m were measured with it).
+//! - [`Scenario::Step`]: one step and stop. **Works at the tested
+//!   parameters** (`tests/control_step.rs`: 0.15 m step, knee −0.6 stance,
+//!   0.6 s swing, 0.8 s shift): lift-off at 1.0 s, heel strike at ≈ 1.57 s,
+//!   load transfer, both feet flat from ≈ 2.3 s (on the anchors the load
+//!   swaps slowly between them, 320–470 N each, while the COM stays put; on
+//!   Eq. 3.2's friction it settles at 392 N each), the HAT COM within 2.8 mm
+//!   of its moving reference (RMS 0.8 mm), torso within
+//!   0.002 rad, no saturation, on both friction models. Two things made it
+//!   work: after touchdown the feet share the ground moments about their
+//!   centres ([`feedback::Sharing::GroundWrench`]) instead of the hip torques
+//!   (Eq. 5.67 put the trailing foot's COP on its toe while the leading foot
+//!   had room), and a foot that is not flat in double stance is a
+//!   [`feedback::LegTask::Rolling`] foot (pinned, its rotation driven flat by
+//!   PD) rather than free about its pin (a free one-pin foot tipped toe-up
+//!   about the heel or rolled over the toe; with it free at landing, torque
+//!   spikes of 10⁴–10⁶ N m were measured). **Fragile**: of 18 neighbouring
+//!   runs (step 0.10/0.20 m, shift 1.0/1.2 s, knee −0.45/−0.5/−0.7, swing
+//!   0.5/0.7 s, each on both friction models) 4 fall, late (2.9–3.6 s), and
+//!   the 0.20 m step saturates by 334 N m. The one examined (knee −0.45,
+//!   anchor stiction) fell with both feet off flat at once: only one foot row
+//!   fits in the control model, so the other turned freely, and both feet
+//!   stood on their heels, toes up, the trailing foot slipping 11 cm forward
+//!   on its anchor before the fall. The shift's deceleration
+//!   needs the COP ≈ a h / g ≈ 7 cm ahead of the COM at 0.8 s, near both
+//!   toes; shorter shifts need it outside the feet. With the straighter
+//!   stance (knee −0.3) the landing leg is near full extension and the
+//!   double-stance model is near-singular at heel strike.
 //! - Walking on the SLIP reference (issue 6) is **not implemented**: no
 //!   walking step has been taken. `steps_completed` counts touchdowns.
 
@@ -451,16 +463,19 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
         // landing foot on its heel, or either foot rocked onto a pad) is turned
         // back to flat under control: a foot on one pin turns freely in the
         // control model, an uncontrolled mode that let the landed foot tip
-        // toe-up about its heel and the trailing foot roll over its toe. (The
-        // foot rows replace the moment share, then the horizontal force share.)
-        let after_touchdown = matches!(machine.phase, Phase::Double { .. }) && landed.is_some();
-        let rolling = [0, 1].map(|k| after_touchdown && !flat[k]);
+        // toe-up about its heel and the trailing foot roll over its toe. One
+        // foot at a time (its row replaces the moment share), the leading
+        // foot first.
+        let rolling = match (machine.phase, landed) {
+            (Phase::Double { .. }, Some((lead, ..))) => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
+            _ => None,
+        };
 
         // Leg tasks.
         let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
         for k in 0..2 {
             let swinging = matches!(machine.phase, Phase::Single { stance } if stance != k);
-            legs[k] = if rolling[k] {
+            legs[k] = if rolling == Some(k) {
                 // Heel or toe rocker: pinned at the COP, the foot turned to flat
                 // by a critically damped PD on its angle (ω = 20 rad/s).
                 let hf = map.legs[k].hindfoot;
