@@ -27,10 +27,21 @@
 //!   within 5 s (still oscillating, not fallen).
 //! * Issue 7's pushes, 20 N s and 40 N s from eight directions 45° apart: 15 of 16
 //!   recovered with one to three steps, each foot within 6 cm of its target;
-//!   **40 N s straight backward falls** (three steps, then it tips forward over the last
-//!   foot). Around it: 30 N s at the eight directions halfway between recovered 8/8;
-//!   35 N s 7/8 and 45 N s 6/8 (backward fails, and 45 N s sideways). Single cases flip
-//!   with small gain changes, so treat the boundary as rough.
+//!   **40 N s straight backward falls**. Around it: 30 N s at the eight directions
+//!   halfway between recovered 8/8; 35 N s 7/8 and 45 N s 6/8 (backward fails, and 45 N s
+//!   sideways); at sixteen directions 22.5° apart, 20 and 40 N s 28/32 and 30 N s 15/16,
+//!   every fall backward (157.5°–202.5°, and 30 N s at 180°). Single cases flip with
+//!   small gain changes, so treat the boundary as rough.
+//! * Why backward fails (40 N s at 180°, traced): the first step lands 0.41 s after the
+//!   decision instead of 0.28 s, because the swing leg cannot reach the ground behind the
+//!   hip (hip pitch at its −0.52 rad extension limit, knee straight) until the pelvis has
+//!   moved back over it; the stance knee has straightened to −0.02 rad in quiet standing,
+//!   so the COM crouch target barely lowers the hip. Meanwhile the capture point grows
+//!   past the frozen target, 4 cm outboard of the landed foot, the COM drifts sideways at
+//!   up to 0.5 m/s, the next foot (the other side) cannot cross to catch it, and the
+//!   third step is too late. Tried and rejected: a stance-knee posture PD during swing
+//!   (issue's 16 pushes 16/16 at one gain, but 19–27 of 32 at sixteen directions against
+//!   28 without it), and damping all pads 15× (11/16).
 //! * Commanded torques exceed effort limits during steps (40 N s peaks: hip roll up to
 //!   2.8×, lumbar yaw 2.5×, hip pitch 1.4×; `PushSummary::peak_joint_torque_nm`); `World`
 //!   saturates them, so applied torques stay within limits.
