@@ -5,8 +5,9 @@
 //!
 //! The acceptance criterion of issue 7: 20 N s and 40 N s at the torso COM from eight
 //! directions 45° apart, recovered with at most three steps placed within a few
-//! centimetres of their targets. Met for 15 of the 16 pushes; 40 N s straight backward
-//! is the ignored test.
+//! centimetres of their targets. Met for all 16 at the default parameters; the boundary
+//! is rough (see `gaitlab::stepping`'s status: neighbouring pushes and parameters fail,
+//! backward ones most).
 
 use gaitlab::stepping::push::{self, PushOptions, PushSummary};
 
@@ -28,33 +29,21 @@ fn check_recovered(ns: f64, deg: f64, s: &PushSummary) {
     }
 }
 
-/// Issue 7's sixteen pushes (20 N s and 40 N s from eight directions 45° apart), but for
-/// 40 N s straight backward, which still falls (see the ignored test below). Beyond the
-/// single-step threshold the estimate asks for a step and the first step goes along the
-/// push.
+/// Issue 7's sixteen pushes (20 N s and 40 N s from eight directions 45° apart). Beyond
+/// the single-step threshold the estimate asks for a step and the first step goes along
+/// the push.
 #[test]
 fn twenty_and_forty_newton_seconds_from_eight_directions_are_recovered() {
     let mut failures = Vec::new();
     for ns in [20.0, 40.0] {
         for k in 0..8 {
             let deg = 45.0 * k as f64;
-            if ns == 40.0 && deg == 180.0 {
-                continue;
-            }
             if let Err(e) = check_push(ns, deg) {
                 failures.push(e);
             }
         }
     }
     assert!(failures.is_empty(), "not recovered: {failures:#?}");
-}
-
-/// The one case of the issue not met: 40 N s straight backward takes three steps, nearly
-/// stops over the last foot and then tips forward over its toes. Run with `--ignored`.
-#[test]
-#[ignore]
-fn forty_newton_seconds_backward_is_recovered() {
-    check_push(40.0, 180.0).unwrap();
 }
 
 fn check_push(ns: f64, deg: f64) -> Result<(), String> {

@@ -25,23 +25,25 @@
 //!   straight forward, where the capture point leaves the front of the feet and one step
 //!   follows; 15 N s: one step forward and diagonally forward, 2 of 8 not recovered
 //!   within 5 s (still oscillating, not fallen).
-//! * Issue 7's pushes, 20 N s and 40 N s from eight directions 45° apart: 15 of 16
-//!   recovered with one to three steps, each foot within 6 cm of its target;
-//!   **40 N s straight backward falls**. Around it: 30 N s at the eight directions
-//!   halfway between recovered 8/8; 35 N s 7/8 and 45 N s 6/8 (backward fails, and 45 N s
-//!   sideways); at sixteen directions 22.5° apart, 20 and 40 N s 28/32 and 30 N s 15/16,
-//!   every fall backward (157.5°–202.5°, and 30 N s at 180°). Single cases flip with
-//!   small gain changes, so treat the boundary as rough.
-//! * Why backward fails (40 N s at 180°, traced): the first step lands 0.41 s after the
-//!   decision instead of 0.28 s, because the swing leg cannot reach the ground behind the
-//!   hip (hip pitch at its −0.52 rad extension limit, knee straight) until the pelvis has
-//!   moved back over it; the stance knee has straightened to −0.02 rad in quiet standing,
-//!   so the COM crouch target barely lowers the hip. Meanwhile the capture point grows
-//!   past the frozen target, 4 cm outboard of the landed foot, the COM drifts sideways at
-//!   up to 0.5 m/s, the next foot (the other side) cannot cross to catch it, and the
-//!   third step is too late. Tried and rejected: a stance-knee posture PD during swing
-//!   (issue's 16 pushes 16/16 at one gain, but 19–27 of 32 at sixteen directions against
-//!   28 without it), and damping all pads 15× (11/16).
+//! * Issue 7's pushes, 20 N s and 40 N s from eight directions 45° apart: 16 of 16
+//!   recovered with one to three steps, each foot within 4.3 cm of its target. The
+//!   boundary is rough: at sixteen directions 22.5° apart, 20 and 40 N s 29/32 (40 N s
+//!   at 157.5° and 202.5° fall; 20 N s at 22.5° still rocks after 5 s) and 30 N s 16/16;
+//!   35 N s 8/8 and 45 N s 6/8 at the issue's directions (45 N s at 135° and 225° fall).
+//!   Single cases flip with small parameter changes: with `retarget_height` 0.01, 0.015,
+//!   0.02 (default), 0.025, 0.03 m the issue's pushes give 13, 13, 16, 16, 16 of 16.
+//! * Backward pushes are the weak side (traced at 40 N s, 180°): the first step lands
+//!   0.41 s after the decision instead of 0.28 s, because the swing leg cannot reach the
+//!   ground behind the hip (hip pitch at its −0.52 rad extension limit, knee straight)
+//!   until the pelvis has moved back over it; the stance knee has straightened to
+//!   −0.02 rad in quiet standing, so the COM crouch target barely lowers the hip. While
+//!   the foot hovers the capture point grows; with the target frozen at 80 % of the swing
+//!   it landed 4 cm inside the estimate, the COM drifted sideways at up to 0.5 m/s, the
+//!   next foot (the other side) could not cross to catch it, and the body fell after
+//!   three steps. Re-estimating the target until the foot is 2 cm above the ground
+//!   (`StepParams::retarget_height`) recovers it. Tried and rejected: a stance-knee
+//!   posture PD during swing (issue's pushes 16/16 at one gain, but 19–27 of 32 at
+//!   sixteen directions against 28 without it), and damping all pads 15× (11/16).
 //! * Commanded torques exceed effort limits during steps (40 N s peaks: hip roll up to
 //!   2.8×, lumbar yaw 2.5×, hip pitch 1.4×; `PushSummary::peak_joint_torque_nm`); `World`
 //!   saturates them, so applied torques stay within limits.

@@ -11,7 +11,8 @@
 //!   feet), clamped for reachability (at most [`StepParams::max_reach`] from the stance
 //!   foot) and for self-collision (the swing foot stays at least [`StepParams::min_width`]
 //!   to its own side of the stance foot). It is re-estimated during the first 80 % of the
-//!   swing, then frozen.
+//!   swing and after it while the swing foot is still above [`StepParams::retarget_height`],
+//!   then frozen.
 //! * Swing foot: for the first step the foot on the side of the fall when the fall is mostly
 //!   lateral, else the less loaded one; then the feet alternate (a lateral fall is caught by
 //!   bringing the trailing foot in and stepping out again, never by crossing the legs).
@@ -67,6 +68,10 @@ pub struct StepParams {
     pub touchdown_height: f64,
     /// The swing reference ends this far below the standing foot height (m).
     pub touchdown_depth: f64,
+    /// After 80 % of the swing the target is frozen once the swing foot's lowest pad is
+    /// below this height (m); above it (a late swing whose leg cannot yet reach the
+    /// ground) the target keeps following the growing estimate.
+    pub retarget_height: f64,
     /// After a touchdown the COM target is the capture point clamped into the double
     /// support shrunk about its centre to this fraction.
     pub restand_scale: f64,
@@ -96,6 +101,7 @@ impl Default for StepParams {
             foot_dr: 60.0,
             touchdown_depth: 0.012,
             touchdown_height: 0.005,
+            retarget_height: 0.02,
             ik_damping: 1e-2,
             restand_scale: 0.8,
             settle_time: 0.1,
@@ -278,9 +284,12 @@ impl Stepper {
             }
             Phase::Swing { foot, t0, decided_at, start, target } => {
                 let s = (t - t0) / self.params.swing_time;
-                let target = if s < 0.8 { self.choose_target(h, &k, &tel, foot, (1.0 - s) * self.params.swing_time)? } else { target };
                 let load = h.foot_load(world, foot);
                 let low = telemetry::lowest_pad(h, &k, foot);
+                // Re-estimated until the foot is about to land: a late swing that hovers
+                // keeps following the estimate, which grows while the foot waits.
+                let retarget = s < 0.8 || low > self.params.retarget_height;
+                let target = if retarget { self.choose_target(h, &k, &tel, foot, ((1.0 - s) * self.params.swing_time).max(0.0))? } else { target };
                 if s > 0.8 && (load > telemetry::FOOT_CONTACT_FORCE || low < self.params.touchdown_height) {
                     let placed = centroid(&h.pad_centers(&k, foot));
                     self.steps.push(StepEvent {
