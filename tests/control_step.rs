@@ -9,8 +9,8 @@
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
 
 fn check(stiction: Option<gaitlab::contact::Stiction>) {
-    let scenario = Scenario::Step { leg: 1, release_s: 0.5, unload_s: 0.5, swing_s: 0.6, step_length: 0.15, shift_s: 0.8 };
-    let o = WalkOptions { duration_s: 4.0, scenario, sample_every: 50, stance_knee: -0.6, stiction, ..WalkOptions::default() };
+    let o = WalkOptions { sample_every: 50, stiction, ..WalkOptions::one_step() };
+    assert!(matches!(o.scenario, Scenario::Step { step_length: 0.15, .. }));
     let s = walk::run(&o).unwrap();
     for x in &s.samples {
         eprintln!("t {:.2} {:?} com ({:.4}, {:.4}) ref ({:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}", x.t, x.phase, x.com[0], x.com[1], x.com_ref[0], x.torso, x.loads[0], x.loads[1], x.tau);

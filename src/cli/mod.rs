@@ -6,6 +6,7 @@ mod model;
 mod output;
 mod reduced;
 mod stepping;
+mod walk;
 
 use clap::{Parser, Subcommand};
 
@@ -36,6 +37,9 @@ pub enum Command {
     Push(stepping::PushArgs),
     /// Quiet standing of the 3D humanoid on its pads.
     Stand(stepping::StandArgs),
+    /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
+    /// stop under torso-tracking control (Ch. 5.5; walking on the SLIP is not written yet).
+    Walk(walk::WalkArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -49,5 +53,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Inspect(a) => model::inspect(&a),
         Command::Push(a) => stepping::push(&a),
         Command::Stand(a) => stepping::stand(&a),
+        Command::Walk(a) => walk::walk(&a),
     }
 }

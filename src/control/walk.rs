@@ -145,6 +145,20 @@ impl Default for WalkOptions {
     }
 }
 
+impl WalkOptions {
+    /// Gait initiation, one step of the right leg and stop, at the parameters that work
+    /// (see the module docs): 0.15 m step, knee −0.6 rad stance, 0.6 s swing, 0.8 s shift,
+    /// 4 s in all.
+    pub fn one_step() -> Self {
+        WalkOptions {
+            duration_s: 4.0,
+            scenario: Scenario::Step { leg: 1, release_s: 0.5, unload_s: 0.5, swing_s: 0.6, step_length: 0.15, shift_s: 0.8 },
+            stance_knee: -0.6,
+            ..WalkOptions::default()
+        }
+    }
+}
+
 /// One logged instant.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct WalkSample {
@@ -152,7 +166,10 @@ pub struct WalkSample {
     pub com: [f64; 2],
     pub com_ref: [f64; 2],
     pub torso: f64,
+    pub torso_ref: f64,
+    /// Vertical and horizontal (+x) ground force on each foot (N), left then right.
     pub loads: [f64; 2],
+    pub horizontal: [f64; 2],
     pub tau: [[f64; 3]; 2],
     pub phase: Phase,
 }
@@ -208,6 +225,8 @@ pub struct FootLoads {
     pub load: [f64; 2],
     /// Centre of pressure (world x) of each loaded foot.
     pub cop: [Option<f64>; 2],
+    /// Horizontal (+x) ground force on each foot (N).
+    pub horizontal: [f64; 2],
     /// `[heel, forefoot]` vertical load of each foot (N).
     pub pads: [[f64; 2]; 2],
 }
@@ -215,17 +234,19 @@ pub struct FootLoads {
 /// Per-foot vertical load (N) and centre of pressure (world x) from pad telemetry.
 pub fn foot_loads(world: &World) -> FootLoads {
     let mut load = [0.0; 2];
+    let mut horizontal = [0.0; 2];
     let mut moment = [0.0; 2];
     let mut pads = [[0.0; 2]; 2];
     for (pad, f) in world.pads.iter().zip(world.pad_forces()) {
         let leg = if pad.name.contains("_l_") { 0 } else if pad.name.contains("_r_") { 1 } else { continue };
         let fz = f.force().z.max(0.0);
         load[leg] += fz;
+        horizontal[leg] += f.force().x;
         moment[leg] += fz * f.point.x;
         pads[leg][if pad.name.contains("heel") { 0 } else { 1 }] += fz;
     }
     let cop = [0, 1].map(|k| (load[k] > 1.0).then(|| moment[k] / load[k]));
-    FootLoads { load, cop, pads }
+    FootLoads { load, horizontal, cop, pads }
 }
 
 /// Toe-up foot angle at heel strike (rad), relative to flat.
@@ -325,6 +346,13 @@ pub fn flat_foot_angle(model: &Model, d: &Dynamics) -> Result<f64> {
 
 /// Runs a scenario; see the module docs for what works.
 pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
+    run_with(o, |_, _| {})
+}
+
+/// [`run`] with `observe` called every control step, after the controller and before
+/// the world advances, with the world (its pad forces from this step's contact pass)
+/// and that step's sample: the hook for recording and GRF files.
+pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -> Result<WalkSummary> {
     if !(o.dt > 0.0 && o.duration_s > 0.0) {
         return Err(ControlError::BadOption { name: "dt/duration".into(), value: o.dt.min(o.duration_s) });
     }
@@ -532,8 +560,10 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
             fz_sum += loads[0] + loads[1];
             fz_n += 1;
         }
+        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau: sol.tau, phase: machine.phase };
+        observe(&world, &sample);
         if o.sample_every > 0 && step % o.sample_every == 0 {
-            s.samples.push(WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], loads, tau: sol.tau, phase: machine.phase });
+            s.samples.push(sample);
         }
         world.advance()?;
         s.simulated_s = (step + 1) as f64 * o.dt;

@@ -13,6 +13,7 @@
 pub mod portrait;
 pub mod reduced;
 pub mod stepping;
+pub mod walk;
 
 use std::path::Path;
 

@@ -1,0 +1,104 @@
+//! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
+//! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
+//! one step and stop (`--steps 1`); walking on the SLIP reference is not written yet.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use gaitlab::control::walk::{self, Scenario, WalkOptions};
+
+use super::output::OutputArgs;
+
+#[derive(Args, Debug)]
+pub struct WalkArgs {
+    /// Planar gait model URDF (default urdf/sagittal11.urdf).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
+    /// stops. Walking more steps on the SLIP reference is not implemented yet.
+    #[arg(long, default_value_t = 1)]
+    pub steps: usize,
+    /// Simulated time (s; default 4 for a step, 2 for standing).
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    /// Write `time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n`
+    /// at every step to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub grf_csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Bodies and pads are recorded every this many steps; tracking and forces every step.
+const SNAPSHOT_EVERY: usize = 10;
+
+pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
+    let mut opts = match a.steps {
+        0 => WalkOptions { scenario: Scenario::Stand, ..WalkOptions::default() },
+        1 => WalkOptions::one_step(),
+        n => anyhow::bail!("--steps {n}: walking more than one step on the SLIP reference is not implemented yet; --steps 1 runs gait initiation, one step and stop"),
+    };
+    if let Some(model) = &a.model {
+        opts.urdf = model.clone();
+    }
+    if let Some(seconds) = a.seconds {
+        if !(seconds.is_finite() && seconds > 0.0) {
+            anyhow::bail!("--seconds {seconds}: must be a positive number of seconds");
+        }
+        opts.duration_s = seconds;
+    }
+    let (model, _, map) = walk::load_model(&opts).with_context(|| format!("loading {}", opts.urdf.display()))?;
+    let mut csv = match &a.grf_csv {
+        Some(path) => {
+            let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+            let mut w = std::io::BufWriter::new(file);
+            writeln!(w, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n")?;
+            Some((path, w))
+        }
+        None => None,
+    };
+    let rec = a.output.recorder("gaitlab walk")?;
+    let steps = (opts.duration_s / opts.dt).round() as u64;
+    let bar = if a.output.json || opts.duration_s < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
+    let mut error: Option<String> = None;
+    let mut k = 0usize;
+    let summary = walk::run_with(&opts, |world, sample| {
+        bar.inc(1);
+        if let Some((path, w)) = &mut csv {
+            let [lv, rv] = sample.loads;
+            let [lh, rh] = sample.horizontal;
+            if let Err(e) = writeln!(w, "{:.4},{lv:.3},{lh:.3},{rv:.3},{rh:.3}", sample.t) {
+                error.get_or_insert(format!("writing {}: {e}", path.display()));
+            }
+        }
+        #[cfg(feature = "rerun")]
+        if let Some(rec) = &rec {
+            use gaitlab::record::walk::{log_stick_figure, log_walk_sample};
+            let go = || -> Result<(), gaitlab::record::RecordError> {
+                if k % SNAPSHOT_EVERY == 0 {
+                    let s = world.snapshot();
+                    rec.log_snapshot(&s)?;
+                    log_stick_figure(rec, &s, &model)?;
+                }
+                log_walk_sample(rec, sample, &map.actuated)
+            };
+            if let Err(e) = go() {
+                error.get_or_insert(format!("recording failed: {e}"));
+            }
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (&rec, world, &model, &map);
+        k += 1;
+    })?;
+    bar.finish_and_clear();
+    if let Some((path, mut w)) = csv {
+        w.flush().with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(e) = error {
+        anyhow::bail!(e);
+    }
+    a.output.print(&summary)
+}

@@ -1,0 +1,69 @@
+//! `gaitlab walk` end to end: the JSON keys issue 6 names, the GRF file, and the
+//! recording. The GRF file is checked against momentum balance, not against the runner's
+//! own bookkeeping: the model starts and ends at rest, so over the run the feet's mean
+//! vertical force is the body weight and their mean horizontal force is zero.
+
+use std::process::Command;
+
+fn gaitlab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+}
+
+#[test]
+fn one_step_writes_json_grf_csv_and_recording() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-walk-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, rrd) = (dir.join("grf.csv"), dir.join("walk.rrd"));
+    let mut cmd = gaitlab();
+    cmd.args(["walk", "--steps", "1", "--json", "--grf-csv"]).arg(&csv);
+    if cfg!(feature = "rerun") {
+        cmd.arg("--rrd").arg(&rrd);
+    }
+    let out = cmd.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["steps_completed", "fell", "double_stance_phases", "max_com_tracking_error_m", "rms_com_tracking_error_m", "max_torso_error_rad", "peak_joint_torque_nm", "realtime_factor", "body_weight_n"] {
+        assert!(json.get(key).is_some(), "missing key {key}: {json}");
+    }
+    assert_eq!(json["steps_completed"], 1);
+    assert_eq!(json["fell"], false);
+    assert_eq!(json["peak_joint_torque_nm"].as_object().unwrap().len(), 6);
+    let weight = json["body_weight_n"].as_f64().unwrap();
+
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n"));
+    let rows: Vec<[f64; 5]> = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3], v[4]]
+        })
+        .collect();
+    assert_eq!(rows.len(), 4000, "one row per 1 ms step of the 4 s run");
+    let n = rows.len() as f64;
+    let vertical = rows.iter().map(|r| r[1] + r[3]).sum::<f64>() / n;
+    let horizontal = rows.iter().map(|r| r[2] + r[4]).sum::<f64>() / n;
+    assert!((vertical - weight).abs() < 0.002 * weight, "mean vertical GRF {vertical} N, weight {weight} N");
+    assert!(horizontal.abs() < 0.002 * weight, "mean horizontal GRF {horizontal} N");
+    // The stepping (right) foot leaves the ground, then carries load again.
+    let lifted = rows.iter().position(|r| r[3] == 0.0).expect("the right foot lifts off");
+    assert!(rows[lifted..].iter().any(|r| r[3] > 0.3 * weight), "the right foot lands and is loaded");
+
+    #[cfg(feature = "rerun")]
+    match Command::new("rerun").args(["rrd", "verify"]).arg(&rrd).output() {
+        Ok(out) => assert!(out.status.success(), "rerun rrd verify: {}", String::from_utf8_lossy(&out.stderr)),
+        Err(e) if std::env::var_os("GAITLAB_REQUIRE_RERUN_CLI").is_some() => panic!("rerun CLI required but not runnable: {e}"),
+        Err(_) => eprintln!("note: `rerun` CLI not installed; skipped `rerun rrd verify`"),
+    }
+}
+
+#[test]
+fn walking_beyond_one_step_is_refused_clearly() {
+    let out = gaitlab().args(["walk", "--steps", "5"]).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--steps 5") && err.contains("not implemented"), "{err}");
+    let out = gaitlab().args(["walk", "--model", "/no/such/model.urdf"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));
+}
