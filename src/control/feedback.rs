@@ -40,7 +40,7 @@
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
 
 use super::{ControlError, Gains, Result};
-use crate::dynamics::Dynamics;
+use crate::dynamics::{Dynamics, Kinematics};
 use crate::model::Model;
 
 /// Joint names of the two legs of `sagittal11` (left = leg 0, right = leg 1).
@@ -72,9 +72,14 @@ impl LegMap {
     /// The two foot points a flat foot is pinned at: the material points at
     /// the bottom of its heel and forefoot pads, as `(body, local point)`.
     pub fn flat_pins(&self, d: &Dynamics, q: &DVector<f64>) -> Result<[(usize, Point3<f64>); 2]> {
+        self.flat_pins_at(&d.kinematics(q, None)?)
+    }
+
+    /// [`LegMap::flat_pins`] from an existing kinematic pass.
+    pub fn flat_pins_at(&self, k: &Kinematics) -> Result<[(usize, Point3<f64>); 2]> {
         let mut out = [(0, Point3::origin()); 2];
         for (i, (body, (c, r))) in [(self.hindfoot, self.heel_pad), (self.forefoot, self.fore_pad)].into_iter().enumerate() {
-            let pose = d.body_pose(q, body)?;
+            let pose = k.body_pose(body)?;
             let bottom = pose * c - Vector3::z() * r;
             out[i] = (body, pose.inverse() * bottom);
         }
@@ -142,9 +147,10 @@ impl ModelMap {
 /// clockwise in the (x, z) plane, zero upright (the ASLIP angle of Eq. 5.10
 /// minus π/2).
 pub fn torso_state(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>) -> Result<([f64; 3], [f64; 3])> {
-    let p = d.point_position(q, map.hat, &map.hat_com)?;
-    let pose = d.body_pose(q, map.hat)?;
-    let fv = d.frame_velocity(q, v, map.hat, &map.hat_com)?;
+    let k = d.kinematics(q, Some(v))?;
+    let pose = k.body_pose(map.hat)?;
+    let p = pose * map.hat_com;
+    let fv = k.frame_velocity(map.hat, &map.hat_com)?;
     // A rotation about −y by θ is counter-clockwise in (x, z).
     let theta = -pose.rotation.scaled_axis().y;
     Ok(([p.x, p.z, theta], [fv[0], fv[2], -fv[4]]))
@@ -249,17 +255,18 @@ pub struct Solution {
 /// motion as motion of pinned points and feed it back through `J̇v`.
 pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>, legs: &[LegTask; 2]) -> Result<DVector<f64>> {
     let nv = map.nv;
+    let kin = d.kinematics(q, None)?;
     let mut rows: Vec<DVector<f64>> = Vec::new();
     for k in 0..2 {
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { continue };
         let leg = &map.legs[k];
         let points = if flat {
-            leg.flat_pins(d, q)?.to_vec()
+            leg.flat_pins_at(&kin)?.to_vec()
         } else {
-            vec![(leg.hindfoot, local_point(d, q, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
+            vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         for (body, lp) in &points {
-            let j = d.point_jacobian(q, *body, lp)?;
+            let j = kin.point_jacobian(*body, lp)?;
             rows.push(j.row(0).transpose());
             rows.push(j.row(2).transpose());
         }
@@ -273,7 +280,7 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
         return Ok(v.clone());
     }
     let jc = DMatrix::from_fn(rows.len(), nv, |r, c| rows[r][c]);
-    let chol = d.mass_matrix(q)?.cholesky().ok_or_else(|| ControlError::Singular("mass matrix".into()))?;
+    let chol = kin.mass_matrix().cholesky().ok_or_else(|| ControlError::Singular("mass matrix".into()))?;
     let minv_jt = chol.solve(&jc.transpose());
     let a = &jc * &minv_jt;
     let lam = a.lu().solve(&(&jc * v)).ok_or_else(|| ControlError::Singular("constraint projection".into()))?;
@@ -281,8 +288,8 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
 }
 
 /// The local point of `body` at world point `p` (for the pin).
-fn local_point(d: &Dynamics, q: &DVector<f64>, body: usize, p: &Point3<f64>) -> Result<Point3<f64>> {
-    Ok(d.body_pose(q, body)?.inverse() * p)
+fn local_point(k: &Kinematics, body: usize, p: &Point3<f64>) -> Result<Point3<f64>> {
+    Ok(k.body_pose(body)?.inverse() * p)
 }
 
 /// Solves the control model for the six joint torques that give the torso the
@@ -297,6 +304,7 @@ pub fn solve(
     sharing: Sharing,
 ) -> Result<Solution> {
     let nv = map.nv;
+    let kin = d.kinematics(q, Some(v))?;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
     let rolling: Vec<(usize, f64)> = (0..2).filter_map(|k| on_ground(&legs[k]).and_then(|g| g.3).map(|a| (k, a))).collect();
     if !rolling.is_empty() && (stance.len() != 2 || rolling.len() != 1) {
@@ -316,9 +324,9 @@ pub fn solve(
     let nx = nv + 6 + nc;
     let mut a = DMatrix::<f64>::zeros(nx, nx);
     let mut b = DVector::<f64>::zeros(nx);
-    let m = d.mass_matrix(q)?;
-    let h = d.bias_forces(q, v)?;
-    let passive = d.passive_forces(q, v)?;
+    let m = kin.mass_matrix();
+    let h = kin.bias_forces()?;
+    let passive = kin.passive_forces()?;
     // Dynamics rows: M q̈ − Sᵀ τ − Jcᵀ λ = τ_passive − C.
     a.view_mut((0, 0), (nv, nv)).copy_from(&m);
     for k in 0..2 {
@@ -336,18 +344,18 @@ pub fn solve(
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { unreachable!() };
         let leg = &map.legs[k];
         let points = if flat {
-            leg.flat_pins(d, q)?.to_vec()
+            leg.flat_pins_at(&kin)?.to_vec()
         } else {
-            vec![(leg.hindfoot, local_point(d, q, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
+            vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
-        let world: Vec<Point3<f64>> = points.iter().map(|(b, lp)| d.body_pose(q, *b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
-        let centre = leg.flat_pins(d, q)?.iter().map(|(b, lp)| d.body_pose(q, *b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
+        let world: Vec<Point3<f64>> = points.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
+        let centre = leg.flat_pins_at(&kin)?.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
         pin_points[k] = (world, centre);
         // Pin rows (x, z) of each point.
         for (body, lp) in &points {
-            let jf = d.point_jacobian(q, *body, lp)?;
-            let jdv = d.point_jacobian_dot_times_v(q, v, *body, lp)?;
+            let jf = kin.point_jacobian(*body, lp)?;
+            let jdv = kin.point_jacobian_dot_times_v(*body, lp)?;
             for axis in [0usize, 2] {
                 for i in 0..nv {
                     a[(i, col)] -= jf[(axis, i)];
@@ -369,8 +377,8 @@ pub fn solve(
         }
     }
     // Torso task rows (Eq. 5.51).
-    let jt = d.frame_jacobian(q, map.hat, &map.hat_com)?;
-    let jtdv = d.frame_jacobian_dot_times_v(q, v, map.hat, &map.hat_com)?;
+    let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
+    let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
     for (r, sign, target) in [(0usize, 1.0, torso_acc[0]), (2, 1.0, torso_acc[1]), (4, -1.0, torso_acc[2])] {
         for i in 0..nv {
             a[(row, i)] = sign * jt[(r, i)];
@@ -396,8 +404,8 @@ pub fn solve(
         let mut ak = DMatrix::<f64>::zeros(3, nv);
         let mut ck = Vector3::zeros();
         for (body, (com, mass)) in leg.bodies.iter().zip(leg.coms.iter()) {
-            ak += d.point_jacobian(q, *body, com)? * *mass;
-            ck += d.point_jacobian_dot_times_v(q, v, *body, com)? * *mass;
+            ak += kin.point_jacobian(*body, com)? * *mass;
+            ck += kin.point_jacobian_dot_times_v(*body, com)? * *mass;
         }
         leg_acc.push((ak, ck));
     }
@@ -427,8 +435,8 @@ pub fn solve(
         if let Some(&(k, foot_acc)) = rolling.first() {
             // The rolling foot's angular acceleration (θ̈ = −α_y).
             let hf = map.legs[k].hindfoot;
-            let jf = d.frame_jacobian(q, hf, &Point3::origin())?;
-            let jfdv = d.frame_jacobian_dot_times_v(q, v, hf, &Point3::origin())?;
+            let jf = kin.frame_jacobian(hf, &Point3::origin())?;
+            let jfdv = kin.frame_jacobian_dot_times_v(hf, &Point3::origin())?;
             for i in 0..nv {
                 a[(row, i)] = -jf[(4, i)];
             }

@@ -198,6 +198,16 @@ impl Kinematics<'_> {
         Ok(Vector6::new(vp.x, vp.y, vp.z, w.x, w.y, w.z))
     }
 
+    /// `J̇ v` of [`Kinematics::point_jacobian`], see [`Dynamics::point_jacobian_dot_times_v`].
+    pub fn point_jacobian_dot_times_v(&self, body: usize, point: &Point3<f64>) -> Result<Vector3<f64>> {
+        Ok(self.frame_jacobian_dot_times_v(body, point)?.fixed_rows::<3>(0).into_owned())
+    }
+
+    /// Passive joint forces at these `(q, v)`, see [`Dynamics::passive_forces`].
+    pub fn passive_forces(&self) -> Result<DVector<f64>> {
+        self.dynamics.passive_forces(&self.q, &self.v)
+    }
+
     /// `J̇ v` of [`Kinematics::frame_jacobian`], see [`Dynamics::frame_jacobian_dot_times_v`].
     pub fn frame_jacobian_dot_times_v(&self, body: usize, point: &Point3<f64>) -> Result<Vector6<f64>> {
         self.dynamics.check_body(body)?;
