@@ -1,0 +1,46 @@
+//! Speed of the planar walker (issue 6): 1 kHz control steps of `urdf/sagittal11.urdf`
+//! with the torso-tracking controller (Eqs. 5.44–5.70), its four volumetric pads and
+//! Rapier, over gait initiation, one step and stop (`WalkOptions::one_step`: quiet
+//! standing, unloading, single stance with a computed-torque swing, double stance).
+//!
+//! * `walk/one_step` — `walk::run` of the 4 s scenario (4000 steps, model load included).
+//! * `walk/setup` — baseline: the same run cut to one step (model load, dynamics, world),
+//!   subtracted so that the summary reports the stepping alone.
+//!
+//! The summary prints steps per second and one `walk-summary-json:` line;
+//! `scripts/bench_walker_vs_mujoco.py` compares the step rate with MuJoCo's walker2d timed
+//! in the same session.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::Criterion;
+use gaitlab::control::walk::{self, WalkOptions};
+
+fn main() {
+    let full = WalkOptions::one_step();
+    let setup = WalkOptions { duration_s: full.dt, ..WalkOptions::one_step() };
+    let steps = (full.duration_s / full.dt).round();
+    let mut c = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(8)).configure_from_args();
+    let mut g = c.benchmark_group("walk");
+    g.bench_function("one_step", |b| b.iter(|| walk::run(black_box(&full)).unwrap()));
+    g.bench_function("setup", |b| b.iter(|| walk::run(black_box(&setup)).unwrap()));
+    g.finish();
+    c.final_summary();
+
+    // Interleaved: one full run and one setup per round, median of the per-round rates,
+    // so that a change of machine load hits both alike.
+    if std::env::args().any(|a| a == "--bench") && !std::env::args().any(|a| a == "--test" || a == "--list") {
+        let time = |o: &WalkOptions| {
+            let t = Instant::now();
+            let s = walk::run(o).unwrap();
+            assert!(!s.fell && s.stop_reason.is_none(), "the benchmarked run must not fail: {:?}", s.stop_reason);
+            t.elapsed().as_secs_f64()
+        };
+        let mut rates: Vec<f64> = (0..7).map(|_| (steps - 1.0) / (time(&full) - time(&setup)).max(1e-9)).collect();
+        rates.sort_by(f64::total_cmp);
+        let rate = rates[rates.len() / 2];
+        eprintln!("\n== walk summary (this run) ==\nsagittal11 with controller and four pads: {rate:.0} steps/s ({:.1} µs/step), median of {} interleaved rounds", 1e6 / rate, rates.len());
+        println!("walk-summary-json: {}", serde_json::json!({ "steps_per_s": rate, "rounds": rates }));
+    }
+}
