@@ -29,6 +29,15 @@ fn one_step_writes_json_grf_csv_and_recording() {
     assert_eq!(json["fell"], false);
     assert_eq!(json["peak_joint_torque_nm"].as_object().unwrap().len(), 6);
     let weight = json["body_weight_n"].as_f64().unwrap();
+    // Pad compression stays inside the physical pads of Sec. 4.4: a 22.8 mm thick heel
+    // pad and a 13.2 mm metatarsal pad.
+    let pads = json["max_pad_compression_m"].as_object().unwrap();
+    assert_eq!(pads.len(), 4);
+    for (name, depth) in pads {
+        let depth = depth.as_f64().unwrap();
+        let thickness = if name.contains("heel") { 0.0228 } else { 0.0132 };
+        assert!(depth > 0.0 && depth < thickness, "{name} compressed {depth} m of {thickness} m");
+    }
 
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();

@@ -195,6 +195,9 @@ pub struct WalkSummary {
     pub simulated_s: f64,
     /// Mean total vertical pad force over the last 0.5 s, N.
     pub final_mean_vertical_force_n: f64,
+    /// Deepest compression of each pad over the run (m), by pad name: to compare with the
+    /// pad's physical thickness (its sphere radius bounds the model's).
+    pub max_pad_compression_m: BTreeMap<String, f64>,
     #[serde(skip)]
     pub samples: Vec<WalkSample>,
 }
@@ -389,6 +392,7 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         body_weight_n: weight,
         simulated_s: 0.0,
         final_mean_vertical_force_n: 0.0,
+        max_pad_compression_m: BTreeMap::new(),
         samples: Vec::new(),
     };
     let (mut sq, mut nsq) = (0.0, 0usize);
@@ -559,6 +563,10 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         if t >= o.duration_s - 0.5 {
             fz_sum += loads[0] + loads[1];
             fz_n += 1;
+        }
+        for (pad, f) in world.pads.iter().zip(world.pad_forces()) {
+            let deepest = s.max_pad_compression_m.entry(pad.name.clone()).or_insert(0.0);
+            *deepest = deepest.max(f.depth);
         }
         let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau: sol.tau, phase: machine.phase };
         observe(&world, &sample);
