@@ -57,6 +57,18 @@
 //!   double-stance model is near-singular at heel strike.
 //! - Walking on the SLIP reference (issue 6) is **not implemented**: no
 //!   walking step has been taken. `steps_completed` counts touchdowns.
+//!   Tried and not kept: chaining steps quasi-statically (after the shift,
+//!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
+//!   trailing leg unloaded and swung 0.15 m past the stance ankle). With the
+//!   ground-moment sharing kept through the pause and the unloading (the
+//!   hip-torque row made the hip torques jump from ±32 to ≈ 0 N m), the
+//!   unloading ran smoothly to ≈ 90 % but the trailing foot unloaded toe
+//!   first, onto its heel, while the whole-body COM sat over the stance
+//!   foot's heel (the trailing leg holds it ≈ 1–2 cm behind the HAT COM);
+//!   the stance forefoot then unloaded, the stance foot switched between the
+//!   flat and the one-pin model every few steps, the load chattered
+//!   (0–1735 N) and the model fell. Moving the reference 1–4 cm further
+//!   forward did not save it.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
