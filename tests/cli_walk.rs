@@ -76,3 +76,30 @@ fn walking_beyond_one_step_is_refused_clearly() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));
 }
+
+/// `--contact hunt-crossley` swaps the pads for Table A.2's points: standing still, the
+/// four points share the weight, so each sinks about `y = (W / 4k)^(1/p)` (Eq. 3.1 at
+/// rest, k = 8e5 N/m^2.2, p = 2.2), about 23 mm for sagittal11 — deeper than the 22.8 mm
+/// heel pad the volumetric heel compresses by a third of that.
+#[test]
+fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
+    let depths = |contact: &str| {
+        let out = gaitlab().args(["walk", "--steps", "0", "--json", "--contact", contact]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(json["fell"], false);
+        let weight = json["body_weight_n"].as_f64().unwrap();
+        let pads: Vec<(String, f64)> = json["max_pad_compression_m"].as_object().unwrap().iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap())).collect();
+        (weight, pads)
+    };
+    let (weight, hc) = depths("hunt-crossley");
+    let expected = (weight / 4.0 / 8.0e5).powf(1.0 / 2.2);
+    assert_eq!(hc.len(), 4);
+    for (name, y) in &hc {
+        assert!((y / expected - 1.0).abs() < 0.1, "{name} sank {y} m, Eq. 3.1 at rest gives {expected} m");
+    }
+    let (_, volumetric) = depths("volumetric");
+    for ((name, v), (_, h)) in volumetric.iter().zip(&hc) {
+        assert!(*v < 0.5 * h, "{name}: volumetric {v} m against Hunt–Crossley {h} m");
+    }
+}

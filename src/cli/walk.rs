@@ -23,12 +23,22 @@ pub struct WalkArgs {
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// Foot contact: the model's own pads (`volumetric`, Table B.1 in sagittal11) or
+    /// Table A.2's Hunt–Crossley points at the same pad spheres (`hunt-crossley`).
+    #[arg(long, value_enum, default_value_t = FootContact::Volumetric)]
+    pub contact: FootContact,
     /// Write `time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n`
     /// at every step to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub grf_csv: Option<PathBuf>,
     #[command(flatten)]
     pub output: OutputArgs,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FootContact {
+    Volumetric,
+    HuntCrossley,
 }
 
 /// Bodies and pads are recorded every this many steps; tracking and forces every step.
@@ -40,6 +50,9 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         1 => WalkOptions::one_step(),
         n => anyhow::bail!("--steps {n}: walking more than one step on the SLIP reference is not implemented yet; --steps 1 runs gait initiation, one step and stop"),
     };
+    if a.contact == FootContact::HuntCrossley {
+        opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY);
+    }
     if let Some(model) = &a.model {
         opts.urdf = model.clone();
     }

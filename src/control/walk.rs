@@ -55,6 +55,13 @@
 //!   toes; shorter shifts need it outside the feet. With the straighter
 //!   stance (knee −0.3) the landing leg is near full extension and the
 //!   double-stance model is near-singular at heel strike.
+//! - With Table A.2's Hunt–Crossley points at the pad spheres
+//!   (`WalkOptions::pads`, `gaitlab walk --contact hunt-crossley`) the model
+//!   stands (each point sinks 22.8–23.7 mm, Eq. 3.1 at rest gives 22.8 mm,
+//!   against 4.6–7.2 mm on the volumetric pads), but the step never lands:
+//!   the swing ends with the heel 3 mm into the ground, where the soft point
+//!   carries about 2 N, below the touchdown threshold, and the model stays
+//!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
 //! - Walking on the SLIP reference (issue 6) is **not implemented**: no
 //!   walking step has been taken. `steps_completed` counts touchdowns.
 //!   Tried and not kept: chaining steps quasi-statically (after the shift,
@@ -139,6 +146,10 @@ pub struct WalkOptions {
     /// `contact::Stiction::default()`); `None` leaves Eq. 3.2's velocity-regularised
     /// friction, on which the feet creep.
     pub stiction: Option<crate::contact::Stiction>,
+    /// Replace every pad's contact law and parameters with these (centres and radii
+    /// kept), e.g. `PadParams::HUNT_CROSSLEY` for Table A.2's point contacts.
+    #[serde(skip)]
+    pub pads: Option<crate::model::pads::PadParams>,
 }
 
 impl Default for WalkOptions {
@@ -153,6 +164,7 @@ impl Default for WalkOptions {
             stance_knee: -0.3,
             sample_every: 0,
             stiction: Some(crate::contact::Stiction::default()),
+            pads: None,
         }
     }
 }
@@ -272,7 +284,12 @@ const PAD_LOADED_N: f64 = 5.0;
 
 /// Loads the model and builds its dynamics.
 pub fn load_model(o: &WalkOptions) -> Result<(Model, Dynamics, ModelMap)> {
-    let model = load_file(&o.urdf, &LoadOptions::default()).map_err(|e| ControlError::Model(e.to_string()))?;
+    let mut model = load_file(&o.urdf, &LoadOptions::default()).map_err(|e| ControlError::Model(e.to_string()))?;
+    if let Some(params) = o.pads {
+        for pad in model.bodies.iter_mut().flat_map(|b| b.pads.iter_mut()) {
+            *pad = params.pad(pad.name.clone(), pad.center, pad.radius);
+        }
+    }
     let d = Dynamics::new(&model)?;
     let map = ModelMap::new(&model, &d)?;
     Ok((model, d, map))
