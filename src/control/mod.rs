@@ -24,8 +24,9 @@
 //!   parameters (COM within 2.8 mm, both feet flat and sharing the load
 //!   after the step) but is fragile: some neighbouring parameters fall when
 //!   both feet leave flat at once. `gaitlab walk` runs standing and this
-//!   step (JSON, GRF CSV, Rerun). Walking on the SLIP reference, the FPE
-//!   stopping step and the Bevy systems are not written.
+//!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
+//!   `walk::Walker` in a Bevy app. Walking on the SLIP reference and the FPE
+//!   stopping step are not written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks

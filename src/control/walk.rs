@@ -381,60 +381,121 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
     run_with(o, |_, _| {})
 }
 
-/// [`run`] with `observe` called every control step, after the controller and before
-/// the world advances, with the world (its pad forces from this step's contact pass)
-/// and that step's sample: the hook for recording and GRF files.
-pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -> Result<WalkSummary> {
-    if !(o.dt > 0.0 && o.duration_s > 0.0) {
-        return Err(ControlError::BadOption { name: "dt/duration".into(), value: o.dt.min(o.duration_s) });
+/// The walking controller of one sagittal model: the immutable model data (model, its
+/// dynamics and index map, the options) and the controller's mutable state (phase
+/// machine, swing plan, references, run statistics). The world it drives is passed to
+/// each [`Walker::control`], so the same walker runs in [`run`] and in a Bevy system.
+pub struct Walker {
+    pub options: WalkOptions,
+    model: Model,
+    d: Dynamics,
+    map: ModelMap,
+    p0: Point3<f64>,
+    flat_angle: f64,
+    target: TorsoTarget,
+    /// After a touchdown: (leading leg, time, COM x from, COM x to).
+    landed: Option<(usize, f64, f64, f64)>,
+    machine: PhaseMachine,
+    swing_plan: Option<(usize, SwingTrajectory)>,
+    last_qdd: Option<DVector<f64>>,
+    last_cop: [Option<f64>; 2],
+    /// Control steps taken.
+    step: usize,
+    summary: WalkSummary,
+    sq: f64,
+    nsq: usize,
+    fz_sum: f64,
+    fz_n: usize,
+}
+
+impl Walker {
+    /// Loads the model, stands it on a half-space in a new world, and sets the controller
+    /// up for `o.scenario`.
+    pub fn new(o: &WalkOptions) -> Result<(Walker, World)> {
+        if !(o.dt > 0.0 && o.duration_s > 0.0) {
+            return Err(ControlError::BadOption { name: "dt/duration".into(), value: o.dt.min(o.duration_s) });
+        }
+        let (model, d, map) = load_model(o)?;
+        let start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
+        let mut world = World::new(o.dt)?;
+        world.stiction = o.stiction;
+        world.add_ground(GroundKind::HalfSpace);
+        crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
+        let weight = model.total_mass() * crate::sim::GRAVITY;
+        let (q0, _) = read_state(&world, &d)?;
+        let p0 = d.point_position(&q0, map.hat, &map.hat_com)?;
+        let summary = WalkSummary {
+            steps_completed: 0,
+            fell: false,
+            stop_reason: None,
+            double_stance_phases: 1,
+            single_stance_s: 0.0,
+            max_com_tracking_error_m: 0.0,
+            rms_com_tracking_error_m: 0.0,
+            max_torso_error_rad: 0.0,
+            peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
+            max_saturation_nm: 0.0,
+            realtime_factor: 0.0,
+            body_weight_n: weight,
+            simulated_s: 0.0,
+            final_mean_vertical_force_n: 0.0,
+            max_pad_compression_m: BTreeMap::new(),
+            samples: Vec::new(),
+        };
+        let flat_angle = flat_foot_angle(&model, &d)?;
+        let walker = Walker {
+            options: o.clone(),
+            target: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: 0.0 },
+            model,
+            d,
+            map,
+            p0,
+            flat_angle,
+            landed: None,
+            machine: PhaseMachine::standing(),
+            swing_plan: None,
+            last_qdd: None,
+            last_cop: [None, None],
+            step: 0,
+            summary,
+            sq: 0.0,
+            nsq: 0,
+            fz_sum: 0.0,
+            fz_n: 0,
+        };
+        Ok((walker, world))
     }
-    let (model, d, map) = load_model(o)?;
-    let start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
-    let mut world = World::new(o.dt)?;
-    world.stiction = o.stiction;
-    world.add_ground(GroundKind::HalfSpace);
-    crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
-    let weight = model.total_mass() * crate::sim::GRAVITY;
 
-    let (q0, _) = read_state(&world, &d)?;
-    let p0 = d.point_position(&q0, map.hat, &map.hat_com)?;
-    let mut target = TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: 0.0 };
-    // After a touchdown: (leading leg, time, COM x from, COM x to).
-    let mut landed: Option<(usize, f64, f64, f64)> = None;
+    /// The model this walker controls.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
 
-    let mut machine = PhaseMachine::standing();
-    let mut swing_plan: Option<(usize, SwingTrajectory)> = None;
-    let mut last_qdd: Option<DVector<f64>> = None;
-    let n = (o.duration_s / o.dt).round() as usize;
-    let mut s = WalkSummary {
-        steps_completed: 0,
-        fell: false,
-        stop_reason: None,
-        double_stance_phases: 1,
-        single_stance_s: 0.0,
-        max_com_tracking_error_m: 0.0,
-        rms_com_tracking_error_m: 0.0,
-        max_torso_error_rad: 0.0,
-        peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
-        max_saturation_nm: 0.0,
-        realtime_factor: 0.0,
-        body_weight_n: weight,
-        simulated_s: 0.0,
-        final_mean_vertical_force_n: 0.0,
-        max_pad_compression_m: BTreeMap::new(),
-        samples: Vec::new(),
-    };
-    let (mut sq, mut nsq) = (0.0, 0usize);
-    let (mut fz_sum, mut fz_n) = (0.0, 0usize);
-    let flat_angle = flat_foot_angle(&model, &d)?;
-    let wall = Instant::now();
-    let mut last_cop = [None, None];
-    for step in 0..n {
-        let t = step as f64 * o.dt;
+    /// Names of the six actuated joints, in the order of [`WalkSample::tau`].
+    pub fn actuated(&self) -> &[String; 6] {
+        &self.map.actuated
+    }
+
+    /// Whether the run has stopped (fall or controller failure): `control` then does nothing.
+    pub fn stopped(&self) -> bool {
+        self.summary.fell || self.summary.stop_reason.is_some()
+    }
+
+    /// One control step: contact and spring passes, sensing, the phase machine, the
+    /// control model solve (Eqs. 5.44–5.70) and the joint torques applied to `world`,
+    /// which the caller then advances ([`World::advance`]). `None` once the model has
+    /// fallen or the controller failed ([`WalkSummary::stop_reason`] says which).
+    pub fn control(&mut self, world: &mut World) -> Result<Option<WalkSample>> {
+        if self.stopped() {
+            return Ok(None);
+        }
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
+        let t = *step as f64 * o.dt;
         world.contact_pass();
         world.spring_pass();
-        let (q, v) = read_state(&world, &d)?;
-        let fl = foot_loads(&world);
+        let (q, v) = read_state(world, d)?;
+        let fl = foot_loads(world);
         let (loads, cop) = (fl.load, fl.cop);
         // Foot model: flat (pinned at both pads) only while both its heel and
         // forefoot carry load; a foot with one pad loaded is the rigid foot
@@ -448,13 +509,13 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         // equal in quiet standing. (Measured loads as weights feed back on
         // themselves: the more loaded leg is told to push harder.)
         let share = [1.0, 1.0];
-        let (pos, vel) = feedback::torso_state(&d, &map, &q, &v)?;
+        let (pos, vel) = feedback::torso_state(d, map, &q, &v)?;
 
         // Fall detection: HAT COM height or torso angle out of range.
         if pos[1] < 0.9 || pos[2].abs() > 0.6 {
             s.fell = true;
             s.stop_reason = Some(format!("fell at t = {t:.3} s (HAT COM z = {:.3} m, torso {:.3} rad)", pos[1], pos[2]));
-            break;
+            return Ok(None);
         }
 
         // Scenario: unloading ramp and release.
@@ -477,7 +538,7 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         // reference moves to the middle of the new base of support; the feet
         // share the ground moments too (`Sharing::GroundWrench`), so neither
         // foot is driven onto its toe or heel while the other has room.
-        if let (Some((lead, t_td, x0, x1)), Scenario::Step { shift_s, .. }) = (landed, o.scenario) {
+        if let (Some((lead, t_td, x0, x1)), Scenario::Step { shift_s, .. }) = (*landed, o.scenario) {
             let r = (t - t_td) / shift_s;
             let (b, db, ddb) = min_jerk(r);
             if r < 1.0 {
@@ -498,12 +559,12 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
                 match o.scenario {
                     Scenario::OneLeg { swing_s, lift_hip, lift_knee, .. } => {
                         let goal = [lift_hip, lift_knee, -(lift_hip + lift_knee)];
-                        swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.0; 3])));
+                        *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.0; 3])));
                     }
                     Scenario::Step { swing_s, step_length, .. } => {
-                        let goal = heel_strike_posture(&model, &d, &map, &q, leg, step_length)?;
+                        let goal = heel_strike_posture(model, d, map, &q, leg, step_length)?;
                         // Clearance: extra hip and knee flexion mid-swing.
-                        swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.35, -0.8, 0.25])));
+                        *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.35, -0.8, 0.25])));
                     }
                     Scenario::Stand => {}
                 }
@@ -511,11 +572,11 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
             Transition::Touchdown(lead) => {
                 s.double_stance_phases += 1;
                 s.steps_completed += 1;
-                swing_plan = None;
+                *swing_plan = None;
                 // COM reference: to the middle of the two ankles.
                 let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
                 let mid = 0.5 * (ankle(0)? + ankle(1)?) + (p0.x - ankle(1 - lead)?);
-                landed = Some((lead, t, target.com[0], mid));
+                *landed = Some((lead, t, target.com[0], mid));
             }
             Transition::None => {}
         }
@@ -527,7 +588,7 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         // toe-up about its heel and the trailing foot roll over its toe. One
         // foot at a time (its row replaces the moment share), the leading
         // foot first.
-        let rolling = match (machine.phase, landed) {
+        let rolling = match (machine.phase, *landed) {
             (Phase::Double { .. }, Some((lead, ..))) => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
             _ => None,
         };
@@ -542,9 +603,9 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
                 let hf = map.legs[k].hindfoot;
                 let phi = -d.body_pose(&q, hf)?.rotation.scaled_axis().y;
                 let rate = -d.frame_velocity(&q, &v, hf, &Point3::origin())?[4];
-                let x = cop[k].or(last_cop[k]).unwrap_or_else(|| foot_mid_x(&d, &map, &model, &q, k));
+                let x = cop[k].or(last_cop[k]).unwrap_or_else(|| foot_mid_x(d, map, model, &q, k));
                 last_cop[k] = Some(x);
-                let foot_acc = -400.0 * (phi - flat_angle) - 40.0 * rate;
+                let foot_acc = -400.0 * (phi - *flat_angle) - 40.0 * rate;
                 LegTask::Rolling { cop: [x, 0.0], load: share[k] * scale[k], foot_acc }
             } else if swinging {
                 let (_, plan) = swing_plan.expect("a swinging leg has a plan");
@@ -555,7 +616,7 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
             } else {
                 let x = match cop[k] {
                     Some(x) => x,
-                    None => last_cop[k].unwrap_or_else(|| foot_mid_x(&d, &map, &model, &q, k)),
+                    None => last_cop[k].unwrap_or_else(|| foot_mid_x(d, map, model, &q, k)),
                 };
                 last_cop[k] = Some(x);
                 LegTask::Stance { cop: [x, 0.0], load: share[k] * scale[k], flat: flat[k] }
@@ -566,15 +627,15 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         }
 
         let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
-        let vc = feedback::project_velocity(&d, &map, &q, &v, &legs)?;
-        let sol = match feedback::solve(&d, &map, &q, &vc, acc, &legs, sharing) {
+        let vc = feedback::project_velocity(d, map, &q, &v, &legs)?;
+        let sol = match feedback::solve(d, map, &q, &vc, acc, &legs, sharing) {
             Ok(sol) => sol,
             Err(e) => {
                 s.stop_reason = Some(format!("controller failed at t = {t:.3} s: {e}"));
-                break;
+                return Ok(None);
             }
         };
-        last_qdd = Some(sol.qdd.clone());
+        *last_qdd = Some(sol.qdd.clone());
         for k in 0..2 {
             for j in 0..3 {
                 let name = &map.actuated[3 * k + j];
@@ -587,26 +648,53 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
         let err = ((pos[0] - target.com[0]).powi(2) + (pos[1] - target.com[1]).powi(2)).sqrt();
         s.max_com_tracking_error_m = s.max_com_tracking_error_m.max(err);
         s.max_torso_error_rad = s.max_torso_error_rad.max((pos[2] - target.theta0).abs());
-        sq += err * err;
-        nsq += 1;
+        *sq += err * err;
+        *nsq += 1;
         if t >= o.duration_s - 0.5 {
-            fz_sum += loads[0] + loads[1];
-            fz_n += 1;
+            *fz_sum += loads[0] + loads[1];
+            *fz_n += 1;
         }
         for (pad, f) in world.pads.iter().zip(world.pad_forces()) {
             let deepest = s.max_pad_compression_m.entry(pad.name.clone()).or_insert(0.0);
             *deepest = deepest.max(f.depth);
         }
         let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau: sol.tau, phase: machine.phase };
-        observe(&world, &sample);
-        if o.sample_every > 0 && step % o.sample_every == 0 {
-            s.samples.push(sample);
+        if o.sample_every > 0 && *step % o.sample_every == 0 {
+            s.samples.push(sample.clone());
         }
-        world.advance()?;
-        s.simulated_s = (step + 1) as f64 * o.dt;
+        Ok(Some(sample))
     }
-    s.rms_com_tracking_error_m = if nsq > 0 { (sq / nsq as f64).sqrt() } else { 0.0 };
-    s.final_mean_vertical_force_n = if fz_n > 0 { fz_sum / fz_n as f64 } else { 0.0 };
+
+    /// Call after the world has advanced past a [`Walker::control`] step.
+    pub fn advanced(&mut self) {
+        self.step += 1;
+        self.summary.simulated_s = self.step as f64 * self.options.dt;
+    }
+
+    /// The run's summary so far; `realtime_factor` is left for the caller, who knows the
+    /// wall time.
+    pub fn summary(&self) -> WalkSummary {
+        let mut s = self.summary.clone();
+        s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
+        s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
+        s
+    }
+}
+
+/// [`run`] with `observe` called every control step, after the controller and before
+/// the world advances, with the world (its pad forces from this step's contact pass)
+/// and that step's sample: the hook for recording and GRF files.
+pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -> Result<WalkSummary> {
+    let (mut walker, mut world) = Walker::new(o)?;
+    let n = (o.duration_s / o.dt).round() as usize;
+    let wall = Instant::now();
+    for _ in 0..n {
+        let Some(sample) = walker.control(&mut world)? else { break };
+        observe(&world, &sample);
+        world.advance()?;
+        walker.advanced();
+    }
+    let mut s = walker.summary();
     s.realtime_factor = s.simulated_s / wall.elapsed().as_secs_f64().max(1e-9);
     Ok(s)
 }

@@ -10,8 +10,10 @@
 //! [`stepping`] hosts a balancing, stepping humanoid ([`HumanoidPlugin`]).
 
 pub mod stepping;
+pub mod walk;
 
 pub use stepping::{HumanoidPlugin, HumanoidSim, Push, StepTelemetry};
+pub use walk::{WalkTelemetry, WalkerPlugin, WalkerSim};
 
 use bevy::prelude::*;
 

@@ -1,0 +1,54 @@
+//! The planar walker inside a Bevy app, headless: the plugin takes gait initiation, one
+//! step and stop (checked on the world's physical state and the pads' forces), sends one
+//! `WalkTelemetry` per fixed step, and steps exactly what a plain `walk::run_with` steps.
+#![cfg(feature = "bevy")]
+
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use gaitlab::control::walk::{self, WalkOptions, WalkSample};
+use gaitlab::plugin::{GaitSet, WalkTelemetry, WalkerPlugin, WalkerSim};
+
+/// Fixed steps per `app.update()`.
+const BATCH: u32 = 100;
+
+#[derive(Resource, Default)]
+struct Seen(Vec<WalkSample>);
+
+fn collect(mut reader: MessageReader<WalkTelemetry>, mut seen: ResMut<Seen>) {
+    seen.0.extend(reader.read().map(|m| m.0.clone()));
+}
+
+#[test]
+fn one_step_in_a_bevy_app_equals_the_plain_runner() {
+    let o = WalkOptions::one_step();
+    let end = (o.duration_s / o.dt).round() as u64;
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins)
+        .add_plugins(WalkerPlugin)
+        .insert_resource(TimeUpdateStrategy::FixedTimesteps(BATCH))
+        .insert_resource(WalkerSim::new(&o).unwrap())
+        .init_resource::<Seen>()
+        .add_systems(FixedUpdate, collect.after(GaitSet::WriteBack));
+    app.update(); // zero delta: no fixed step
+    while app.world().resource::<WalkerSim>().world.steps() < end {
+        app.update();
+    }
+    let sim = app.world().resource::<WalkerSim>();
+    assert!(sim.error.is_none(), "{:?}", sim.error);
+    let summary = sim.summary();
+    assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
+    assert_eq!(summary.steps_completed, 1);
+    // Standing still on both feet at the end: the pads carry the body weight.
+    let weight = summary.body_weight_n;
+    let carried: f64 = sim.world.pad_forces().iter().map(|f| f.force().z).sum();
+    assert!((carried - weight).abs() < 0.02 * weight, "pads carry {carried} N of {weight} N");
+
+    let seen = &app.world().resource::<Seen>().0;
+    assert_eq!(seen.len() as u64, end, "one WalkTelemetry per fixed step");
+    let mut plain = Vec::new();
+    walk::run_with(&o, |_, s| plain.push(s.clone())).unwrap();
+    assert_eq!(plain.len(), seen.len());
+    for (k, (a, b)) in plain.iter().zip(seen).enumerate() {
+        assert_eq!(a, b, "step {k} differs");
+    }
+}
