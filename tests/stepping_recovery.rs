@@ -65,3 +65,23 @@ fn check_push(ns: f64, deg: f64) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Between the directions too: 20, 30 and 40 N s from sixteen directions 22.5°
+/// apart, and nothing falls (one of them, 20 N s at 22.5°, still rocks after 5 s).
+#[test]
+fn no_push_up_to_forty_newton_seconds_from_sixteen_directions_fells_it() {
+    let mut fell = Vec::new();
+    let mut recovered = 0;
+    for ns in [20.0, 30.0, 40.0] {
+        for k in 0..16 {
+            let deg = 22.5 * k as f64;
+            let s = run(ns, deg);
+            if s.fell {
+                fell.push(format!("{ns} N s at {deg}°: {:?}", s.failure));
+            }
+            recovered += s.recovered as usize;
+        }
+    }
+    eprintln!("recovered {recovered} of 48");
+    assert!(fell.is_empty(), "fell: {fell:#?}");
+}

@@ -26,12 +26,13 @@
 //!   follows; 15 N s: one step forward and diagonally forward, 2 of 8 not recovered
 //!   within 5 s (still oscillating, not fallen).
 //! * Issue 7's pushes, 20 N s and 40 N s from eight directions 45° apart: 16 of 16
-//!   recovered with one to three steps, each foot within 4.3 cm of its target. The
-//!   boundary is rough: at sixteen directions 22.5° apart, 20 and 40 N s 29/32 (40 N s
-//!   at 157.5° and 202.5° fall; 20 N s at 22.5° still rocks after 5 s) and 30 N s 16/16;
-//!   35 N s 8/8 and 45 N s 6/8 at the issue's directions (45 N s at 135° and 225° fall).
-//!   Single cases flip with small parameter changes: with `retarget_height` 0.01, 0.015,
-//!   0.02 (default), 0.025, 0.03 m the issue's pushes give 13, 13, 16, 16, 16 of 16.
+//!   recovered with one to three steps, each foot within 4.3 cm of its target. Around
+//!   them, at sixteen directions 22.5° apart: 20 and 40 N s 31/32 (20 N s at 22.5° still
+//!   rocks after 5 s, nothing falls) and 30 N s 16/16; 35 N s 8/8 and 45 N s 6/8 at the
+//!   issue's directions (45 N s at 135° and 225° fall). The boundary is rough: with
+//!   `retarget_height` 0.01, 0.015, 0.02 (default), 0.025, 0.03 m the issue's pushes give
+//!   13, 13, 16, 16, 16 of 16; `lateral_margin` 0.02 or 0.04 m 13 or 15; `swing_time`
+//!   0.26 or 0.30 s 15 or 12.
 //! * Backward pushes are the weak side (traced at 40 N s, 180°): the first step lands
 //!   0.41 s after the decision instead of 0.28 s, because the swing leg cannot reach the
 //!   ground behind the hip (hip pitch at its −0.52 rad extension limit, knee straight)
@@ -41,7 +42,10 @@
 //!   it landed 4 cm inside the estimate, the COM drifted sideways at up to 0.5 m/s, the
 //!   next foot (the other side) could not cross to catch it, and the body fell after
 //!   three steps. Re-estimating the target until the foot is 2 cm above the ground
-//!   (`StepParams::retarget_height`) recovers it. Tried and rejected: a stance-knee
+//!   (`StepParams::retarget_height`) recovers it. At 157.5° and 202.5° the first step
+//!   was taken by the foot away from the fall (the less loaded one), whose target the
+//!   self-collision clamp moved 13 cm; the next foot then missed its target by 20 cm and
+//!   the body fell. Choosing the first foot by that clamp recovers both. Tried and rejected: a stance-knee
 //!   posture PD during swing (issue's pushes 16/16 at one gain, but 19–27 of 32 at
 //!   sixteen directions against 28 without it), and damping all pads 15× (11/16).
 //! * Commanded torques exceed effort limits during steps (40 N s peaks: hip roll up to

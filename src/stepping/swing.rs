@@ -13,8 +13,9 @@
 //!   to its own side of the stance foot). It is re-estimated during the first 80 % of the
 //!   swing and after it while the swing foot is still above [`StepParams::retarget_height`],
 //!   then frozen.
-//! * Swing foot: for the first step the foot on the side of the fall when the fall is mostly
-//!   lateral, else the less loaded one; then the feet alternate (a lateral fall is caught by
+//! * Swing foot: for the first step the foot that reaches the estimate without crossing the
+//!   other leg (the one whose target the self-collision clamp moves least; the less loaded
+//!   one when both reach it alike); then the feet alternate (a lateral fall is caught by
 //!   bringing the trailing foot in and stepping out again, never by crossing the legs).
 //! * Swing: minimum-jerk in the horizontal plane with a `sin(π s)` clearance bump, tracked by
 //!   computed torque on the swing leg (Eqs. 5.76–5.77: reference acceleration plus PD,
@@ -157,6 +158,10 @@ pub struct Stepper {
     pub last_torques: Vec<f64>,
 }
 
+/// Two candidate first steps whose self-collision clamps differ by less than this (m)
+/// count as equally good; the less loaded foot steps.
+const PICK_TOLERANCE: f64 = 0.01;
+
 fn centroid(ps: &[Point3<f64>]) -> Point3<f64> {
     Point3::from(ps.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / ps.len().max(1) as f64)
 }
@@ -204,23 +209,9 @@ impl Stepper {
     /// same amount).
     pub fn choose_target(&self, h: &Humanoid, k: &Kinematics, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> Result<[f64; 2]> {
         let p = &self.params;
-        let stance = 1 - foot;
-        let s = centroid(&h.pad_centers(k, stance));
-        let cp = tel.capture_point;
-        let omega = (crate::sim::GRAVITY / tel.com.z.max(0.1)).sqrt();
-        let growth = (omega * remaining.max(0.0)).exp() - 1.0;
-        let shift = Vector3::new(cp.x - s.x, cp.y - s.y, 0.0) * growth;
-        let goal = match tel.fpe {
-            Some(f) => (f + cp) / 2.0,
-            None => cp,
-        } + shift;
-        let mut d = Vector3::new(goal.x - s.x, goal.y - s.y, 0.0);
+        let (s, mut d) = self.wanted_step(h, k, tel, foot, remaining);
         // Self-collision: stay on the swing foot's own side (left is +y).
         let side = if foot == 0 { 1.0 } else { -1.0 };
-        // Land a little outboard of the estimate, so that it falls between the feet rather
-        // than on the new foot's outer edge (lateral falls diverge fastest: the stance COP
-        // is on the wrong side of the COM).
-        d.y += side * p.lateral_margin;
         if side * d.y < p.min_width {
             d.y = side * p.min_width;
         }
@@ -234,20 +225,49 @@ impl Stepper {
         Ok([s.x + d.x, s.y + d.y])
     }
 
-    fn pick_foot(&self, h: &Humanoid, world: &World, tel: &BalanceTelemetry) -> usize {
-        let u = tel.step_direction;
+    /// The stance foot centre and the step `foot` should take from it before the
+    /// self-collision and reach clamps: the estimate carried to touchdown, moved
+    /// `lateral_margin` outboard.
+    fn wanted_step(&self, h: &Humanoid, k: &Kinematics, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> (Point3<f64>, Vector3<f64>) {
+        let p = &self.params;
+        let stance = 1 - foot;
+        let s = centroid(&h.pad_centers(k, stance));
+        let cp = tel.capture_point;
+        let omega = (crate::sim::GRAVITY / tel.com.z.max(0.1)).sqrt();
+        let growth = (omega * remaining.max(0.0)).exp() - 1.0;
+        let shift = Vector3::new(cp.x - s.x, cp.y - s.y, 0.0) * growth;
+        let goal = match tel.fpe {
+            Some(f) => (f + cp) / 2.0,
+            None => cp,
+        } + shift;
+        let mut d = Vector3::new(goal.x - s.x, goal.y - s.y, 0.0);
+        // Land a little outboard of the estimate, so that it falls between the feet rather
+        // than on the new foot's outer edge (lateral falls diverge fastest: the stance COP
+        // is on the wrong side of the COM).
+        let side = if foot == 0 { 1.0 } else { -1.0 };
+        d.y += side * p.lateral_margin;
+        (s, d)
+    }
+
+    fn pick_foot(&self, h: &Humanoid, world: &World, k: &Kinematics, tel: &BalanceTelemetry) -> usize {
         // After a step, the other foot (a lateral fall is then caught by bringing the
         // trailing foot in, then stepping out again, never by crossing the legs).
         if let Some(last) = self.steps.last() {
             return if last.foot == super::Side::Left { 1 } else { 0 };
         }
-        if u.y.abs() > 0.5 {
-            if u.y > 0.0 { 0 } else { 1 }
-        } else if h.foot_load(world, 0) <= h.foot_load(world, 1) {
-            0
-        } else {
-            1
+        // First step: the foot that reaches the estimate without crossing the other leg
+        // (the self-collision clamp moves its target least); when both reach it alike,
+        // the less loaded one.
+        let crossing = |foot: usize| {
+            let (_, d) = self.wanted_step(h, k, tel, foot, self.params.swing_time);
+            let side = if foot == 0 { 1.0 } else { -1.0 };
+            (self.params.min_width - side * d.y).max(0.0)
+        };
+        let (c0, c1) = (crossing(0), crossing(1));
+        if (c0 - c1).abs() > PICK_TOLERANCE {
+            return if c0 < c1 { 0 } else { 1 };
         }
+        if h.foot_load(world, 0) <= h.foot_load(world, 1) { 0 } else { 1 }
     }
 
     /// One control step (read state, torques, optional push, world step). Returns the
@@ -276,7 +296,7 @@ impl Stepper {
                 self.needed_for = if needed { self.needed_for + 1 } else { 0 };
                 if self.needed_for >= self.params.confirm_steps && self.steps.len() < self.params.max_steps && world.steps() > 0 {
                     self.needed_for = 0;
-                    let foot = self.pick_foot(h, world, &tel);
+                    let foot = self.pick_foot(h, world, &k, &tel);
                     let target = self.choose_target(h, &k, &tel, foot, self.params.swing_time)?;
                     let start = Point3::from(k.poses()[h.feet[foot].body].translation.vector);
                     self.phase = Phase::Swing { foot, t0: t, decided_at: t, start, target };
