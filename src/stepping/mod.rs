@@ -51,6 +51,12 @@
 //! * Commanded torques exceed effort limits during steps (40 N s peaks: hip roll up to
 //!   2.8×, lumbar yaw 2.5×, hip pitch 1.4×; `PushSummary::peak_joint_torque_nm`); `World`
 //!   saturates them, so applied torques stay within limits.
+//! * In quiet standing the knees straighten onto their limit (0 rad) within 2 s: the COM
+//!   target is the spawn height, and the legs extend to make up the pads' compression.
+//!   The gains were found with the knees there, and lower targets recover far fewer
+//!   pushes: 5, 10, 20, 30 mm lower give 14, 10, 6, 10 of the 16, some falling
+//!   (the knees then rest at −0.16, −0.26, 0.00 and −0.44 rad). A stance controller with real vertical authority
+//!   through bent knees would need its gains found again.
 //! * After some steps the stance controller settles into a ~4.5 Hz vertical oscillation
 //!   (±250 N on a foot) that decays only slowly.
 
