@@ -7,7 +7,8 @@
 //! * `walk/setup` — baseline: the same run cut to one step (model load, dynamics, world),
 //!   subtracted so that the summary reports the stepping alone.
 //!
-//! The summary prints steps per second and one `walk-summary-json:` line;
+//! The summary prints steps per second, the split of a step between `Walker::control` and
+//! `World::advance` (Rapier) timed in one loop, and one `walk-summary-json:` line;
 //! `scripts/bench_walker_vs_mujoco.py` compares the step rate with MuJoCo's walker2d timed
 //! in the same session.
 
@@ -15,7 +16,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
-use gaitlab::control::walk::{self, WalkOptions};
+use gaitlab::control::walk::{self, WalkOptions, Walker};
 
 fn main() {
     let full = WalkOptions::one_step();
@@ -40,7 +41,23 @@ fn main() {
         let mut rates: Vec<f64> = (0..7).map(|_| (steps - 1.0) / (time(&full) - time(&setup)).max(1e-9)).collect();
         rates.sort_by(f64::total_cmp);
         let rate = rates[rates.len() / 2];
+        // The step split: the walker's control step (contact and spring passes, sensing,
+        // control model) against the world's advance (Rapier), timed in the same loop.
+        let (mut walker, mut world) = Walker::new(&full).unwrap();
+        let (mut control, mut advance) = (Duration::ZERO, Duration::ZERO);
+        for _ in 0..steps as usize {
+            let t = Instant::now();
+            let sample = walker.control(&mut world).unwrap();
+            control += t.elapsed();
+            assert!(sample.is_some(), "the benchmarked run must not fail");
+            let t = Instant::now();
+            world.advance().unwrap();
+            advance += t.elapsed();
+            walker.advanced();
+        }
+        let (c, a) = (control.as_secs_f64() / steps, advance.as_secs_f64() / steps);
         eprintln!("\n== walk summary (this run) ==\nsagittal11 with controller and four pads: {rate:.0} steps/s ({:.1} µs/step), median of {} interleaved rounds", 1e6 / rate, rates.len());
-        println!("walk-summary-json: {}", serde_json::json!({ "steps_per_s": rate, "rounds": rates }));
+        eprintln!("per step: Walker::control {:.1} µs, World::advance {:.1} µs (control / advance {:.2})", c * 1e6, a * 1e6, c / a);
+        println!("walk-summary-json: {}", serde_json::json!({ "steps_per_s": rate, "rounds": rates, "control_s": c, "advance_s": a }));
     }
 }
