@@ -54,6 +54,30 @@ fn v3(p: &nalgebra::Point3<f64>) -> [f32; 3] {
     [p.x as f32, p.y as f32, p.z as f32]
 }
 
+/// A stick figure of `model` at `time` as `world/skeleton`: a line from each body's frame
+/// origin to its parent's, and from a childless body's origin to its centre of mass.
+/// `pose(i)` is body `i`'s world pose; bodies without one are left out.
+pub(crate) fn log_skeleton_lines(
+    rec: &Recorder,
+    time: f64,
+    model: &crate::model::Model,
+    pose: impl Fn(usize) -> Option<nalgebra::Isometry3<f64>>,
+) -> Result<(), RecordError> {
+    let origin = |x: &nalgebra::Isometry3<f64>| v3(&x.translation.vector.into());
+    let mut segments = Vec::new();
+    for (i, b) in model.bodies.iter().enumerate() {
+        let Some(me) = pose(i) else { continue };
+        if let Some(parent) = b.parent.and_then(&pose) {
+            segments.push(vec![origin(&parent), origin(&me)]);
+        }
+        if !model.bodies.iter().any(|c| c.parent == Some(i)) {
+            segments.push(vec![origin(&me), v3(&(me * b.inertia.com))]);
+        }
+    }
+    rec.set_time(time);
+    Ok(rec.stream.log("world/skeleton", &rerun::LineStrips3D::new(segments).with_radii([0.012]))?)
+}
+
 impl Recorder {
     pub fn new(app: &'static str, sink: &Sink) -> Result<Recorder, RecordError> {
         let builder = RecordingStreamBuilder::new(app);

@@ -14,7 +14,7 @@
 //!   0/1); non-finite values (no polygon in flight) are skipped;
 //! - `balance/decisions`: a text entry per step, at its decision and its touchdown time.
 
-use super::{RecordError, Recorder, v3};
+use super::{RecordError, Recorder};
 use crate::sim::dim3::World;
 use crate::stepping::{BalanceTelemetry, Humanoid, StepEvent};
 
@@ -107,16 +107,5 @@ pub fn log_step_event(rec: &Recorder, e: &StepEvent) -> Result<(), RecordError> 
 pub fn log_skeleton(rec: &Recorder, world: &World, h: &Humanoid) -> Result<(), RecordError> {
     let poses = (0..h.model.bodies.len()).map(|i| world.robot_body_pose(h.robot, i)).collect::<Result<Vec<_>, _>>();
     let Ok(poses) = poses else { return Ok(()) };
-    let origin = |i: usize| v3(&poses[i].translation.vector.into());
-    let mut segments = Vec::new();
-    for (i, b) in h.model.bodies.iter().enumerate() {
-        if let Some(p) = b.parent {
-            segments.push(vec![origin(p), origin(i)]);
-        }
-        if !h.model.bodies.iter().any(|c| c.parent == Some(i)) {
-            segments.push(vec![origin(i), v3(&(poses[i] * b.inertia.com))]);
-        }
-    }
-    rec.set_time(world.time());
-    Ok(rec.stream.log("world/skeleton", &rerun::LineStrips3D::new(segments).with_radii([0.012]))?)
+    super::log_skeleton_lines(rec, world.time(), &h.model, |i| Some(poses[i]))
 }

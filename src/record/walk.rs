@@ -9,7 +9,7 @@
 //! - `walk/torque/<joint>_nm`: commanded joint torques;
 //! - `walk/grf/{left,right}_{vertical,horizontal}_n`: each foot's ground force.
 
-use super::{RecordError, Recorder, v3};
+use super::{RecordError, Recorder, sagittal};
 use crate::control::walk::WalkSample;
 use crate::model::Model;
 use crate::sim::Snapshot;
@@ -19,29 +19,16 @@ const REFERENCE_COLOUR: [u8; 3] = [40, 120, 230];
 
 /// Lines between body frame origins, from a snapshot's poses matched to `model` by name.
 pub fn log_stick_figure(rec: &Recorder, s: &Snapshot, model: &Model) -> Result<(), RecordError> {
-    let pose = |name: &str| s.bodies.iter().find(|b| b.name == name).map(|b| b.pose);
-    let mut segments = Vec::new();
-    for (i, b) in model.bodies.iter().enumerate() {
-        let Some(me) = pose(&b.name) else { continue };
-        let here = v3(&me.translation.vector.into());
-        if let Some(parent) = b.parent.and_then(|p| pose(&model.bodies[p].name)) {
-            segments.push(vec![v3(&parent.translation.vector.into()), here]);
-        }
-        if !model.bodies.iter().any(|c| c.parent == Some(i)) {
-            segments.push(vec![here, v3(&(me * b.inertia.com))]);
-        }
-    }
-    rec.set_time(s.time);
-    Ok(rec.stream.log("world/skeleton", &rerun::LineStrips3D::new(segments).with_radii([0.012]))?)
+    let pose = |i: usize| s.bodies.iter().find(|b| b.name == model.bodies[i].name).map(|b| b.pose);
+    super::log_skeleton_lines(rec, s.time, model, pose)
 }
 
 /// One control step's tracking, torques and foot forces; `joints` names the torques of
 /// `sample.tau` (left hip, knee, ankle, then right).
 pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]) -> Result<(), RecordError> {
     rec.set_time(sample.t);
-    let point = |p: [f64; 2]| [p[0] as f32, 0.0, p[1] as f32];
-    rec.stream.log("world/walk/com", &rerun::Points3D::new([point(sample.com)]).with_radii([0.02]).with_colors([COM_COLOUR]))?;
-    rec.stream.log("world/walk/com_ref", &rerun::Points3D::new([point(sample.com_ref)]).with_radii([0.02]).with_colors([REFERENCE_COLOUR]))?;
+    rec.stream.log("world/walk/com", &rerun::Points3D::new([sagittal(sample.com)]).with_radii([0.02]).with_colors([COM_COLOUR]))?;
+    rec.stream.log("world/walk/com_ref", &rerun::Points3D::new([sagittal(sample.com_ref)]).with_radii([0.02]).with_colors([REFERENCE_COLOUR]))?;
     let error = ((sample.com[0] - sample.com_ref[0]).powi(2) + (sample.com[1] - sample.com_ref[1]).powi(2)).sqrt();
     for (path, value) in [
         ("walk/com/x_m", sample.com[0]),
