@@ -84,13 +84,6 @@ fn recorder_observer<'a>(
     }
 }
 
-fn progress(seconds: f64, json: bool) -> indicatif::ProgressBar {
-    let steps = (seconds / gaitlab::sim::DEFAULT_DT).round() as u64;
-    let bar = if json || seconds < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
-    bar
-}
-
 pub fn push(a: &PushArgs) -> anyhow::Result<()> {
     let opts = PushOptions {
         model: a.model.clone(),
@@ -103,7 +96,7 @@ pub fn push(a: &PushArgs) -> anyhow::Result<()> {
     };
     let rec = a.output.recorder("gaitlab push")?;
     let mut error = None;
-    let bar = progress(a.settle + a.seconds, a.output.json);
+    let bar = super::output::progress(a.settle + a.seconds, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         push::run_with(&opts, |w, h, t, s| {
@@ -122,7 +115,7 @@ pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
     let opts = StandOptions { model: a.model.clone(), seconds: a.seconds, ..StandOptions::default() };
     let rec = a.output.recorder("gaitlab stand")?;
     let mut error = None;
-    let bar = progress(a.seconds, a.output.json);
+    let bar = super::output::progress(a.seconds, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         stand::run_with(&opts, |w, h, t, s| {

@@ -62,6 +62,8 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         }
         opts.duration_s = seconds;
     }
+    // Loaded here too (the runner loads it again, a fraction of a millisecond) so that a bad
+    // model fails before any output file is created.
     let (model, _, map) = walk::load_model(&opts).with_context(|| format!("loading {}", opts.urdf.display()))?;
     let mut csv = match &a.grf_csv {
         Some(path) => {
@@ -73,9 +75,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         None => None,
     };
     let rec = a.output.recorder("gaitlab walk")?;
-    let steps = (opts.duration_s / opts.dt).round() as u64;
-    let bar = if a.output.json || opts.duration_s < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
+    let bar = super::output::progress(opts.duration_s, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;
     let summary = walk::run_with(&opts, |world, sample| {
