@@ -668,13 +668,13 @@ impl Walker {
     /// Call after the world has advanced past a [`Walker::control`] step.
     pub fn advanced(&mut self) {
         self.step += 1;
-        self.summary.simulated_s = self.step as f64 * self.options.dt;
     }
 
     /// The run's summary so far; `realtime_factor` is left for the caller, who knows the
     /// wall time.
     pub fn summary(&self) -> WalkSummary {
         let mut s = self.summary.clone();
+        s.simulated_s = self.step as f64 * self.options.dt;
         s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
         s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
         s

@@ -162,6 +162,11 @@ pub struct Stepper {
 /// count as equally good; the less loaded foot steps.
 const PICK_TOLERANCE: f64 = 0.01;
 
+/// +1 for the left foot (0), −1 for the right: the sign of the swing foot's own side in y.
+fn side(foot: usize) -> f64 {
+    if foot == 0 { 1.0 } else { -1.0 }
+}
+
 fn centroid(ps: &[Point3<f64>]) -> Point3<f64> {
     Point3::from(ps.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / ps.len().max(1) as f64)
 }
@@ -210,10 +215,8 @@ impl Stepper {
     pub fn choose_target(&self, h: &Humanoid, k: &Kinematics, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> Result<[f64; 2]> {
         let p = &self.params;
         let (s, mut d) = self.wanted_step(h, k, tel, foot, remaining);
-        // Self-collision: stay on the swing foot's own side (left is +y).
-        let side = if foot == 0 { 1.0 } else { -1.0 };
-        if side * d.y < p.min_width {
-            d.y = side * p.min_width;
+        if self.crossing(foot, &d) > 0.0 {
+            d.y = side(foot) * p.min_width;
         }
         // Overshoot along the step so that the estimate lands inside the foot, not on its edge.
         if d.norm() > 1e-9 {
@@ -244,9 +247,15 @@ impl Stepper {
         // Land a little outboard of the estimate, so that it falls between the feet rather
         // than on the new foot's outer edge (lateral falls diverge fastest: the stance COP
         // is on the wrong side of the COM).
-        let side = if foot == 0 { 1.0 } else { -1.0 };
-        d.y += side * p.lateral_margin;
+        d.y += side(foot) * p.lateral_margin;
         (s, d)
+    }
+
+    /// How far the step `d` of `foot` (from the stance foot centre) must move sideways to
+    /// stay on the swing foot's own side of the stance foot, `min_width` from it
+    /// (self-collision); 0 when it already does.
+    fn crossing(&self, foot: usize, d: &Vector3<f64>) -> f64 {
+        (self.params.min_width - side(foot) * d.y).max(0.0)
     }
 
     fn pick_foot(&self, h: &Humanoid, world: &World, k: &Kinematics, tel: &BalanceTelemetry) -> usize {
@@ -258,11 +267,7 @@ impl Stepper {
         // First step: the foot that reaches the estimate without crossing the other leg
         // (the self-collision clamp moves its target least); when both reach it alike,
         // the less loaded one.
-        let crossing = |foot: usize| {
-            let (_, d) = self.wanted_step(h, k, tel, foot, self.params.swing_time);
-            let side = if foot == 0 { 1.0 } else { -1.0 };
-            (self.params.min_width - side * d.y).max(0.0)
-        };
+        let crossing = |foot: usize| self.crossing(foot, &self.wanted_step(h, k, tel, foot, self.params.swing_time).1);
         let (c0, c1) = (crossing(0), crossing(1));
         if (c0 - c1).abs() > PICK_TOLERANCE {
             return if c0 < c1 { 0 } else { 1 };
