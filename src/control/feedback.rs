@@ -71,12 +71,7 @@ pub struct LegMap {
 impl LegMap {
     /// The two foot points a flat foot is pinned at: the material points at
     /// the bottom of its heel and forefoot pads, as `(body, local point)`.
-    pub fn flat_pins(&self, d: &Dynamics, q: &DVector<f64>) -> Result<[(usize, Point3<f64>); 2]> {
-        self.flat_pins_at(&d.kinematics(q, None)?)
-    }
-
-    /// [`LegMap::flat_pins`] from an existing kinematic pass.
-    pub fn flat_pins_at(&self, k: &Kinematics) -> Result<[(usize, Point3<f64>); 2]> {
+    pub fn flat_pins(&self, k: &Kinematics) -> Result<[(usize, Point3<f64>); 2]> {
         let mut out = [(0, Point3::origin()); 2];
         for (i, (body, (c, r))) in [(self.hindfoot, self.heel_pad), (self.forefoot, self.fore_pad)].into_iter().enumerate() {
             let pose = k.body_pose(body)?;
@@ -261,7 +256,7 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { continue };
         let leg = &map.legs[k];
         let points = if flat {
-            leg.flat_pins_at(&kin)?.to_vec()
+            leg.flat_pins(&kin)?.to_vec()
         } else {
             vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
@@ -343,14 +338,15 @@ pub fn solve(
     for (c, &k) in stance.iter().enumerate() {
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { unreachable!() };
         let leg = &map.legs[k];
+        let flat_pins = leg.flat_pins(&kin)?;
         let points = if flat {
-            leg.flat_pins_at(&kin)?.to_vec()
+            flat_pins.to_vec()
         } else {
             vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
         let world: Vec<Point3<f64>> = points.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
-        let centre = leg.flat_pins_at(&kin)?.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
+        let centre = flat_pins.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
         pin_points[k] = (world, centre);
         // Pin rows (x, z) of each point.
         for (body, lp) in &points {
