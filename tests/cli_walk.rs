@@ -67,11 +67,29 @@ fn one_step_writes_json_grf_csv_and_recording() {
 }
 
 #[test]
-fn walking_beyond_one_step_is_refused_clearly() {
-    let out = gaitlab().args(["walk", "--steps", "5"]).output().unwrap();
+fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
+    // The SLIP walk is experimental: it falls in its first swing (see `control::walk`).
+    // What must hold is that it says so, with the gait it tried to follow.
+    let out = gaitlab().args(["walk", "--steps", "5", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let gait = &json["slip_gait"];
+    let (length, period) = (gait["step_length_m"].as_f64().unwrap(), gait["step_period_s"].as_f64().unwrap());
+    assert!((length / period - 1.2).abs() < 1e-6, "the default speed is 1.2 m/s: {gait}");
+    let swing = gait["swing_s"].as_f64().unwrap();
+    assert!((swing + gait["double_stance_s"].as_f64().unwrap() - period).abs() < 1e-9);
+    if json["fell"].as_bool().unwrap() {
+        assert!(json["stop_reason"].as_str().unwrap().contains("fell at t ="), "{json}");
+    }
+    // Bad values are refused, naming the flag or the joint that cannot follow.
+    let out = gaitlab().args(["walk", "--steps", "5", "--speed=0"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed 0"));
+    let out = gaitlab().args(["walk", "--steps", "5", "--slip-leg-angle", "0.4"]).output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--steps 5") && err.contains("not implemented"), "{err}");
+    assert!(err.contains("ankle_l") && err.contains("limits"), "{err}");
+    assert_eq!(err.matches("outside the limits").count(), 1, "each cause once: {err}");
     let out = gaitlab().args(["walk", "--model", "/no/such/model.urdf"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));

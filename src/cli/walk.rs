@@ -1,6 +1,8 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
-//! one step and stop (`--steps 1`); walking on the SLIP reference is not written yet.
+//! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
+//! cycle from a start in motion: experimental, it falls in its first swing (see
+//! `control::walk` for what was measured).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -17,9 +19,20 @@ pub struct WalkArgs {
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
-    /// stops. Walking more steps on the SLIP reference is not implemented yet.
+    /// stops; 2 or more walk on the SLIP's limit cycle from a start in motion
+    /// (experimental: it falls in its first swing).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
+    /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
+    #[arg(long, default_value_t = 1.2)]
+    pub speed: f64,
+    /// Rest length of the SLIP leg, HAT COM to ground (m), for `--steps` 2 or more.
+    #[arg(long, default_value_t = 1.25)]
+    pub slip_rest_length: f64,
+    /// Angle between the SLIP's legs at touchdown (rad), for `--steps` 2 or more: it sets
+    /// the step length.
+    #[arg(long, default_value_t = 0.3)]
+    pub slip_leg_angle: f64,
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -48,7 +61,14 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let mut opts = match a.steps {
         0 => WalkOptions { scenario: Scenario::Stand, ..WalkOptions::default() },
         1 => WalkOptions::one_step(),
-        n => anyhow::bail!("--steps {n}: walking more than one step on the SLIP reference is not implemented yet; --steps 1 runs gait initiation, one step and stop"),
+        n => {
+            if !(a.speed.is_finite() && a.speed > 0.0) {
+                anyhow::bail!("--speed {}: must be a positive speed in m/s", a.speed);
+            }
+            let scenario = Scenario::Walk { speed: a.speed, rest_length: a.slip_rest_length, leg_angle: a.slip_leg_angle };
+            let gait = walk::walk_gait(&WalkOptions { scenario, ..WalkOptions::default() })?;
+            WalkOptions { scenario, duration_s: n as f64 * gait.period() + 0.1, ..WalkOptions::default() }
+        }
     };
     if a.contact == FootContact::HuntCrossley {
         opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY);

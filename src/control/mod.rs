@@ -11,6 +11,8 @@
 //! - [`swing`]: a phase-indexed, C²-continuous swing trajectory (quintic
 //!   boundary interpolation plus a clearance bump) and its computed-torque
 //!   feedback (Eqs. 5.76–5.77).
+//! - [`gait`]: the SLIP's walking limit cycle laid onto the ground (reference COM with
+//!   velocity and acceleration, foot points, leg forces as planned shares).
 //! - [`phase`]: the gait phase state machine with blended leg loads.
 //! - [`walk`]: the runner: spawns `urdf/sagittal11.urdf` in a planar Rapier
 //!   world on a half-space and steps it at 1 kHz.
@@ -25,8 +27,11 @@
 //!   after the step) but is fragile: some neighbouring parameters fall when
 //!   both feet leave flat at once. `gaitlab walk` runs standing and this
 //!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
-//!   `walk::Walker` in a Bevy app. Walking on the SLIP reference and the FPE
-//!   stopping step are not written.
+//!   `walk::Walker` in a Bevy app.
+//! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`) is experimental: from a
+//!   start in motion the first double stance tracks the SLIP within 1.6 mm, then the
+//!   model falls in its first swing (flat feet limit the step, and the short step
+//!   leaves 0.14–0.15 s to swing; see [`walk`]). The FPE stopping step is not written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks
@@ -46,6 +51,7 @@
 //! feed back on themselves, and quiet standing tipped onto one foot.
 
 pub mod feedback;
+pub mod gait;
 pub mod phase;
 pub mod swing;
 pub mod walk;

@@ -144,3 +144,41 @@ pub fn leg_ik(dx: f64, dz: f64, torso: f64, foot: f64, thigh: f64, shank: f64) -
     let ankle = foot - thigh_abs - knee;
     Some([hip, knee, ankle])
 }
+
+/// A swing of the ankle through world space, from where the foot left the ground to
+/// where the SLIP puts the next foot down: minimum-jerk in x and z between rest states
+/// (the foot starts and lands with zero velocity relative to the ground) plus a
+/// clearance bump in z. The leg's joint reference is then the inverse kinematics from
+/// the hip's reference to this path, so the foot lands where it was aimed even though
+/// the hip moves at walking speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootSwing {
+    pub t_start: f64,
+    pub duration: f64,
+    pub x: Quintic,
+    pub z: Quintic,
+    /// Absolute foot angle (rad, counter-clockwise), from the angle at lift-off (a
+    /// trailing foot leaves heel-up) to the landing angle.
+    pub angle: Quintic,
+    /// Peak extra height (m) at mid-swing.
+    pub clearance: f64,
+}
+
+impl FootSwing {
+    /// `from` and `to` are `(x, z, foot angle)`.
+    pub fn new(t_start: f64, duration: f64, from: [f64; 3], to: [f64; 3], clearance: f64) -> Self {
+        let q = |i: usize| Quintic::new(from[i], 0.0, 0.0, to[i], 0.0, 0.0, duration);
+        FootSwing { t_start, duration, x: q(0), z: q(1), angle: q(2), clearance }
+    }
+
+    /// Phase `s ∈ [0, 1]` at time `t`.
+    pub fn phase(&self, t: f64) -> f64 {
+        ((t - self.t_start) / self.duration).clamp(0.0, 1.0)
+    }
+
+    /// Ankle position `(x, z)` and foot angle at time `t`, held at the landing after the end.
+    pub fn pose(&self, t: f64) -> [f64; 3] {
+        let s = self.phase(t);
+        [self.x.eval(s).0, self.z.eval(s).0 + self.clearance * bump(s).0, self.angle.eval(s).0]
+    }
+}

@@ -62,9 +62,29 @@
 //!   the swing ends with the heel 3 mm into the ground, where the soft point
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
-//! - Walking on the SLIP reference (issue 6) is **not implemented**: no
-//!   walking step has been taken. `steps_completed` counts touchdowns.
-//!   Tried and not kept: chaining steps quasi-statically (after the shift,
+//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]): **experimental, falls
+//!   in its first swing.** The walk starts in motion 20 ms after a SLIP touchdown (both
+//!   feet flat on their foot points, the HAT COM at the SLIP mass with its velocity,
+//!   `World::set_robot_joint_rates`), the torso tracks the SLIP's COM, velocity and
+//!   acceleration, the double-stance shares are the SLIP legs' vertical forces (zero at
+//!   the SLIP's touchdown and lift-off, so the hand-over is continuous), the trailing
+//!   leg is released when the SLIP lifts it, and it swings along a world-space ankle
+//!   path ([`swing::FootSwing`]) to the SLIP's next foot point, landing flat at the
+//!   SLIP's touchdown time. Measured (`gaitlab walk --steps 20 --speed 0.7`): the first
+//!   double stance (0.35 s) tracks the SLIP within 1.6 mm with torques under 130 N m;
+//!   at lift-off the hip torques jump to ±1280 N m and the model falls 0.23 s later. Two
+//!   reasons, both kinematic: (1) flat feet limit the step. The trailing ankle needs
+//!   more dorsiflexion than the URDF's 0.52 rad from mid double stance on: with SLIP
+//!   leg angles 0.35–0.5 rad (0.43–0.61 m steps) the start pose itself is refused
+//!   (0.52–0.74 rad), and during stance the trailing foot rolls onto its forefoot (0.14
+//!   rad at release). (2) Short steps leave no time to swing: with the 0.3 rad leg
+//!   angle that fits (0.37 m step), the SLIP's swing lasts 0.146 s at 1.2 m/s (step
+//!   0.31 s, double stance 0.16 s) and 0.138 s at 0.7 m/s, so the swing reference asks
+//!   for hip rates of 15–17 rad/s; humans swing for about 0.4 s. Walking this model on
+//!   the SLIP needs the heel-off and toe-off of the LASLIP (Sec. 5.4): a trailing foot
+//!   that rolls onto its forefoot lengthens the leg, allowing the longer step and hence
+//!   the longer swing. `steps_completed` counts touchdowns.
+//! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
 //!   trailing leg unloaded and swung 0.15 m past the stance ankle). With the
 //!   ground-moment sharing kept through the pause and the unloading (the
@@ -85,7 +105,8 @@ use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
-use super::swing::{self, SwingTrajectory};
+use super::gait::{SlipGait, walking_slip};
+use super::swing::{self, FootSwing, SwingTrajectory};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
 use crate::model::{LoadOptions, Model, StartPose, load_file};
@@ -107,13 +128,17 @@ pub enum Scenario {
     /// the new base of support over `shift_s` (gait initiation and
     /// termination in one step).
     Step { leg: usize, release_s: f64, unload_s: f64, swing_s: f64, step_length: f64, shift_s: f64 },
+    /// Walk on the SLIP's limit cycle at `speed` (m/s) with SLIP rest length
+    /// `rest_length` (m), started mid double stance already at speed (both feet flat on
+    /// their foot points, the body moving with the SLIP mass).
+    Walk { speed: f64, rest_length: f64, leg_angle: f64 },
 }
 
 impl Scenario {
     /// `(leg, release_s, unload_s, swing_s)` of a scenario that lifts a leg.
     fn lift(&self) -> Option<(usize, f64, f64, f64)> {
         match *self {
-            Scenario::Stand => None,
+            Scenario::Stand | Scenario::Walk { .. } => None,
             Scenario::OneLeg { leg, release_s, unload_s, swing_s, .. } | Scenario::Step { leg, release_s, unload_s, swing_s, .. } => {
                 Some((leg, release_s, unload_s, swing_s))
             }
@@ -222,8 +247,27 @@ pub struct WalkSummary {
     /// Deepest compression of each pad over the run (m), by pad name: to compare with the
     /// pad's physical thickness (its sphere radius bounds the model's).
     pub max_pad_compression_m: BTreeMap<String, f64>,
+    /// The SLIP gait a walk follows.
+    pub slip_gait: Option<GaitInfo>,
     #[serde(skip)]
     pub samples: Vec<WalkSample>,
+}
+
+/// Timing and length of a SLIP walking gait.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GaitInfo {
+    pub step_length_m: f64,
+    pub step_period_s: f64,
+    pub double_stance_s: f64,
+    /// Time a leg has for its swing: one step less one double stance.
+    pub swing_s: f64,
+}
+
+impl GaitInfo {
+    pub fn of(g: &SlipGait) -> GaitInfo {
+        let ds = g.liftoff_s - g.touchdown_s;
+        GaitInfo { step_length_m: g.length(), step_period_s: g.period(), double_stance_s: ds, swing_s: g.period() - ds }
+    }
 }
 
 /// `(q, v)` in the dynamics layout, read joint by joint (every joint of
@@ -376,6 +420,141 @@ pub fn flat_foot_angle(model: &Model, d: &Dynamics) -> Result<f64> {
     Ok(-(fore.1 - heel.1).atan2(fore.0 - heel.0))
 }
 
+/// Walking on a SLIP gait: the gait, where it started, the model geometry that maps the
+/// SLIP onto the legs, and the current foot swing.
+#[derive(Clone, Debug)]
+struct GaitPlan {
+    gait: SlipGait,
+    /// Gait time at simulated time zero.
+    t0: f64,
+    geometry: FootGeometry,
+    legs: (f64, f64),
+    swing: Option<(usize, FootSwing)>,
+}
+
+/// Where the SLIP's points sit on the model, measured on the flat-footed standing pose.
+#[derive(Clone, Copy, Debug)]
+struct FootGeometry {
+    /// Hip joint relative to the HAT COM with the torso upright (x, z).
+    hip_offset: [f64; 2],
+    /// The foot point (middle of the two pad bottoms) ahead of the ankle joint, flat foot.
+    ankle_to_mid: f64,
+    /// Ankle joint above the pad bottoms, flat foot.
+    ankle_height: f64,
+    /// Static pad compression when standing on both feet.
+    depth: f64,
+}
+
+impl GaitPlan {
+    /// The swing leg's joint reference at `t`: inverse kinematics from the hip's
+    /// reference (the SLIP mass carried to the hip, torso upright) to the foot swing,
+    /// differentiated by central differences over `h`. `None` if out of
+    /// reach or not swinging.
+    fn swing_reference(&self, t: f64, h: f64) -> Option<swing::JointReference> {
+        let (_, fs) = self.swing?;
+        let geo = self.geometry;
+        let at = |tt: f64| {
+            let g = self.gait.sample(tt + self.t0);
+            let hip = [g.com[0] + geo.hip_offset[0], g.com[1] + geo.hip_offset[1]];
+            let [x, z, angle] = fs.pose(tt);
+            swing::leg_ik(x - hip[0], z - hip[1], 0.0, angle, self.legs.0, self.legs.1)
+        };
+        let (a, b, c) = (at(t - h)?, at(t)?, at(t + h)?);
+        Some(swing::JointReference { q: b, qd: [0, 1, 2].map(|j| (c[j] - a[j]) / (2.0 * h)), qdd: [0, 1, 2].map(|j| (c[j] - 2.0 * b[j] + a[j]) / (h * h)) })
+    }
+}
+
+/// A walk starts this long after the SLIP's touchdown (s): early in double stance the
+/// trailing foot can still be flat within the ankle's dorsiflexion limit, which from
+/// mid double stance on it cannot at any speed and step length that was tried.
+pub const WALK_START_AFTER_TOUCHDOWN_S: f64 = 0.02;
+/// The swing foot aims its pads this far below the ground, so contact is made just
+/// before the swing ends, at low speed (m).
+const SWING_LANDING_DEPTH: f64 = 0.003;
+/// Extra ankle height at mid-swing (m).
+const SWING_CLEARANCE: f64 = 0.05;
+/// Shortest swing planned (s).
+const MIN_SWING_S: f64 = 0.15;
+
+fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose) -> Result<FootGeometry> {
+    let mut q = d.neutral_configuration();
+    for s in &d.layout().slots {
+        if let Some(x) = start.joints.get(&s.name) {
+            q[s.q_offset] = *x;
+        }
+    }
+    let lm = &map.legs[0];
+    let com = d.point_position(&q, map.hat, &map.hat_com)?;
+    let hip = d.point_position(&q, lm.bodies[0], &Point3::origin())?;
+    let ankle = d.point_position(&q, lm.hindfoot, &Point3::origin())?;
+    let mut bottoms = Vec::new();
+    for b in [lm.hindfoot, lm.forefoot] {
+        for pad in &model.bodies[b].pads {
+            let c = d.point_position(&q, b, &pad.center)?;
+            bottoms.push([c.x, c.z - pad.radius]);
+        }
+    }
+    let mid = bottoms.iter().map(|b| b[0]).sum::<f64>() / bottoms.len() as f64;
+    let low = bottoms.iter().map(|b| b[1]).fold(f64::INFINITY, f64::min);
+    Ok(FootGeometry { hip_offset: [hip.x - com.x, hip.z - com.z], ankle_to_mid: mid - ankle.x, ankle_height: ankle.z - low, depth: -low })
+}
+
+/// Hip, knee and ankle angles that put a leg's ankle at `ankle` with the hip at `hip`,
+/// torso upright and the foot flat; `legs` is (thigh, shank).
+fn flat_leg(legs: (f64, f64), flat_angle: f64, hip: [f64; 2], ankle: [f64; 2]) -> Option<[f64; 3]> {
+    swing::leg_ik(ankle[0] - hip[0], ankle[1] - hip[1], 0.0, flat_angle, legs.0, legs.1)
+}
+
+/// The start of a walk: early in a double stance of the gait, the HAT COM at the SLIP mass with
+/// its velocity, torso upright and still, both feet flat on their foot points with the
+/// standing pad compression and at rest. Returns the pose and the joint rates.
+fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64) -> Result<(StartPose, Vec<(String, f64)>)> {
+    let g = plan.gait.sample(plan.t0);
+    let geo = plan.geometry;
+    let mut start = StartPose::default();
+    let mut q = d.neutral_configuration();
+    let com = d.point_position(&q, map.hat, &map.hat_com)?;
+    start.joints.insert("base_x".into(), g.com[0] - com.x);
+    start.joints.insert("base_z".into(), g.com[1] - com.z);
+    let hip = |c: [f64; 2]| [c[0] + geo.hip_offset[0], c[1] + geo.hip_offset[1]];
+    let mut rates = vec![("base_x".to_string(), g.vel[0]), ("base_z".to_string(), g.vel[1])];
+    for k in 0..2 {
+        let foot = g.foot[k].ok_or_else(|| ControlError::Model("the walk must start in double stance".into()))?;
+        let ankle = [foot - geo.ankle_to_mid, geo.ankle_height - geo.depth];
+        let at = |dt: f64| {
+            let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
+            flat_leg(plan.legs, flat_angle, hip(c), ankle)
+                .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
+        };
+        let (a, b, c) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
+        for j in 0..3 {
+            let name = feedback::LEG_JOINTS[k][j];
+            start.joints.insert(name.to_string(), a[j]);
+            rates.push((name.to_string(), (c[j] - b[j]) / 2e-4));
+        }
+    }
+    // Check that the pose puts the HAT COM where the gait is (the legs do not move it).
+    for s in &d.layout().slots {
+        if let Some(x) = start.joints.get(&s.name) {
+            q[s.q_offset] = *x;
+        }
+    }
+    let placed = d.point_position(&q, map.hat, &map.hat_com)?;
+    if (placed.x - g.com[0]).abs() > 1e-9 || (placed.z - g.com[1]).abs() > 1e-9 {
+        return Err(ControlError::Model(format!("walking start: HAT COM placed at ({:.4}, {:.4}), gait at ({:.4}, {:.4})", placed.x, placed.z, g.com[0], g.com[1])));
+    }
+    Ok((start, rates))
+}
+
+/// The SLIP gait a [`Scenario::Walk`] follows (an error for other scenarios).
+pub fn walk_gait(o: &WalkOptions) -> Result<SlipGait> {
+    let Scenario::Walk { speed, rest_length, leg_angle } = o.scenario else {
+        return Err(ControlError::Model("not a walking scenario".into()));
+    };
+    let (_, _, map) = load_model(o)?;
+    Ok(SlipGait::new(&walking_slip(map.hat_mass, rest_length, leg_angle), speed, 0, 0.0)?)
+}
+
 /// Runs a scenario; see the module docs for what works.
 pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
     run_with(o, |_, _| {})
@@ -399,6 +578,8 @@ pub struct Walker {
     swing_plan: Option<(usize, SwingTrajectory)>,
     last_qdd: Option<DVector<f64>>,
     last_cop: [Option<f64>; 2],
+    /// The SLIP gait of [`Scenario::Walk`].
+    plan: Option<GaitPlan>,
     /// Control steps taken.
     step: usize,
     summary: WalkSummary,
@@ -416,11 +597,27 @@ impl Walker {
             return Err(ControlError::BadOption { name: "dt/duration".into(), value: o.dt.min(o.duration_s) });
         }
         let (model, d, map) = load_model(o)?;
-        let start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
+        let flat_angle = flat_foot_angle(&model, &d)?;
+        let mut start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
+        let mut rates = Vec::new();
+        let mut machine = PhaseMachine::standing();
+        let plan = match o.scenario {
+            Scenario::Walk { .. } => {
+                let gait = walk_gait(o)?;
+                let plan = GaitPlan { t0: gait.touchdown_s + WALK_START_AFTER_TOUCHDOWN_S, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
+                (start, rates) = walking_start(&plan, &d, &map, flat_angle)?;
+                machine.phase = Phase::Double { leading: Some(1 - plan.gait.first) };
+                Some(plan)
+            }
+            _ => None,
+        };
         let mut world = World::new(o.dt)?;
         world.stiction = o.stiction;
         world.add_ground(GroundKind::HalfSpace);
-        crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
+        let robot = crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
+        if !rates.is_empty() {
+            world.set_robot_joint_rates(robot, &rates)?;
+        }
         let weight = model.total_mass() * crate::sim::GRAVITY;
         let (q0, _) = read_state(&world, &d)?;
         let p0 = d.point_position(&q0, map.hat, &map.hat_com)?;
@@ -440,9 +637,9 @@ impl Walker {
             simulated_s: 0.0,
             final_mean_vertical_force_n: 0.0,
             max_pad_compression_m: BTreeMap::new(),
+            slip_gait: plan.as_ref().map(|p| GaitInfo::of(&p.gait)),
             samples: Vec::new(),
         };
-        let flat_angle = flat_foot_angle(&model, &d)?;
         let walker = Walker {
             options: o.clone(),
             target: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: 0.0 },
@@ -452,7 +649,8 @@ impl Walker {
             p0,
             flat_angle,
             landed: None,
-            machine: PhaseMachine::standing(),
+            machine,
+            plan,
             swing_plan: None,
             last_qdd: None,
             last_cop: [None, None],
@@ -489,7 +687,7 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -508,7 +706,7 @@ impl Walker {
         // Planned shares of the double-stance load (Eqs. 5.65–5.67 weights):
         // equal in quiet standing. (Measured loads as weights feed back on
         // themselves: the more loaded leg is told to push harder.)
-        let share = [1.0, 1.0];
+        let mut share = [1.0, 1.0];
         let (pos, vel) = feedback::torso_state(d, map, &q, &v)?;
 
         // Fall detection: HAT COM height or torso angle out of range.
@@ -549,7 +747,26 @@ impl Walker {
             target.com_vel[0] = if r < 1.0 { (x1 - x0) * db / shift_s } else { 0.0 };
             target.com_acc[0] = if r < 1.0 { (x1 - x0) * ddb / (shift_s * shift_s) } else { 0.0 };
         }
-        let swing_phase = swing_plan.map(|(_, p)| p.phase(t)).unwrap_or(0.0);
+        // Walking on the SLIP: the reference COM (with its velocity and acceleration,
+        // Eqs. 5.44–5.45), the double-stance shares (each leg's SLIP vertical force,
+        // which starts from zero at the SLIP's touchdown and returns to zero at its
+        // lift-off, so the load hand-over is continuous) and the release of the trailing
+        // leg when the SLIP lifts it.
+        if let Some(p) = plan.as_ref() {
+            let g = p.gait.sample(t + p.t0);
+            target.com = g.com;
+            target.com_vel = g.vel;
+            target.com_acc = g.acc;
+            share = g.load.map(|f| f.max(0.0));
+            sharing = Sharing::GroundWrench;
+            if let Phase::Double { leading } = machine.phase {
+                release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
+            }
+        }
+        let swing_phase = swing_plan
+            .map(|(_, p)| p.phase(t))
+            .or_else(|| plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t)))
+            .unwrap_or(0.0);
         match machine.update(loads, swing_phase, release) {
             Transition::LiftOff(leg) => {
                 let lm = &map.legs[leg];
@@ -566,6 +783,15 @@ impl Walker {
                         // Clearance: extra hip and knee flexion mid-swing.
                         *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.35, -0.8, 0.25])));
                     }
+                    Scenario::Walk { .. } => {
+                        let p = plan.as_mut().expect("a walk has a gait plan");
+                        let tg = t + p.t0;
+                        let (t_td, foot) = p.gait.next_touchdown(tg, leg);
+                        let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
+                        let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
+                        let to = [foot - p.geometry.ankle_to_mid, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
+                        p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
+                    }
                     Scenario::Stand => {}
                 }
             }
@@ -573,10 +799,14 @@ impl Walker {
                 s.double_stance_phases += 1;
                 s.steps_completed += 1;
                 *swing_plan = None;
-                // COM reference: to the middle of the two ankles.
-                let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
-                let mid = 0.5 * (ankle(0)? + ankle(1)?) + (p0.x - ankle(1 - lead)?);
-                *landed = Some((lead, t, target.com[0], mid));
+                if let Some(p) = plan.as_mut() {
+                    p.swing = None;
+                } else {
+                    // COM reference: to the middle of the two ankles.
+                    let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
+                    let mid = 0.5 * (ankle(0)? + ankle(1)?) + (p0.x - ankle(1 - lead)?);
+                    *landed = Some((lead, t, target.com[0], mid));
+                }
             }
             Transition::None => {}
         }
@@ -590,6 +820,7 @@ impl Walker {
         // foot first.
         let rolling = match (machine.phase, *landed) {
             (Phase::Double { .. }, Some((lead, ..))) => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
+            (Phase::Double { leading: Some(lead) }, None) if plan.is_some() => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
             _ => None,
         };
 
@@ -608,11 +839,20 @@ impl Walker {
                 let foot_acc = -400.0 * (phi - *flat_angle) - 40.0 * rate;
                 LegTask::Rolling { cop: [x, 0.0], load: share[k] * scale[k], foot_acc }
             } else if swinging {
-                let (_, plan) = swing_plan.expect("a swinging leg has a plan");
                 let lm = &map.legs[k];
                 let qj = [0, 1, 2].map(|j| q[lm.q[j]]);
                 let vj = [0, 1, 2].map(|j| v[lm.v[j]]);
-                LegTask::Swing { qdd: swing::computed_torque_acceleration(&o.gains, &plan.sample(t), &qj, &vj) }
+                let reference = match plan.as_ref() {
+                    Some(p) => match p.swing_reference(t, o.dt) {
+                        Some(r) => r,
+                        None => {
+                            s.stop_reason = Some(format!("swing of leg {k} out of reach at t = {t:.3} s"));
+                            return Ok(None);
+                        }
+                    },
+                    None => swing_plan.expect("a swinging leg has a plan").1.sample(t),
+                };
+                LegTask::Swing { qdd: swing::computed_torque_acceleration(&o.gains, &reference, &qj, &vj) }
             } else {
                 let x = match cop[k] {
                     Some(x) => x,

@@ -284,12 +284,7 @@ impl World {
         let r = self.robots.get(robot).ok_or_else(|| SimError::Model(format!("no robot {robot}")))?;
         let mut targets = Vec::new();
         for (name, value) in &pose.joints {
-            let j = r
-                .joints
-                .iter()
-                .copied()
-                .find(|&j| self.joints[j].name == *name)
-                .ok_or_else(|| SimError::UnknownJoint(name.clone()))?;
+            let j = self.robot_joint(r, name)?;
             crate::sim::finite("joint coordinate", *value)?;
             if let Some((lo, hi)) = self.joints[j].limits {
                 if *value < lo || *value > hi {
@@ -334,6 +329,39 @@ impl World {
         }
         mb.apply_displacements(&disp);
         mb.generalized_velocity_mut().fill(0.0);
+        mb.forward_kinematics(&self.physics.bodies, true);
+        mb.update_rigid_bodies(&mut self.physics.bodies, true);
+        Ok(())
+    }
+
+    /// Index in `World::joints` of robot `r`'s joint named `name`.
+    fn robot_joint(&self, r: &Robot, name: &str) -> Result<usize, SimError> {
+        r.joints.iter().copied().find(|&j| self.joints[j].name == name).ok_or_else(|| SimError::UnknownJoint(name.to_string()))
+    }
+
+    /// Sets the rates of a spawned robot's named one-dof joints (rad/s or m/s); the
+    /// others keep theirs. A start in motion, e.g. mid-stride at walking speed.
+    pub fn set_robot_joint_rates(&mut self, robot: usize, rates: &[(String, f64)]) -> Result<(), SimError> {
+        let r = self.robots.get(robot).ok_or_else(|| SimError::Model(format!("no robot {robot}")))?;
+        let links = &self.physics.multibody_joints;
+        let Some(root) = links.rigid_body_link(r.bodies[0]).copied() else {
+            return Err(SimError::Model(format!("robot {robot} is not a multibody")));
+        };
+        let mut sets = Vec::new();
+        for (name, rate) in rates {
+            let j = self.robot_joint(r, name)?;
+            crate::sim::finite("joint rate", *rate)?;
+            let wj = &self.joints[j];
+            let link = links.rigid_body_link(wj.child).ok_or_else(|| SimError::Model(format!("joint '{name}' is not a multibody joint")))?;
+            sets.push((link.id, lift::coordinate_sign(&wj.axis_in_parent, wj.motion) * rate));
+        }
+        let mb = self.physics.multibody_joints.get_multibody_mut(root.multibody).expect("robot multibody");
+        for (id, rate) in sets {
+            if let Some(l) = mb.link(id) {
+                let dof = l.assembly_id();
+                mb.generalized_velocity_mut()[dof] = rate as Real;
+            }
+        }
         mb.forward_kinematics(&self.physics.bodies, true);
         mb.update_rigid_bodies(&mut self.physics.bodies, true);
         Ok(())

@@ -1,0 +1,126 @@
+//! The SLIP walking reference laid onto the model's ground (thesis Sec. 5.1, 5.5.1).
+//!
+//! One step of the bipedal SLIP's walking limit cycle (mid-stance on one leg to
+//! mid-stance on the other, [`limit_cycle::step_map`]) is repeated with the legs
+//! alternating and the mass carried forward one step length per step: by the left/right
+//! symmetry of the cycle this is the periodic gait exactly, without integrating the
+//! (mildly unstable) cycle over many steps. What the torso controller needs at any time
+//! comes out of it: the reference COM with its velocity and acceleration (Eqs. 5.44–5.45
+//! take all three), which model legs are in stance and where their foot points are, and
+//! each leg's vertical force, the planned double-stance shares. Pure data, no engine.
+
+use crate::reduced::ReducedError;
+use crate::reduced::limit_cycle::{self, CycleTarget, LimitCycle};
+use crate::reduced::slip::{SlipEvent, SlipParams, SlipTrajectory};
+
+/// The SLIP gait on the ground: SLIP leg 0 of step 0 is model leg `first`, its foot at
+/// world x `x0`.
+#[derive(Clone, Debug)]
+pub struct SlipGait {
+    pub cycle: LimitCycle,
+    step: SlipTrajectory,
+    /// Touchdown of the swing leg and lift-off of the stance leg within a step (s).
+    pub touchdown_s: f64,
+    pub liftoff_s: f64,
+    pub x0: f64,
+    pub first: usize,
+}
+
+/// The reference at one instant, in model legs and world coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitSample {
+    pub com: [f64; 2],
+    pub vel: [f64; 2],
+    pub acc: [f64; 2],
+    /// World x of each model leg's foot point while it is in stance.
+    pub foot: [Option<f64>; 2],
+    /// Vertical force of each model leg (N; zero in swing).
+    pub load: [f64; 2],
+}
+
+impl SlipGait {
+    /// The walking limit cycle of `params` at `speed` (m/s), laid onto the ground.
+    pub fn new(params: &SlipParams, speed: f64, first: usize, x0: f64) -> Result<SlipGait, ReducedError> {
+        let cycle = limit_cycle::find_limit_cycle(params, CycleTarget::Speed(speed))?;
+        let step = limit_cycle::step_map(params, cycle.z)?.trajectory;
+        let at = |e: SlipEvent| step.event_times(e).first().copied();
+        let (Some(touchdown_s), Some(liftoff_s)) = (at(SlipEvent::Touchdown(1)), at(SlipEvent::LiftOff(0))) else {
+            return Err(ReducedError::NotWalking { events: format!("{:?}", step.events) });
+        };
+        Ok(SlipGait { cycle, step, touchdown_s, liftoff_s, x0, first })
+    }
+
+    pub fn period(&self) -> f64 {
+        self.cycle.step_period
+    }
+
+    pub fn length(&self) -> f64 {
+        self.cycle.step_length
+    }
+
+    /// Model leg playing SLIP leg `i` in step `n`.
+    fn model_leg(&self, n: i64, i: usize) -> usize {
+        (self.first as i64 + n + i as i64).rem_euclid(2) as usize
+    }
+
+    /// The reference at gait time `t` (s; step 0 starts at 0).
+    pub fn sample(&self, t: f64) -> GaitSample {
+        let (period, length) = (self.period(), self.length());
+        let n = (t / period).floor();
+        let tau = t - n * period;
+        let mut y = [0.0; 6];
+        let rec = self.step.state_at(tau, &mut y);
+        let shift = self.x0 + n * length;
+        let p = &self.step.params;
+        let mut out = GaitSample { com: [y[0] + shift, y[1]], vel: [y[2], y[3]], acc: [0.0, -p.gravity], foot: [None; 2], load: [0.0; 2] };
+        for i in 0..2 {
+            if rec.contact[i] {
+                let f = p.leg_force(y[0], y[1], y[4 + i]);
+                let k = self.model_leg(n as i64, i);
+                out.foot[k] = Some(y[4 + i] + shift);
+                out.load[k] = f[1];
+                out.acc[0] += f[0] / p.mass;
+                out.acc[1] += f[1] / p.mass;
+            }
+        }
+        out
+    }
+
+    /// The first touchdown of model leg `leg` after gait time `t`: `(time, foot x)`.
+    pub fn next_touchdown(&self, t: f64, leg: usize) -> (f64, f64) {
+        let (period, length) = (self.period(), self.length());
+        let mut n = (t / period).floor() as i64 - 1;
+        loop {
+            let at = n as f64 * period + self.touchdown_s;
+            if self.model_leg(n, 1) == leg && at > t {
+                return (at, self.x0 + (n + 1) as f64 * length);
+            }
+            n += 1;
+        }
+    }
+
+    /// The first lift-off of model leg `leg` after gait time `t`.
+    pub fn next_liftoff(&self, t: f64, leg: usize) -> f64 {
+        let period = self.period();
+        let mut n = (t / period).floor() as i64 - 1;
+        loop {
+            let at = n as f64 * period + self.liftoff_s;
+            if self.model_leg(n, 0) == leg && at > t {
+                return at;
+            }
+            n += 1;
+        }
+    }
+}
+
+/// The walking SLIP for a model whose HAT has mass `hat_mass`: the thesis's leg
+/// stiffness (k = 13 kN/m, Sec. 5.3) with rest length `rest_length` and the swing leg
+/// placed `phi` rad ahead of the stance leg (the thesis's 0.6 rad gives a 0.73–0.79 m
+/// step at 1.2 m/s).
+pub fn walking_slip(hat_mass: f64, rest_length: f64, phi: f64) -> SlipParams {
+    let mut p = SlipParams::thesis();
+    p.mass = hat_mass;
+    p.rest_length = rest_length;
+    p.placement = crate::reduced::slip::LegPlacement::RelativeToStance { phi };
+    p
+}
