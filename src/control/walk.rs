@@ -526,11 +526,11 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
             flat_leg(plan.legs, flat_angle, hip(c), ankle)
                 .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
         };
-        let (a, b, c) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
+        let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
         for j in 0..3 {
             let name = feedback::LEG_JOINTS[k][j];
-            start.joints.insert(name.to_string(), a[j]);
-            rates.push((name.to_string(), (c[j] - b[j]) / 2e-4));
+            start.joints.insert(name.to_string(), now[j]);
+            rates.push((name.to_string(), (after[j] - before[j]) / 2e-4));
         }
     }
     // Check that the pose puts the HAT COM where the gait is (the legs do not move it).
@@ -548,10 +548,14 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
 
 /// The SLIP gait a [`Scenario::Walk`] follows (an error for other scenarios).
 pub fn walk_gait(o: &WalkOptions) -> Result<SlipGait> {
-    let Scenario::Walk { speed, rest_length, leg_angle } = o.scenario else {
+    let (_, _, map) = load_model(o)?;
+    gait_of(&o.scenario, &map)
+}
+
+fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
+    let Scenario::Walk { speed, rest_length, leg_angle } = *scenario else {
         return Err(ControlError::Model("not a walking scenario".into()));
     };
-    let (_, _, map) = load_model(o)?;
     Ok(SlipGait::new(&walking_slip(map.hat_mass, rest_length, leg_angle), speed, 0, 0.0)?)
 }
 
@@ -603,7 +607,7 @@ impl Walker {
         let mut machine = PhaseMachine::standing();
         let plan = match o.scenario {
             Scenario::Walk { .. } => {
-                let gait = walk_gait(o)?;
+                let gait = gait_of(&o.scenario, &map)?;
                 let plan = GaitPlan { t0: gait.touchdown_s + WALK_START_AFTER_TOUCHDOWN_S, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
                 (start, rates) = walking_start(&plan, &d, &map, flat_angle)?;
                 machine.phase = Phase::Double { leading: Some(1 - plan.gait.first) };
