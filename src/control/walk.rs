@@ -83,7 +83,17 @@
 //!   for hip rates of 15–17 rad/s; humans swing for about 0.4 s. Walking this model on
 //!   the SLIP needs the heel-off and toe-off of the LASLIP (Sec. 5.4): a trailing foot
 //!   that rolls onto its forefoot lengthens the leg, allowing the longer step and hence
-//!   the longer swing. `steps_completed` counts touchdowns.
+//!   the longer swing. Tried and not kept: that heel rise in double stance alone (the
+//!   trailing foot a `LegTask::Rolling` about its forefoot pad from the moment its heel
+//!   unloaded, turned 0.35 rad heel-up by the SLIP's lift-off) with the longer steps it
+//!   should allow (leg angle 0.4–0.5 rad, rest length 1.28–1.30 m, 0.50–0.65 m steps):
+//!   none walked. The trailing ankle starts the double stance at its 0.51–0.52 rad limit
+//!   (the heel has to rise in single stance already, where the control model is square
+//!   and has no row for the foot's angle), the pad loads chattered between 0 and
+//!   3300 N from the first double stance, and at the 0.3 rad angle it fell at 0.59 s
+//!   instead of 0.61 s. Rolling the trailing foot about its forefoot while both its
+//!   pads were still loaded broke even the double stance that works flat-footed.
+//!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
 //!   trailing leg unloaded and swung 0.15 m past the stance ankle). With the
