@@ -68,7 +68,7 @@ fn one_step_writes_json_grf_csv_and_recording() {
 
 #[test]
 fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
-    // The SLIP walk is experimental: it falls in its first swing (see `control::walk`).
+    // The SLIP walk is experimental: one step, then it falls (see `control::walk`).
     // What must hold is that it says so, with the gait it tried to follow.
     let out = gaitlab().args(["walk", "--steps", "5", "--json"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -85,11 +85,10 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     let out = gaitlab().args(["walk", "--steps", "5", "--speed=0"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--speed 0"));
-    let out = gaitlab().args(["walk", "--steps", "5", "--slip-leg-angle", "0.4"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--steps", "5", "--slip-foot-point", "0.3"]).output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("ankle_l") && err.contains("limits"), "{err}");
-    assert_eq!(err.matches("outside the limits").count(), 1, "each cause once: {err}");
+    assert_eq!(err.matches("leg 0 cannot reach its foot point").count(), 1, "said once: {err}");
     let out = gaitlab().args(["walk", "--model", "/no/such/model.urdf"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));

@@ -2,13 +2,14 @@
 //! path, a start in motion, and the walk as far as it goes: double stance on the SLIP.
 
 use gaitlab::control::feedback;
-use gaitlab::control::gait::{SlipGait, walking_slip};
+use gaitlab::control::gait::{GaitSpec, SlipGait};
 use gaitlab::control::swing::FootSwing;
-use gaitlab::control::walk::{self, Scenario, WalkOptions, WALK_START_AFTER_TOUCHDOWN_S};
+use gaitlab::control::walk::{self, Scenario, WalkOptions};
 use nalgebra::Point3;
 
 fn gait() -> SlipGait {
-    SlipGait::new(&walking_slip(54.24, 1.25, 0.3), 1.2, 0, 0.0).unwrap()
+    let spec = GaitSpec::default();
+    SlipGait::new(&spec.slip(54.24), spec.speed, 0, 0.0).unwrap()
 }
 
 #[test]
@@ -55,7 +56,7 @@ fn legs_alternate_and_touch_down_and_lift_off_with_unloaded_springs() {
         let (k, (td, x)) = [0, 1].map(|k| (k, g.next_touchdown(t, k))).into_iter().min_by(|a, b| a.1.0.total_cmp(&b.1.0)).unwrap();
         let (before, after) = (g.sample(td - 1e-7), g.sample(td + 1e-7));
         assert!(before.foot[k].is_none(), "leg {k} in stance before its touchdown at {td}");
-        assert_eq!(after.foot[k], Some(x));
+        assert!(after.foot[k].is_some_and(|f| (f - x).abs() < 1e-9), "foot {:?}, touchdown at {x}", after.foot[k]);
         // The SLIP leg lands at rest length: no force yet (Eqs. 5.3–5.5).
         assert!(after.load[k].abs() < 0.1, "touchdown load {}", after.load[k]);
         if let Some((k0, td0, x0)) = last_touchdown {
@@ -92,49 +93,61 @@ fn foot_swing_starts_and_lands_at_rest_and_clears_the_ground() {
     assert!((mid[1] - (0.5 * (0.08 + 0.077) + 0.05)).abs() < 1e-12, "mid-swing height {}", mid[1]);
 }
 
-fn walk_options(speed: f64, leg_angle: f64, seconds: f64) -> WalkOptions {
-    WalkOptions { scenario: Scenario::Walk { speed, rest_length: 1.25, leg_angle }, duration_s: seconds, ..WalkOptions::default() }
+fn walk_options(spec: GaitSpec, seconds: f64) -> WalkOptions {
+    WalkOptions { scenario: Scenario::Walk(spec), duration_s: seconds, ..WalkOptions::default() }
 }
 
 #[test]
-fn a_walk_starts_moving_with_the_slip_with_its_feet_still() {
-    let o = walk_options(1.2, 0.3, 1.0);
+fn a_walk_starts_mid_stance_moving_with_the_slip() {
+    let o = walk_options(GaitSpec::default(), 1.0);
     let (_walker, world) = walk::Walker::new(&o).unwrap();
     let (model, d, map) = walk::load_model(&o).unwrap();
     let (q, v) = walk::read_state(&world, &d).unwrap();
     let g = walk::walk_gait(&o).unwrap();
-    let r = g.sample(g.touchdown_s + WALK_START_AFTER_TOUCHDOWN_S);
+    // Gait time 0 is the limit cycle's section: mid single stance on leg 0.
+    let r = g.sample(0.0);
+    assert!(r.foot[0].is_some() && r.foot[1].is_none());
     let (pos, vel) = feedback::torso_state(&d, &map, &q, &v).unwrap();
     for j in 0..2 {
         assert!((pos[j] - r.com[j]).abs() < 1e-6, "HAT COM {pos:?}, SLIP {:?}", r.com);
         assert!((vel[j] - r.vel[j]).abs() < 1e-4, "HAT COM velocity {vel:?}, SLIP {:?}", r.vel);
     }
     assert!(pos[2].abs() < 1e-9 && vel[2].abs() < 1e-4, "torso {pos:?} {vel:?}");
-    for lm in &map.legs {
-        for (body, (c, _)) in [(lm.hindfoot, lm.heel_pad), (lm.forefoot, lm.fore_pad)] {
-            let pv = d.point_velocity(&q, &v, body, &c).unwrap();
-            assert!(pv.norm() < 1e-3, "pad centre of '{}' moves at {pv:?}", model.bodies[body].name);
-        }
-        let ankle = d.point_position(&q, lm.hindfoot, &Point3::origin()).unwrap();
-        assert!(ankle.z > 0.05 && ankle.z < 0.09, "ankle height {}", ankle.z);
+    // The stance foot is planted: its pad centres do not move.
+    let stance = &map.legs[0];
+    for (body, (c, _)) in [(stance.hindfoot, stance.heel_pad), (stance.forefoot, stance.fore_pad)] {
+        let pv = d.point_velocity(&q, &v, body, &c).unwrap();
+        assert!(pv.norm() < 1e-3, "pad centre of '{}' moves at {pv:?}", model.bodies[body].name);
     }
+    // The swing foot is mid-swing: off the ground, and passing the body forward.
+    let swing = &map.legs[1];
+    let (ankle, stance_ankle) = [swing, stance].map(|l| d.point_position(&q, l.hindfoot, &Point3::origin()).unwrap()).into();
+    let ankle_v = d.point_velocity(&q, &v, swing.hindfoot, &Point3::origin()).unwrap();
+    assert!(ankle.z > stance_ankle.z + 0.03, "swing ankle at {}, stance ankle at {}", ankle.z, stance_ankle.z);
+    assert!(ankle_v.x > 2.0 * r.vel[0], "swing ankle at {} m/s, body at {} m/s", ankle_v.x, r.vel[0]);
 }
 
 #[test]
-fn an_unreachable_walking_start_names_the_joint_and_its_limits() {
-    let e = walk::Walker::new(&walk_options(1.2, 0.4, 1.0)).err().expect("a 0.4 rad SLIP at 1.2 m/s needs more dorsiflexion than the URDF allows").to_string();
-    assert!(e.contains("ankle_l") && e.contains("limits"), "{e}");
+fn an_unreachable_walking_start_is_refused_clearly() {
+    let far = GaitSpec { foot_point: 0.3, ..GaitSpec::default() };
+    let e = walk::Walker::new(&walk_options(far, 1.0)).err().expect("an ankle 0.3 m behind the foot point is out of reach").to_string();
+    assert!(e.contains("leg 0 cannot reach its foot point"), "{e}");
+    let bad = GaitSpec { stiffness: -1.0, ..GaitSpec::default() };
+    let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect("a negative stiffness").to_string();
+    assert!(e.contains("stiffness") && e.contains("-1"), "{e}");
 }
 
 #[test]
-fn double_stance_tracks_the_slip_reference() {
-    // Measured: the SLIP's first double stance (0.35 s at 0.7 m/s) is tracked within
-    // 1.6 mm; the walk falls in the swing that follows (see `control::walk`).
-    let s = walk::run(&walk_options(0.7, 0.3, 0.3)).unwrap();
+fn the_first_step_tracks_the_slip_reference() {
+    // Measured: from mid-stance through touchdown, double stance and the trailing leg's
+    // lift-off (0.24 s) the HAT COM stays within 3.4 mm of the SLIP; the next single
+    // stance loses it (14 mm by 0.3 s) and the walk falls (see `control::walk`).
+    let s = walk::run(&walk_options(GaitSpec::default(), 0.24)).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
-    assert!(s.max_com_tracking_error_m < 0.002, "COM error {} m", s.max_com_tracking_error_m);
-    assert!(s.max_torso_error_rad < 0.005, "torso error {} rad", s.max_torso_error_rad);
-    assert!(s.max_saturation_nm == 0.0, "saturated by {} N m", s.max_saturation_nm);
+    assert_eq!(s.steps_completed, 1);
+    assert!(s.double_stance_phases >= 2);
+    assert!(s.max_com_tracking_error_m < 0.005, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.02, "torso error {} rad", s.max_torso_error_rad);
 }
 
 #[test]

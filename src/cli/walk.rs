@@ -1,7 +1,7 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
-//! cycle from a start in motion: experimental, it falls in its first swing (see
+//! cycle from a start in motion: experimental, one step and then it falls (see
 //! `control::walk` for what was measured).
 
 use std::io::Write;
@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
+use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
 
 use super::output::OutputArgs;
@@ -20,19 +21,25 @@ pub struct WalkArgs {
     pub model: Option<PathBuf>,
     /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
     /// stops; 2 or more walk on the SLIP's limit cycle from a start in motion
-    /// (experimental: it falls in its first swing).
+    /// (experimental: one step, then it falls).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
-    #[arg(long, default_value_t = 1.2)]
+    #[arg(long, default_value_t = GaitSpec::default().speed)]
     pub speed: f64,
-    /// Rest length of the SLIP leg, HAT COM to ground (m), for `--steps` 2 or more.
-    #[arg(long, default_value_t = 1.25)]
+    /// SLIP leg rest length, HAT COM to ground (m), for `--steps` 2 or more.
+    #[arg(long, default_value_t = GaitSpec::default().rest_length)]
     pub slip_rest_length: f64,
-    /// Angle between the SLIP's legs at touchdown (rad), for `--steps` 2 or more: it sets
-    /// the step length.
-    #[arg(long, default_value_t = 0.3)]
+    /// SLIP leg stiffness (N/m), for `--steps` 2 or more.
+    #[arg(long, default_value_t = GaitSpec::default().stiffness)]
+    pub slip_stiffness: f64,
+    /// Angle between the SLIP's legs at touchdown (rad), for `--steps` 2 or more: with the
+    /// stiffness it sets the step length and the double-stance time.
+    #[arg(long, default_value_t = GaitSpec::default().leg_angle)]
     pub slip_leg_angle: f64,
+    /// Where the SLIP's foot point sits on the flat foot, ahead of the ankle (m).
+    #[arg(long, default_value_t = GaitSpec::default().foot_point)]
+    pub slip_foot_point: f64,
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -65,7 +72,13 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             if !(a.speed.is_finite() && a.speed > 0.0) {
                 anyhow::bail!("--speed {}: must be a positive speed in m/s", a.speed);
             }
-            let scenario = Scenario::Walk { speed: a.speed, rest_length: a.slip_rest_length, leg_angle: a.slip_leg_angle };
+            let scenario = Scenario::Walk(GaitSpec {
+                speed: a.speed,
+                rest_length: a.slip_rest_length,
+                stiffness: a.slip_stiffness,
+                leg_angle: a.slip_leg_angle,
+                foot_point: a.slip_foot_point,
+            });
             let gait = walk::walk_gait(&WalkOptions { scenario, ..WalkOptions::default() })?;
             WalkOptions { scenario, duration_s: n as f64 * gait.period() + 0.1, ..WalkOptions::default() }
         }

@@ -113,14 +113,44 @@ impl SlipGait {
     }
 }
 
-/// The walking SLIP for a model whose HAT has mass `hat_mass`: the thesis's leg
-/// stiffness (k = 13 kN/m, Sec. 5.3) with rest length `rest_length` and the swing leg
-/// placed `phi` rad ahead of the stance leg (the thesis's 0.6 rad gives a 0.73–0.79 m
-/// step at 1.2 m/s).
-pub fn walking_slip(hat_mass: f64, rest_length: f64, phi: f64) -> SlipParams {
-    let mut p = SlipParams::thesis();
-    p.mass = hat_mass;
-    p.rest_length = rest_length;
-    p.placement = crate::reduced::slip::LegPlacement::RelativeToStance { phi };
-    p
+/// What a walk on the SLIP is asked for: the SLIP (its speed, leg rest length, stiffness
+/// and leg spread, which set step length and timing) and where its foot point sits on
+/// the model's flat foot.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GaitSpec {
+    /// Mean forward speed (m/s).
+    pub speed: f64,
+    /// Leg rest length, HAT COM to ground (m).
+    pub rest_length: f64,
+    /// Leg stiffness (N/m).
+    pub stiffness: f64,
+    /// Angle between the legs at touchdown (rad, the thesis's φ_SW).
+    pub leg_angle: f64,
+    /// The SLIP's foot point ahead of the model's ankle joint (m).
+    pub foot_point: f64,
+}
+
+impl Default for GaitSpec {
+    /// 1.2 m/s with a stiff SLIP leg (35 kN/m, the thesis's walking SLIP has 13 kN/m,
+    /// Sec. 5.3), a 0.4 rad leg spread and the foot point 15 mm ahead of the ankle: a
+    /// 0.51 m step of 0.42 s with a 0.05 s double stance and a 0.375 s swing, the one
+    /// setting found in a scan of rest length, stiffness, leg spread and foot point in which a
+    /// flat-footed sagittal11 keeps its ankle under 0.48 rad (limit 0.52) and its knees
+    /// flexed through the whole stance. Softer legs lengthen the double stance, and with it
+    /// the hip's travel over the planted foot, past what the ankle allows.
+    fn default() -> Self {
+        GaitSpec { speed: 1.2, rest_length: 1.28, stiffness: 35_000.0, leg_angle: 0.4, foot_point: 0.015 }
+    }
+}
+
+impl GaitSpec {
+    /// The walking SLIP for a model whose HAT has mass `hat_mass`.
+    pub fn slip(&self, hat_mass: f64) -> SlipParams {
+        let mut p = SlipParams::thesis();
+        p.mass = hat_mass;
+        p.rest_length = self.rest_length;
+        p.stiffness = self.stiffness;
+        p.placement = crate::reduced::slip::LegPlacement::RelativeToStance { phi: self.leg_angle };
+        p
+    }
 }

@@ -29,9 +29,10 @@
 //!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
 //!   `walk::Walker` in a Bevy app.
 //! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`) is experimental: from a
-//!   start in motion the first double stance tracks the SLIP within 1.6 mm, then the
-//!   model falls in its first swing (flat feet limit the step, and the short step
-//!   leaves 0.14–0.15 s to swing; see [`walk`]). The FPE stopping step is not written.
+//!   start in motion at mid-stance the first step (single stance, touchdown, double
+//!   stance, lift-off) tracks the SLIP within 3.4 mm, then the next stance foot rocks
+//!   heel to toe and the model falls after 3 touchdowns: with the torso pitch held the
+//!   swing leg's reaction needs a COP outside the foot (see [`walk`]). The FPE stopping step is not written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks

@@ -62,37 +62,44 @@
 //!   the swing ends with the heel 3 mm into the ground, where the soft point
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
-//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]): **experimental, falls
-//!   in its first swing.** The walk starts in motion 20 ms after a SLIP touchdown (both
-//!   feet flat on their foot points, the HAT COM at the SLIP mass with its velocity,
-//!   `World::set_robot_joint_rates`), the torso tracks the SLIP's COM, velocity and
-//!   acceleration, the double-stance shares are the SLIP legs' vertical forces (zero at
-//!   the SLIP's touchdown and lift-off, so the hand-over is continuous), the trailing
-//!   leg is released when the SLIP lifts it, and it swings along a world-space ankle
-//!   path ([`swing::FootSwing`]) to the SLIP's next foot point, landing flat at the
-//!   SLIP's touchdown time. Measured (`gaitlab walk --steps 20 --speed 0.7`): the first
-//!   double stance (0.35 s) tracks the SLIP within 1.6 mm with torques under 130 N m;
-//!   at lift-off the hip torques jump to ±1280 N m and the model falls 0.23 s later. Two
-//!   reasons, both kinematic: (1) flat feet limit the step. The trailing ankle needs
-//!   more dorsiflexion than the URDF's 0.52 rad from mid double stance on: with SLIP
-//!   leg angles 0.35–0.5 rad (0.43–0.61 m steps) the start pose itself is refused
-//!   (0.52–0.74 rad), and during stance the trailing foot rolls onto its forefoot (0.14
-//!   rad at release). (2) Short steps leave no time to swing: with the 0.3 rad leg
-//!   angle that fits (0.37 m step), the SLIP's swing lasts 0.146 s at 1.2 m/s (step
-//!   0.31 s, double stance 0.16 s) and 0.138 s at 0.7 m/s, so the swing reference asks
-//!   for hip rates of 15–17 rad/s; humans swing for about 0.4 s. Walking this model on
-//!   the SLIP needs the heel-off and toe-off of the LASLIP (Sec. 5.4): a trailing foot
-//!   that rolls onto its forefoot lengthens the leg, allowing the longer step and hence
-//!   the longer swing. Tried and not kept: that heel rise in double stance alone (the
-//!   trailing foot a `LegTask::Rolling` about its forefoot pad from the moment its heel
-//!   unloaded, turned 0.35 rad heel-up by the SLIP's lift-off) with the longer steps it
-//!   should allow (leg angle 0.4–0.5 rad, rest length 1.28–1.30 m, 0.50–0.65 m steps):
-//!   none walked. The trailing ankle starts the double stance at its 0.51–0.52 rad limit
-//!   (the heel has to rise in single stance already, where the control model is square
-//!   and has no row for the foot's angle), the pad loads chattered between 0 and
-//!   3300 N from the first double stance, and at the 0.3 rad angle it fell at 0.59 s
-//!   instead of 0.61 s. Rolling the trailing foot about its forefoot while both its
-//!   pads were still loaded broke even the double stance that works flat-footed.
+//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]): **experimental: one
+//!   step, then it falls.** The walk starts in motion at mid single stance (the limit
+//!   cycle's section): the stance foot flat on its foot point, the HAT COM at the SLIP
+//!   mass with its velocity, the other leg mid-swing on its path, all joint rates set
+//!   (`World::set_robot_joint_rates`). The torso tracks the SLIP's COM, velocity and
+//!   acceleration; the double-stance shares are the SLIP legs' vertical forces (zero at
+//!   the SLIP's touchdown and lift-off, so the hand-over is continuous); the trailing
+//!   leg is released when the SLIP lifts it and swings along a world-space ankle path
+//!   ([`swing::FootSwing`]) to the SLIP's next foot point, landing flat at the SLIP's
+//!   touchdown time. The default [`GaitSpec`] is a stiff SLIP (35 kN/m, 0.4 rad leg
+//!   spread: a 0.51 m step of 0.42 s with a 0.047 s double stance and a 0.375 s
+//!   swing), the one setting found that the flat-footed model can follow kinematically
+//!   (see [`GaitSpec`]). Measured (`gaitlab walk --steps 20 --json`, and
+//!   `tests/control_gait.rs`):
+//!   - the first single stance tracks the SLIP within 2.1 mm, and through touchdown,
+//!     double stance and the trailing leg's lift-off (0.24 s) within 3.4 mm; but the
+//!     landing asks for torques beyond the limits (saturated by up to 1122 N m);
+//!   - in the next single stance the new stance foot rocks from heel (up to 1926 N on
+//!     the heel pad, forefoot unloaded) to toe and off the ground: the COM error grows to
+//!     14 mm by 0.3 s, and the model falls at 1.25 s after 3 touchdowns.
+//!   - Why: the torso tasks need a centre of pressure the foot cannot give. The control
+//!     model's solution puts it 0.28 m ahead of the ankle at the start, where the toe
+//!     pad is 0.10 m ahead: with the torso pitch held, the fast swing leg's reaction
+//!     (≈ 2.9 kg m² leg inertia about the hip, ≈ 75 rad/s²) must come from the ground.
+//!     Tried and not kept: when that COP leaves the foot, hold it at the pad edge in
+//!     place of the torso-angle task (the COP manipulation of Fig. 7.2); the foot
+//!     flipped within 0.1 s. A controller that ranks the COM above the torso angle
+//!     with the COP bounded (a QP, or the stance controller of `stepping::stance`)
+//!     is the next thing to try.
+//!   - Before the stiff SLIP, with the thesis's 13 kN/m: flat feet limited the step (the
+//!     trailing ankle needs more than the URDF's 0.52 rad dorsiflexion from mid double
+//!     stance on, at leg spreads of 0.35–0.5 rad, 0.43–0.61 m steps), and the step that
+//!     fitted (0.3 rad, 0.37 m) left a 0.146 s swing at 1.2 m/s. A start 20 ms after
+//!     a touchdown tracked the first double stance at 0.7 m/s within 1.6 mm and then
+//!     fell in its first swing. A heel rise in double stance was tried too (the trailing foot a
+//!     `LegTask::Rolling` about its forefoot pad once its heel unloaded, 0.35 rad
+//!     heel-up by the SLIP's lift-off, with 0.50–0.65 m steps). None walked: the loads
+//!     chattered between 0 and 3300 N from the first double stance.
 //!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
@@ -115,7 +122,7 @@ use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
-use super::gait::{SlipGait, walking_slip};
+use super::gait::{GaitSpec, SlipGait};
 use super::swing::{self, FootSwing, SwingTrajectory};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
@@ -138,17 +145,16 @@ pub enum Scenario {
     /// the new base of support over `shift_s` (gait initiation and
     /// termination in one step).
     Step { leg: usize, release_s: f64, unload_s: f64, swing_s: f64, step_length: f64, shift_s: f64 },
-    /// Walk on the SLIP's limit cycle at `speed` (m/s) with SLIP rest length
-    /// `rest_length` (m), started mid double stance already at speed (both feet flat on
-    /// their foot points, the body moving with the SLIP mass).
-    Walk { speed: f64, rest_length: f64, leg_angle: f64 },
+    /// Walk on the SLIP's limit cycle, started early in a double stance already at speed
+    /// (both feet flat on their foot points, the body moving with the SLIP mass).
+    Walk(GaitSpec),
 }
 
 impl Scenario {
     /// `(leg, release_s, unload_s, swing_s)` of a scenario that lifts a leg.
     fn lift(&self) -> Option<(usize, f64, f64, f64)> {
         match *self {
-            Scenario::Stand | Scenario::Walk { .. } => None,
+            Scenario::Stand | Scenario::Walk(_) => None,
             Scenario::OneLeg { leg, release_s, unload_s, swing_s, .. } | Scenario::Step { leg, release_s, unload_s, swing_s, .. } => {
                 Some((leg, release_s, unload_s, swing_s))
             }
@@ -434,6 +440,7 @@ pub fn flat_foot_angle(model: &Model, d: &Dynamics) -> Result<f64> {
 /// SLIP onto the legs, and the current foot swing.
 #[derive(Clone, Debug)]
 struct GaitPlan {
+    spec: GaitSpec,
     gait: SlipGait,
     /// Gait time at simulated time zero.
     t0: f64,
@@ -447,8 +454,6 @@ struct GaitPlan {
 struct FootGeometry {
     /// Hip joint relative to the HAT COM with the torso upright (x, z).
     hip_offset: [f64; 2],
-    /// The foot point (middle of the two pad bottoms) ahead of the ankle joint, flat foot.
-    ankle_to_mid: f64,
     /// Ankle joint above the pad bottoms, flat foot.
     ankle_height: f64,
     /// Static pad compression when standing on both feet.
@@ -467,17 +472,17 @@ impl GaitPlan {
             let g = self.gait.sample(tt + self.t0);
             let hip = [g.com[0] + geo.hip_offset[0], g.com[1] + geo.hip_offset[1]];
             let [x, z, angle] = fs.pose(tt);
-            swing::leg_ik(x - hip[0], z - hip[1], 0.0, angle, self.legs.0, self.legs.1)
+            // A foot just out of reach (the trailing foot at lift-off, a few mm beyond
+            // the reference hip's reach) is aimed at the nearest point the leg reaches.
+            let (dx, dz) = (x - hip[0], z - hip[1]);
+            let scale = (0.999 * (self.legs.0 + self.legs.1) / dx.hypot(dz)).min(1.0);
+            swing::leg_ik(dx * scale, dz * scale, 0.0, angle, self.legs.0, self.legs.1)
         };
         let (a, b, c) = (at(t - h)?, at(t)?, at(t + h)?);
         Some(swing::JointReference { q: b, qd: [0, 1, 2].map(|j| (c[j] - a[j]) / (2.0 * h)), qdd: [0, 1, 2].map(|j| (c[j] - 2.0 * b[j] + a[j]) / (h * h)) })
     }
 }
 
-/// A walk starts this long after the SLIP's touchdown (s): early in double stance the
-/// trailing foot can still be flat within the ankle's dorsiflexion limit, which from
-/// mid double stance on it cannot at any speed and step length that was tried.
-pub const WALK_START_AFTER_TOUCHDOWN_S: f64 = 0.02;
 /// The swing foot aims its pads this far below the ground, so contact is made just
 /// before the swing ends, at low speed (m).
 const SWING_LANDING_DEPTH: f64 = 0.003;
@@ -497,16 +502,13 @@ fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose)
     let com = d.point_position(&q, map.hat, &map.hat_com)?;
     let hip = d.point_position(&q, lm.bodies[0], &Point3::origin())?;
     let ankle = d.point_position(&q, lm.hindfoot, &Point3::origin())?;
-    let mut bottoms = Vec::new();
+    let mut low = f64::INFINITY;
     for b in [lm.hindfoot, lm.forefoot] {
         for pad in &model.bodies[b].pads {
-            let c = d.point_position(&q, b, &pad.center)?;
-            bottoms.push([c.x, c.z - pad.radius]);
+            low = low.min(d.point_position(&q, b, &pad.center)?.z - pad.radius);
         }
     }
-    let mid = bottoms.iter().map(|b| b[0]).sum::<f64>() / bottoms.len() as f64;
-    let low = bottoms.iter().map(|b| b[1]).fold(f64::INFINITY, f64::min);
-    Ok(FootGeometry { hip_offset: [hip.x - com.x, hip.z - com.z], ankle_to_mid: mid - ankle.x, ankle_height: ankle.z - low, depth: -low })
+    Ok(FootGeometry { hip_offset: [hip.x - com.x, hip.z - com.z], ankle_height: ankle.z - low, depth: -low })
 }
 
 /// Hip, knee and ankle angles that put a leg's ankle at `ankle` with the hip at `hip`,
@@ -518,8 +520,9 @@ fn flat_leg(legs: (f64, f64), flat_angle: f64, hip: [f64; 2], ankle: [f64; 2]) -
 /// The start of a walk: early in a double stance of the gait, the HAT COM at the SLIP mass with
 /// its velocity, torso upright and still, both feet flat on their foot points with the
 /// standing pad compression and at rest. Returns the pose and the joint rates.
-fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64) -> Result<(StartPose, Vec<(String, f64)>)> {
-    let g = plan.gait.sample(plan.t0);
+fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64) -> Result<WalkingStart> {
+    let (gait, t0) = (&plan.gait, plan.t0);
+    let g = gait.sample(t0);
     let geo = plan.geometry;
     let mut start = StartPose::default();
     let mut q = d.neutral_configuration();
@@ -528,19 +531,48 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     start.joints.insert("base_z".into(), g.com[1] - com.z);
     let hip = |c: [f64; 2]| [c[0] + geo.hip_offset[0], c[1] + geo.hip_offset[1]];
     let mut rates = vec![("base_x".to_string(), g.vel[0]), ("base_z".to_string(), g.vel[1])];
+    // One foot carries the weight in single stance: about √2 the two-foot compression
+    // (a sphere cap's volume grows as the depth squared).
+    let stance_depth = if g.foot.iter().all(Option::is_some) { geo.depth } else { geo.depth * std::f64::consts::SQRT_2 };
+    let mut swing = None;
     for k in 0..2 {
-        let foot = g.foot[k].ok_or_else(|| ControlError::Model("the walk must start in double stance".into()))?;
-        let ankle = [foot - geo.ankle_to_mid, geo.ankle_height - geo.depth];
-        let at = |dt: f64| {
-            let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
-            flat_leg(plan.legs, flat_angle, hip(c), ankle)
-                .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
+        let (now, rate) = match g.foot[k] {
+            Some(foot) => {
+                let ankle = [foot - plan.spec.foot_point, geo.ankle_height - stance_depth];
+                let at = |dt: f64| {
+                    let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
+                    flat_leg(plan.legs, flat_angle, hip(c), ankle)
+                        .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
+                };
+                let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
+                (now, [0, 1, 2].map(|j| (after[j] - before[j]) / 2e-4))
+            }
+            None => {
+                // Mid-swing: on the path from its last foot point to its next one.
+                let (t_td, x_td) = gait.next_touchdown(t0, k);
+                let mut t_lo = gait.next_liftoff(t0 - 2.0 * gait.period(), k);
+                while gait.next_liftoff(t_lo, k) < t0 {
+                    t_lo = gait.next_liftoff(t_lo, k);
+                }
+                let x_lo = x_td - 2.0 * gait.length();
+                let fp = plan.spec.foot_point;
+                let fs = FootSwing::new(
+                    t_lo - t0,
+                    t_td - t_lo,
+                    [x_lo - fp, geo.ankle_height - geo.depth, flat_angle],
+                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, flat_angle],
+                    SWING_CLEARANCE,
+                );
+                swing = Some((k, fs));
+                let with = GaitPlan { swing, ..plan.clone() };
+                let r = with.swing_reference(0.0, 1e-4).ok_or_else(|| ControlError::Model(format!("walking start: swing leg {k} out of reach")))?;
+                (r.q, r.qd)
+            }
         };
-        let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
         for j in 0..3 {
             let name = feedback::LEG_JOINTS[k][j];
             start.joints.insert(name.to_string(), now[j]);
-            rates.push((name.to_string(), (after[j] - before[j]) / 2e-4));
+            rates.push((name.to_string(), rate[j]));
         }
     }
     // Check that the pose puts the HAT COM where the gait is (the legs do not move it).
@@ -553,7 +585,14 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     if (placed.x - g.com[0]).abs() > 1e-9 || (placed.z - g.com[1]).abs() > 1e-9 {
         return Err(ControlError::Model(format!("walking start: HAT COM placed at ({:.4}, {:.4}), gait at ({:.4}, {:.4})", placed.x, placed.z, g.com[0], g.com[1])));
     }
-    Ok((start, rates))
+    Ok(WalkingStart { pose: start, rates, swing })
+}
+
+/// Where and how a walk starts: the pose, the joint rates, and the swing under way.
+struct WalkingStart {
+    pose: StartPose,
+    rates: Vec<(String, f64)>,
+    swing: Option<(usize, FootSwing)>,
 }
 
 /// The SLIP gait a [`Scenario::Walk`] follows (an error for other scenarios).
@@ -563,10 +602,15 @@ pub fn walk_gait(o: &WalkOptions) -> Result<SlipGait> {
 }
 
 fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
-    let Scenario::Walk { speed, rest_length, leg_angle } = *scenario else {
+    let Scenario::Walk(spec) = *scenario else {
         return Err(ControlError::Model("not a walking scenario".into()));
     };
-    Ok(SlipGait::new(&walking_slip(map.hat_mass, rest_length, leg_angle), speed, 0, 0.0)?)
+    for (name, value) in [("speed", spec.speed), ("rest_length", spec.rest_length), ("stiffness", spec.stiffness), ("leg_angle", spec.leg_angle)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(ControlError::BadOption { name: format!("walk {name}"), value });
+        }
+    }
+    Ok(SlipGait::new(&spec.slip(map.hat_mass), spec.speed, 0, 0.0)?)
 }
 
 /// Runs a scenario; see the module docs for what works.
@@ -616,11 +660,16 @@ impl Walker {
         let mut rates = Vec::new();
         let mut machine = PhaseMachine::standing();
         let plan = match o.scenario {
-            Scenario::Walk { .. } => {
+            Scenario::Walk(spec) => {
                 let gait = gait_of(&o.scenario, &map)?;
-                let plan = GaitPlan { t0: gait.touchdown_s + WALK_START_AFTER_TOUCHDOWN_S, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
-                (start, rates) = walking_start(&plan, &d, &map, flat_angle)?;
-                machine.phase = Phase::Double { leading: Some(1 - plan.gait.first) };
+                // Gait time 0 is mid single stance on leg `first` (the limit cycle's section).
+                let mut plan = GaitPlan { spec, t0: 0.0, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
+                let w = walking_start(&plan, &d, &map, flat_angle)?;
+                (start, rates, plan.swing) = (w.pose, w.rates, w.swing);
+                machine.phase = match plan.swing {
+                    Some((k, _)) => Phase::Single { stance: 1 - k },
+                    None => Phase::Double { leading: Some(1 - plan.gait.first) },
+                };
                 Some(plan)
             }
             _ => None,
@@ -797,13 +846,13 @@ impl Walker {
                         // Clearance: extra hip and knee flexion mid-swing.
                         *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.35, -0.8, 0.25])));
                     }
-                    Scenario::Walk { .. } => {
+                    Scenario::Walk(_) => {
                         let p = plan.as_mut().expect("a walk has a gait plan");
                         let tg = t + p.t0;
                         let (t_td, foot) = p.gait.next_touchdown(tg, leg);
                         let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
-                        let to = [foot - p.geometry.ankle_to_mid, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
+                        let to = [foot - p.spec.foot_point, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
                         p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
                     }
                     Scenario::Stand => {}
@@ -882,7 +931,8 @@ impl Walker {
 
         let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
         let vc = feedback::project_velocity(d, map, &q, &v, &legs)?;
-        let sol = match feedback::solve(d, map, &q, &vc, acc, &legs, sharing) {
+        let solved = feedback::solve(d, map, &q, &vc, acc, &legs, sharing);
+        let sol = match solved {
             Ok(sol) => sol,
             Err(e) => {
                 s.stop_reason = Some(format!("controller failed at t = {t:.3} s: {e}"));
