@@ -68,16 +68,21 @@ fn one_step_writes_json_grf_csv_and_recording() {
 
 #[test]
 fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
-    // The SLIP walk is experimental: one step, then it falls (see `control::walk`).
-    // What must hold is that it says so, with the gait it tried to follow.
+    // Five steps on the default SLIP gait, with the gait it followed.
     let out = gaitlab().args(["walk", "--steps", "5", "--json"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let gait = &json["slip_gait"];
     let (length, period) = (gait["step_length_m"].as_f64().unwrap(), gait["step_period_s"].as_f64().unwrap());
-    assert!((length / period - 1.2).abs() < 1e-6, "the default speed is 1.2 m/s: {gait}");
+    assert!((length / period - 0.6).abs() < 1e-6, "the default speed is 0.6 m/s: {gait}");
     let swing = gait["swing_s"].as_f64().unwrap();
     assert!((swing + gait["double_stance_s"].as_f64().unwrap() - period).abs() < 1e-9);
+    assert_eq!(json["steps_completed"], 5, "{json}");
+    assert_eq!(json["fell"], false);
+    // At 1.2 m/s the walk falls, and says so.
+    let out = gaitlab().args(["walk", "--steps", "20", "--speed", "1.2", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     if json["fell"].as_bool().unwrap() {
         assert!(json["stop_reason"].as_str().unwrap().contains("fell at t ="), "{json}");
     }
@@ -88,7 +93,8 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     let out = gaitlab().args(["walk", "--steps", "5", "--slip-foot-point", "0.3"]).output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.matches("leg 0 cannot reach its foot point").count(), 1, "said once: {err}");
+    let (limits, reach) = (err.matches("outside the limits").count(), err.matches("cannot reach").count());
+    assert!(limits + reach == 1 && err.contains("ankle") || reach == 1, "one clear cause, said once: {err}");
     let out = gaitlab().args(["walk", "--model", "/no/such/model.urdf"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));

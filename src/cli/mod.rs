@@ -38,7 +38,7 @@ pub enum Command {
     /// Quiet standing of the 3D humanoid on its pads.
     Stand(stepping::StandArgs),
     /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
-    /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the SLIP (experimental: one step, then it falls).
+    /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the SLIP (20 steps at the default 0.6 m/s; it falls at 1.2 m/s).
     Walk(walk::WalkArgs),
 }
 

@@ -131,15 +131,16 @@ pub struct GaitSpec {
 }
 
 impl Default for GaitSpec {
-    /// 1.2 m/s with a stiff SLIP leg (35 kN/m, the thesis's walking SLIP has 13 kN/m,
-    /// Sec. 5.3), a 0.4 rad leg spread and the foot point 15 mm ahead of the ankle: a
-    /// 0.51 m step of 0.42 s with a 0.05 s double stance and a 0.375 s swing, the one
-    /// setting found in a scan of rest length, stiffness, leg spread and foot point in which a
-    /// flat-footed sagittal11 keeps its ankle under 0.48 rad (limit 0.52) and its knees
-    /// flexed through the whole stance. Softer legs lengthen the double stance, and with it
-    /// the hip's travel over the planted foot, past what the ankle allows.
+    /// The gait `sagittal11` walks: 0.6 m/s on a stiff SLIP leg (35 kN/m; the thesis's
+    /// walking SLIP has 13 kN/m, Sec. 5.3) of rest length 1.25 m with a 0.3 rad leg
+    /// spread (a 0.37 m step of 0.62 s, 0.115 s of double stance, a 0.505 s swing), the
+    /// foot point 95 mm ahead of the ankle (the middle of the pads is 63 mm ahead). Found
+    /// by a scan of speed (0.6–1.2 m/s), stiffness, spread, rest length and foot point:
+    /// softer legs lengthen the double stance and with it the hip's travel over the planted
+    /// foot, past the ankle's 0.52 rad dorsiflexion; faster gaits shorten the swing.
+    /// Neighbouring settings fall after 1.5–7.4 s (see `control::walk`).
     fn default() -> Self {
-        GaitSpec { speed: 1.2, rest_length: 1.28, stiffness: 35_000.0, leg_angle: 0.4, foot_point: 0.015 }
+        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095 }
     }
 }
 

@@ -28,11 +28,11 @@
 //!   both feet leave flat at once. `gaitlab walk` runs standing and this
 //!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
 //!   `walk::Walker` in a Bevy app.
-//! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`) is experimental: from a
-//!   start in motion at mid-stance the first step (single stance, touchdown, double
-//!   stance, lift-off) tracks the SLIP within 3.4 mm, then the next stance foot rocks
-//!   heel to toe and the model falls after 3 touchdowns: with the torso pitch held the
-//!   swing leg's reaction needs a COP outside the foot (see [`walk`]). The FPE stopping step is not written.
+//! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`): from a start in motion at
+//!   mid-stance, 20 steps at 0.6 m/s, each through a double stance, the HAT COM within
+//!   6 mm of the SLIP, at one setting; its neighbours fall after 1.5–7.4 s, the commanded
+//!   hip torques exceed their limits in 4 % of the steps, and at 1.2 m/s it does not
+//!   walk (see [`walk`]). The FPE stopping step is not written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks
@@ -112,5 +112,14 @@ impl Gains {
     pub fn sampled() -> Self {
         let t = Self::thesis();
         Gains { kx: 100.0, dx: 20.0, ky: 100.0, dy: 20.0, ktheta: 400.0, dtheta: 40.0, ..t }
+    }
+
+    /// [`Gains::sampled`] with the vertical COM damping doubled (ζ = 2): walking on the
+    /// SLIP excites the body's bounce on its pads (≈ 14 Hz, unmodelled by the pinned
+    /// feet of the control model), and at ζ = 1 the stance foot's load grew into a
+    /// 0–2000 N oscillation after 14 steps at 0.6 m/s; at ζ = 2 the same walk goes on
+    /// past 23 steps (ζ = 1.5 and 2.5 fell after 11 and 18 touchdowns).
+    pub fn walking() -> Self {
+        Gains { dy: 40.0, ..Self::sampled() }
     }
 }

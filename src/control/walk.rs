@@ -62,44 +62,57 @@
 //!   the swing ends with the heel 3 mm into the ground, where the soft point
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
-//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]): **experimental: one
-//!   step, then it falls.** The walk starts in motion at mid single stance (the limit
-//!   cycle's section): the stance foot flat on its foot point, the HAT COM at the SLIP
-//!   mass with its velocity, the other leg mid-swing on its path, all joint rates set
-//!   (`World::set_robot_joint_rates`). The torso tracks the SLIP's COM, velocity and
-//!   acceleration; the double-stance shares are the SLIP legs' vertical forces (zero at
-//!   the SLIP's touchdown and lift-off, so the hand-over is continuous); the trailing
-//!   leg is released when the SLIP lifts it and swings along a world-space ankle path
-//!   ([`swing::FootSwing`]) to the SLIP's next foot point, landing flat at the SLIP's
-//!   touchdown time. The default [`GaitSpec`] is a stiff SLIP (35 kN/m, 0.4 rad leg
-//!   spread: a 0.51 m step of 0.42 s with a 0.047 s double stance and a 0.375 s
-//!   swing), the one setting found that the flat-footed model can follow kinematically
-//!   (see [`GaitSpec`]). Measured (`gaitlab walk --steps 20 --json`, and
-//!   `tests/control_gait.rs`):
-//!   - the first single stance tracks the SLIP within 2.1 mm, and through touchdown,
-//!     double stance and the trailing leg's lift-off (0.24 s) within 3.4 mm; but the
-//!     landing asks for torques beyond the limits (saturated by up to 1122 N m);
-//!   - in the next single stance the new stance foot rocks from heel (up to 1926 N on
-//!     the heel pad, forefoot unloaded) to toe and off the ground: the COM error grows to
-//!     14 mm by 0.3 s, and the model falls at 1.25 s after 3 touchdowns.
-//!   - Why: the torso tasks need a centre of pressure the foot cannot give. The control
-//!     model's solution puts it 0.28 m ahead of the ankle at the start, where the toe
-//!     pad is 0.10 m ahead: with the torso pitch held, the fast swing leg's reaction
-//!     (≈ 2.9 kg m² leg inertia about the hip, ≈ 75 rad/s²) must come from the ground.
-//!     Tried and not kept: when that COP leaves the foot, hold it at the pad edge in
-//!     place of the torso-angle task (the COP manipulation of Fig. 7.2); the foot
-//!     flipped within 0.1 s. A controller that ranks the COM above the torso angle
-//!     with the COP bounded (a QP, or the stance controller of `stepping::stance`)
-//!     is the next thing to try.
-//!   - Before the stiff SLIP, with the thesis's 13 kN/m: flat feet limited the step (the
-//!     trailing ankle needs more than the URDF's 0.52 rad dorsiflexion from mid double
-//!     stance on, at leg spreads of 0.35–0.5 rad, 0.43–0.61 m steps), and the step that
-//!     fitted (0.3 rad, 0.37 m) left a 0.146 s swing at 1.2 m/s. A start 20 ms after
-//!     a touchdown tracked the first double stance at 0.7 m/s within 1.6 mm and then
-//!     fell in its first swing. A heel rise in double stance was tried too (the trailing foot a
-//!     `LegTask::Rolling` about its forefoot pad once its heel unloaded, 0.35 rad
-//!     heel-up by the SLIP's lift-off, with 0.50–0.65 m steps). None walked: the loads
-//!     chattered between 0 and 3300 N from the first double stance.
+//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks 20 steps at
+//!   0.6 m/s at one setting; fragile; does not walk at 1.2 m/s.** The walk starts in
+//!   motion at mid single stance (the limit cycle's section): the stance foot flat on its
+//!   foot point, the HAT COM at the SLIP mass with its velocity, the other leg mid-swing
+//!   on its path, all joint rates set (`World::set_robot_joint_rates`). The torso tracks
+//!   the SLIP's COM, velocity and acceleration; the double-stance shares are the SLIP
+//!   legs' vertical forces (zero at the SLIP's touchdown and lift-off, so the hand-over
+//!   is continuous); the trailing leg is released when the SLIP lifts it and swings along
+//!   a world-space ankle path ([`swing::FootSwing`]) to the SLIP's next foot point,
+//!   landing flat at the SLIP's touchdown time. [`WalkOptions::walk`] uses
+//!   [`Gains::walking`] (the vertical COM damping doubled). Measured
+//!   (`gaitlab walk --steps 20 --json --grf-csv F`, `tests/control_gait.rs`) at the
+//!   default [`GaitSpec`] (0.6 m/s, 35 kN/m, 0.3 rad, rest length 1.25 m, foot point
+//!   95 mm ahead of the ankle: a 0.37 m step of 0.62 s):
+//!   - 20 steps, each through a double stance (21 double stances, no fall); HAT COM
+//!     within 6.0 mm of the SLIP (RMS 1.7 mm); torso within 0.0098 rad; pads compressed
+//!     at most 22.2 mm (heel) and 11.9 mm (forefoot), under their 22.8 and 13.2 mm
+//!     thickness; the mean vertical GRF over 17 whole steps equals body weight within 1 %.
+//!   - Torques: medians 31 (hip), 49 (knee), 10 (ankle) N m, 95th percentiles 200, 160,
+//!     97 N m, but the commanded hip torque exceeds its 240 N m limit in 4.4 % of the
+//!     control steps (up to 1212 N m, saturated by the world), mostly in the 70–90 ms
+//!     before the trailing leg's lift-off and right after each phase change.
+//!   - GRF: the smoothed vertical force of a full stance has two humps (≈ 1.3–1.7 W at
+//!     20–30 % of stance, a 0.4–0.8 W valley, ≈ 1.15 W at 66 %), but with landing spikes
+//!     of 2–4 W and the landing foot bouncing off its pads for 0.14 s in some steps.
+//!   - Fragile: of the 26 neighbouring settings (stiffness 30/35/40 kN/m, spread
+//!     0.28/0.3/0.35 rad, foot point 80/95/110 mm) 15 cannot start (the start pose
+//!     is outside the joint limits or the SLIP has no cycle) and the 11 others fall
+//!     after 1.5–7.4 s; with the vertical damping of [`Gains::sampled`] the default
+//!     setting itself falls after 14 steps. The failure is the stance foot's load growing into a 0–2000 N oscillation
+//!     (the body bouncing on its pads, which the pinned feet of the control model do not
+//!     have), or the stance foot rocking heel to toe on one pad, 0.5 rad in 40 ms (a
+//!     foot on one pin turns freely in the control model).
+//!   - At 1.2 m/s no setting walks: the best tracks within 1 cm for 1.2 s (4 touchdowns)
+//!     and falls by 1.4–2.1 s. The steps that a flat foot allows (0.3–0.4 m) leave only
+//!     0.20–0.27 s to swing. With the thesis's 13 kN/m, flat feet limit the step further:
+//!     the trailing ankle needs more than the URDF's 0.52 rad dorsiflexion from mid double
+//!     stance on, at spreads of 0.35–0.5 rad (0.43–0.61 m steps). A stiff leg at 1.2 m/s
+//!     also leaves the SLIP nearly unloaded at mid-stance (0.19 of the HAT's weight at
+//!     35 kN/m, 0.4 rad, rest length 1.28 m).
+//!   - On Eq. 3.2's regularised friction (`stiction: None`) the walk falls after 3
+//!     steps (1.5 s); on Table A.2's Hunt–Crossley points after 4 steps (2.6 s), the
+//!     points sunk 34–49 mm.
+//!   - Tried and not kept: a start 20 ms after a touchdown (the trailing ankle starts at
+//!     its limit); a heel rise in double stance (the trailing foot a `LegTask::Rolling`
+//!     about its forefoot pad once its heel unloads, 0.35 rad by the SLIP's lift-off: the
+//!     loads chattered between 0 and 3300 N from the first double stance); holding a
+//!     single-stance COP that leaves the foot at the pad edge in place of the torso-angle
+//!     task (the COP manipulation of Fig. 7.2: the foot flipped within 0.1 s); modelling
+//!     the single-stance foot as flat whenever it is loaded (falls after 2–4 steps);
+//!     landing 0, 1, 5 or 8 mm deep instead of 3 mm (2–12 steps).
 //!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
@@ -211,6 +224,15 @@ impl Default for WalkOptions {
 }
 
 impl WalkOptions {
+    /// Walking `steps` steps on the SLIP gait `spec` ([`Scenario::Walk`]) with
+    /// [`Gains::walking`], from a start already moving: `steps` SLIP step periods and
+    /// 0.1 s.
+    pub fn walk(spec: GaitSpec, steps: usize) -> Result<Self> {
+        let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..WalkOptions::default() };
+        o.duration_s = steps as f64 * walk_gait(&o)?.period() + 0.1;
+        Ok(o)
+    }
+
     /// Gait initiation, one step of the right leg and stop, at the parameters that work
     /// (see the module docs): 0.15 m step, knee −0.6 rad stance, 0.6 s swing, 0.8 s shift,
     /// 4 s in all.
