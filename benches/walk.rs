@@ -1,11 +1,12 @@
 //! Speed of the planar walker (issue 6): 1 kHz control steps of `urdf/sagittal11.urdf`
 //! with the torso-tracking controller (Eqs. 5.44–5.70), its four volumetric pads and
-//! Rapier, over gait initiation, one step and stop (`WalkOptions::one_step`: quiet
-//! standing, unloading, single stance with a computed-torque swing, double stance).
+//! Rapier, walking six steps on the SLIP (`WalkOptions::walk` at the default
+//! `GaitSpec`: single stances with a computed-torque swing, touchdowns, double stances).
 //!
-//! * `walk/one_step` — `walk::run` of the 4 s scenario (4000 steps, model load included).
-//! * `walk/setup` — baseline: the same run cut to one step (model load, dynamics, world),
-//!   subtracted so that the summary reports the stepping alone.
+//! * `walk/six_steps` — `walk::run` of the walk (3.8 s, model load and limit-cycle
+//!   search included).
+//! * `walk/setup` — baseline: the same run cut to one control step (model load, dynamics,
+//!   limit cycle, world), subtracted so that the summary reports the stepping alone.
 //!
 //! The summary prints steps per second, the split of a step between `Walker::control` and
 //! `World::advance` (Rapier) timed in one loop, and one `walk-summary-json:` line;
@@ -16,15 +17,16 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
+use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::walk::{self, WalkOptions, Walker};
 
 fn main() {
-    let full = WalkOptions::one_step();
-    let setup = WalkOptions { duration_s: full.dt, ..WalkOptions::one_step() };
+    let full = WalkOptions::walk(GaitSpec::default(), 6).unwrap();
+    let setup = WalkOptions { duration_s: full.dt, ..full.clone() };
     let steps = (full.duration_s / full.dt).round();
     let mut c = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(8)).configure_from_args();
     let mut g = c.benchmark_group("walk");
-    g.bench_function("one_step", |b| b.iter(|| walk::run(black_box(&full)).unwrap()));
+    g.bench_function("six_steps", |b| b.iter(|| walk::run(black_box(&full)).unwrap()));
     g.bench_function("setup", |b| b.iter(|| walk::run(black_box(&setup)).unwrap()));
     g.finish();
     c.final_summary();

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Issue 6 speed target, timed in one run on one machine: gaitlab's planar walker
-(sagittal11 with the torso-tracking controller and four volumetric pads, `gaitlab walk`
-gait initiation, one step and stop) against MuJoCo's gymnasium walker2d.xml (9 dof) at the
+(sagittal11 with the torso-tracking controller and four volumetric pads, `gaitlab walk
+--steps N`, walking on the SLIP) against MuJoCo's gymnasium walker2d.xml (9 dof) at the
 same 1 ms step. The target is twice walker2d's step rate.
 
 Interleaved rounds: a MuJoCo chunk, then one `gaitlab walk --json` run, whose
@@ -10,7 +10,7 @@ times 1000 is its step rate; the ratio is taken per round and the median reporte
 change of machine load hits both alike.
 
     pip install mujoco gymnasium
-    python3 scripts/bench_walker_vs_mujoco.py [--rounds 8] [--seconds 4]
+    python3 scripts/bench_walker_vs_mujoco.py [--rounds 8] [--steps 6]
 
 MuJoCo is timed with walker2d.xml as shipped (its integrator) with only the timestep set
 to 1 ms. walker2d has no controller; it falls during the 1 s of settling and is timed
@@ -34,7 +34,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--rounds", type=int, default=8)
-    p.add_argument("--seconds", type=float, default=4.0, help="simulated seconds per gaitlab run")
+    p.add_argument("--steps", type=int, default=6, help="walking steps per gaitlab run")
     p.add_argument("--mujoco-steps", type=int, default=20000)
     a = p.parse_args()
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; building gaitlab (untimed)", flush=True)
@@ -44,7 +44,7 @@ def main() -> None:
     mj, gl, ratios = [], [], []
     for _ in range(a.rounds):
         m = rate(xml, a.mujoco_steps)
-        out = subprocess.run([exe, "walk", "--json", "--seconds", str(a.seconds)], capture_output=True, text=True, check=True)
+        out = subprocess.run([exe, "walk", "--json", "--steps", str(a.steps)], capture_output=True, text=True, check=True)
         s = json.loads(out.stdout)
         if s["fell"] or s["stop_reason"] is not None:
             sys.exit(f"the gaitlab run failed: {s['stop_reason']}")

@@ -112,6 +112,9 @@
 //!     single-stance COP that leaves the foot at the pad edge in place of the torso-angle
 //!     task (the COP manipulation of Fig. 7.2: the foot flipped within 0.1 s); modelling
 //!     the single-stance foot as flat whenever it is loaded (falls after 2–4 steps);
+//!     turning a single-stance foot on one pad back to flat by its own row in place of
+//!     the torso-angle task (every setting fell within 0.38 s, the first stance foot being
+//!     on its forefoot from the start);
 //!     landing 0, 1, 5 or 8 mm deep instead of 3 mm (2–12 steps).
 //!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
