@@ -105,17 +105,29 @@
 //!   - On Eq. 3.2's regularised friction (`stiction: None`) the walk falls after 3
 //!     steps (1.5 s); on Table A.2's Hunt–Crossley points after 4 steps (2.6 s), the
 //!     points sunk 34–49 mm.
-//!   - Tried and not kept: a start 20 ms after a touchdown (the trailing ankle starts at
-//!     its limit); a heel rise in double stance (the trailing foot a `LegTask::Rolling`
-//!     about its forefoot pad once its heel unloads, 0.35 rad by the SLIP's lift-off: the
-//!     loads chattered between 0 and 3300 N from the first double stance); holding a
-//!     single-stance COP that leaves the foot at the pad edge in place of the torso-angle
-//!     task (the COP manipulation of Fig. 7.2: the foot flipped within 0.1 s); modelling
-//!     the single-stance foot as flat whenever it is loaded (falls after 2–4 steps);
-//!     turning a single-stance foot on one pad back to flat by its own row in place of
-//!     the torso-angle task (every setting fell within 0.38 s, the first stance foot being
-//!     on its forefoot from the start);
-//!     landing 0, 1, 5 or 8 mm deep instead of 3 mm (2–12 steps).
+//!   - Tried and not kept:
+//!     - a start 20 ms after a touchdown: the trailing ankle starts at its limit;
+//!     - a heel rise in double stance (the trailing foot a `LegTask::Rolling` about its
+//!       forefoot pad once its heel unloads, 0.35 rad by the SLIP's lift-off): the loads
+//!       chattered between 0 and 3300 N from the first double stance;
+//!     - holding a single-stance COP that leaves the foot at the pad edge in place of
+//!       the torso-angle task (the COP manipulation of Fig. 7.2): the foot flipped
+//!       within 0.1 s;
+//!     - modelling the single-stance foot as flat whenever it is loaded: falls after
+//!       2–4 steps;
+//!     - turning a single-stance foot on one pad back to flat by its own row in place of
+//!       the torso-angle task: every setting fell within 0.38 s (the first stance foot
+//!       is on its forefoot from the start);
+//!     - landing 0, 1, 5 or 8 mm deep instead of 3 mm: 2–12 steps;
+//!     - hysteresis on the flat-foot test: the default setting then falls after 3–5
+//!       steps;
+//!     - a stopping step placed by the planar foot placement estimator of the whole
+//!       body (Eqs. 6.1–6.9; at 0.6 m/s it put the foot 0.21 m ahead of the COM), the
+//!       COM reference then decelerated by a quintic to rest behind that foot and the
+//!       shares set from the COP the deceleration needs (x − h ẍ / g): the landed foot
+//!       carried only 50–200 N while the trailing foot, on its toe, carried the rest;
+//!       the COM overshot its rest point by 9 cm and the model fell 1 s after the
+//!       stopping touchdown.
 //!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
