@@ -1,6 +1,7 @@
 //! The planar walker inside a Bevy app, headless: the plugin takes gait initiation, one
-//! step and stop (checked on the world's physical state and the pads' forces), sends one
-//! `WalkTelemetry` per fixed step, and steps exactly what a plain `walk::run_with` steps.
+//! step and stop (checked on the world's physical state and the pads' forces) and four
+//! steps of walking on the SLIP, sends one `WalkTelemetry` per fixed step, and steps
+//! exactly what a plain `walk::run_with` steps.
 #![cfg(feature = "bevy")]
 
 use bevy::prelude::*;
@@ -18,21 +19,40 @@ fn collect(mut reader: MessageReader<WalkTelemetry>, mut seen: ResMut<Seen>) {
     seen.0.extend(reader.read().map(|m| m.0.clone()));
 }
 
-#[test]
-fn one_step_in_a_bevy_app_equals_the_plain_runner() {
-    let o = WalkOptions::one_step();
+/// Runs `o` in a headless Bevy app to its end: the sim and the telemetry seen.
+fn run_in_app(o: &WalkOptions) -> App {
     let end = (o.duration_s / o.dt).round() as u64;
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
         .add_plugins(WalkerPlugin)
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(BATCH))
-        .insert_resource(WalkerSim::new(&o).unwrap())
+        .insert_resource(WalkerSim::new(o).unwrap())
         .init_resource::<Seen>()
         .add_systems(FixedUpdate, collect.after(GaitSet::WriteBack));
     app.update(); // zero delta: no fixed step
     while app.world().resource::<WalkerSim>().world.steps() < end {
         app.update();
     }
+    app
+}
+
+/// The app stepped exactly what a plain `walk::run_with` steps, one telemetry per step.
+fn equals_plain_runner(app: &App, o: &WalkOptions) {
+    let end = (o.duration_s / o.dt).round() as u64;
+    let seen = &app.world().resource::<Seen>().0;
+    assert_eq!(seen.len() as u64, end, "one WalkTelemetry per fixed step");
+    let mut plain = Vec::new();
+    walk::run_with(o, |_, s| plain.push(s.clone())).unwrap();
+    assert_eq!(plain.len(), seen.len());
+    for (k, (a, b)) in plain.iter().zip(seen).enumerate() {
+        assert_eq!(a, b, "step {k} differs");
+    }
+}
+
+#[test]
+fn one_step_in_a_bevy_app_equals_the_plain_runner() {
+    let o = WalkOptions::one_step();
+    let app = run_in_app(&o);
     let sim = app.world().resource::<WalkerSim>();
     assert!(sim.error.is_none(), "{:?}", sim.error);
     let summary = sim.summary();
@@ -42,13 +62,19 @@ fn one_step_in_a_bevy_app_equals_the_plain_runner() {
     let weight = summary.body_weight_n;
     let carried: f64 = sim.world.pad_forces().iter().map(|f| f.force().z).sum();
     assert!((carried - weight).abs() < 0.02 * weight, "pads carry {carried} N of {weight} N");
+    equals_plain_runner(&app, &o);
+}
 
-    let seen = &app.world().resource::<Seen>().0;
-    assert_eq!(seen.len() as u64, end, "one WalkTelemetry per fixed step");
-    let mut plain = Vec::new();
-    walk::run_with(&o, |_, s| plain.push(s.clone())).unwrap();
-    assert_eq!(plain.len(), seen.len());
-    for (k, (a, b)) in plain.iter().zip(seen).enumerate() {
-        assert_eq!(a, b, "step {k} differs");
-    }
+#[test]
+fn walking_on_the_slip_in_a_bevy_app_equals_the_plain_runner() {
+    let mut o = WalkOptions::walk(gaitlab::control::gait::GaitSpec::default(), 4).unwrap();
+    // A whole number of the app's batches of fixed steps.
+    o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
+    let app = run_in_app(&o);
+    let sim = app.world().resource::<WalkerSim>();
+    assert!(sim.error.is_none(), "{:?}", sim.error);
+    let summary = sim.summary();
+    assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
+    assert_eq!(summary.steps_completed, 4);
+    equals_plain_runner(&app, &o);
 }
