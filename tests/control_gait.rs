@@ -185,3 +185,18 @@ fn joint_rates_set_on_a_spawned_model_read_back() {
     assert!(world.set_robot_joint_rates(0, &[("no_such_joint".into(), 1.0)]).is_err());
     assert!(world.set_robot_joint_rates(0, &[("hip_l".into(), f64::NAN)]).is_err());
 }
+
+#[test]
+fn rigid_contact_loads_read_from_the_solver_carry_the_weight() {
+    // Rapier's own contact on the pad spheres: the loads the walker senses are read back
+    // from the solver's impulses. Standing still, they must carry the body weight.
+    let o = WalkOptions { rigid_contact: true, duration_s: 2.0, ..WalkOptions::default() };
+    let s = walk::run(&o).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    let rel = (s.final_mean_vertical_force_n - s.body_weight_n).abs() / s.body_weight_n;
+    assert!(rel < 0.01, "rigid pads carry {} N of {} N", s.final_mean_vertical_force_n, s.body_weight_n);
+    // And the SLIP walk runs on them too (measured: 20 steps, COM within 5.1 mm).
+    let s = walk::run(&WalkOptions { rigid_contact: true, ..WalkOptions::walk(GaitSpec::default(), 20).unwrap() }).unwrap();
+    assert!(!s.fell && s.steps_completed == 20, "{:?}", s.stop_reason);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+}

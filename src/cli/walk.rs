@@ -43,8 +43,10 @@ pub struct WalkArgs {
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
-    /// Foot contact: the model's own pads (`volumetric`, Table B.1 in sagittal11) or
-    /// Table A.2's Hunt–Crossley points at the same pad spheres (`hunt-crossley`).
+    /// Foot contact: the model's own pads (`volumetric`, Table B.1 in sagittal11), Table
+    /// A.2's Hunt–Crossley points at the same pad spheres (`hunt-crossley`), or Rapier's
+    /// own rigid contact on the pad spheres (`rigid`; its friction forces are not read
+    /// back, so the GRF file's horizontal columns are zero).
     #[arg(long, value_enum, default_value_t = FootContact::Volumetric)]
     pub contact: FootContact,
     /// Write `time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n`
@@ -59,6 +61,7 @@ pub struct WalkArgs {
 pub enum FootContact {
     Volumetric,
     HuntCrossley,
+    Rigid,
 }
 
 /// Bodies and pads are recorded every this many steps; tracking and forces every step.
@@ -83,8 +86,10 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             WalkOptions::walk(spec, n)?
         }
     };
-    if a.contact == FootContact::HuntCrossley {
-        opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY);
+    match a.contact {
+        FootContact::Volumetric => {}
+        FootContact::HuntCrossley => opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY),
+        FootContact::Rigid => opts.rigid_contact = true,
     }
     if let Some(model) = &a.model {
         opts.urdf = model.clone();

@@ -76,7 +76,8 @@
 //!   (`gaitlab walk --steps 20 --json --grf-csv F`, `tests/control_gait.rs`) at the
 //!   default [`GaitSpec`] (0.6 m/s, 35 kN/m, 0.3 rad, rest length 1.25 m, foot point
 //!   95 mm ahead of the ankle: a 0.37 m step of 0.62 s):
-//!   - 20 steps, each through a double stance (21 double stances, no fall); HAT COM
+//!   - 20 steps, each through a double stance (21 double stances, no fall; asked for
+//!     more, it falls after 29 steps, at 17.9 s); HAT COM
 //!     within 6.0 mm of the SLIP (RMS 1.7 mm); torso within 0.0098 rad; pads compressed
 //!     at most 22.2 mm (heel) and 11.9 mm (forefoot), under their 22.8 and 13.2 mm
 //!     thickness; the mean vertical GRF over 17 whole steps equals body weight within 1 %.
@@ -102,9 +103,16 @@
 //!     stance on, at spreads of 0.35–0.5 rad (0.43–0.61 m steps). A stiff leg at 1.2 m/s
 //!     also leaves the SLIP nearly unloaded at mid-stance (0.19 of the HAT's weight at
 //!     35 kN/m, 0.4 rad, rest length 1.28 m).
-//!   - On Eq. 3.2's regularised friction (`stiction: None`) the walk falls after 3
-//!     steps (1.5 s); on Table A.2's Hunt–Crossley points after 4 steps (2.6 s), the
-//!     points sunk 34–49 mm.
+//!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
+//!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
+//!     loads read back from the solver's impulses) it walks the 20 steps with the COM
+//!     within 5.1 mm (RMS 1.2 mm) and goes on past 40 steps (the volumetric pads fall
+//!     after 29), saturating by at most 527 N m, but the sensed loads flicker between
+//!     zero and full from one step to the next and the peak vertical force is 4.4 W; on
+//!     Table A.2's Hunt–Crossley points it falls after 4 steps (2.6 s), the points sunk
+//!     34–49 mm; on Eq. 3.2's regularised friction (`stiction: None`) after 3 steps
+//!     (1.5 s). The pads' compliance is what the controller, whose feet are rigid pins,
+//!     handles worst: the bounce above.
 //!   - Tried and not kept:
 //!     - a start 20 ms after a touchdown: the trailing ankle starts at its limit;
 //!     - a heel rise in double stance (the trailing foot a `LegTask::Rolling` about its
@@ -219,6 +227,9 @@ pub struct WalkOptions {
     /// kept), e.g. `PadParams::HUNT_CROSSLEY` for Table A.2's point contacts.
     #[serde(skip)]
     pub pads: Option<crate::model::pads::PadParams>,
+    /// Leave the pads to Rapier's own rigid contact (the baseline of issue 6): no
+    /// contact hook, the loads read back from the solver's impulses.
+    pub rigid_contact: bool,
 }
 
 impl Default for WalkOptions {
@@ -234,6 +245,7 @@ impl Default for WalkOptions {
             sample_every: 0,
             stiction: Some(crate::contact::Stiction::default()),
             pads: None,
+            rigid_contact: false,
         }
     }
 }
@@ -361,7 +373,7 @@ pub fn foot_loads(world: &World) -> FootLoads {
     let mut horizontal = [0.0; 2];
     let mut moment = [0.0; 2];
     let mut pads = [[0.0; 2]; 2];
-    for (pad, f) in world.pads.iter().zip(world.pad_forces()) {
+    for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
         let leg = if pad.name.contains("_l_") { 0 } else if pad.name.contains("_r_") { 1 } else { continue };
         let fz = f.force().z.max(0.0);
         load[leg] += fz;
@@ -713,6 +725,7 @@ impl Walker {
         };
         let mut world = World::new(o.dt)?;
         world.stiction = o.stiction;
+        world.rigid_pad_contact = o.rigid_contact;
         world.add_ground(GroundKind::HalfSpace);
         let robot = crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
         if !rates.is_empty() {
@@ -995,7 +1008,7 @@ impl Walker {
             *fz_sum += loads[0] + loads[1];
             *fz_n += 1;
         }
-        for (pad, f) in world.pads.iter().zip(world.pad_forces()) {
+        for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
             let deepest = s.max_pad_compression_m.entry(pad.name.clone()).or_insert(0.0);
             *deepest = deepest.max(f.depth);
         }

@@ -147,11 +147,15 @@ pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Resul
         }
         for pad in &body.pads {
             let center = frame_in_body * pad.center;
-            let index = world.add_pad(&pad.name, handle, center, pad_law(pad), false)?;
-            // Pads query the ground themselves: no narrow phase against the robot.
-            let collider = world.pads[index].collider;
+            let rigid = world.rigid_pad_contact;
+            let index = world.add_pad(&pad.name, handle, center, pad_law(pad), rigid)?;
+            // Pads query the ground themselves (rigid ones through Rapier's narrow phase):
+            // none collides with the robot.
+            let collider = if rigid { world.rigid_pads.last().expect("just added").collider } else { world.pads[index].collider };
             world.physics.colliders[collider].set_collision_groups(robot_groups());
-            robot.pads.push(index);
+            if !rigid {
+                robot.pads.push(index);
+            }
         }
         robot.bodies.push(handle);
         robot.frames_in_body.push(frame_in_body);

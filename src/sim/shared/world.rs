@@ -76,6 +76,11 @@ const JOINT_FRICTION_RATE: f64 = 1.0e-2;
 pub struct World {
     pub physics: PhysicsWorld,
     pub pads: Vec<Pad>,
+    /// Pads left to Rapier's own rigid contact (no hook, no force law); their forces are
+    /// read back from the solver's impulses, after the hooked pads' in `pad_forces`.
+    pub rigid_pads: Vec<Pad>,
+    /// Spawn models' pads as rigid-contact pads (the Rapier baseline).
+    pub rigid_pad_contact: bool,
     pub ground: Vec<ColliderHandle>,
     /// Every named one-dof joint (robots' joints and scene springs).
     pub joints: Vec<WorldJoint>,
@@ -109,6 +114,8 @@ impl World {
         Ok(World {
             physics,
             pads: Vec::new(),
+            rigid_pads: Vec::new(),
+            rigid_pad_contact: false,
             ground: Vec::new(),
             joints: Vec::new(),
             robots: Vec::new(),
@@ -171,8 +178,11 @@ impl World {
             builder = builder.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS).user_data(PAD_TAG | index as u128);
         }
         let collider = self.physics.colliders.insert_with_parent(builder.build(), body, &mut self.physics.bodies);
-        if !rigid_contact {
-            self.pads.push(Pad { name: name.to_string(), body, collider, law });
+        let pad = Pad { name: name.to_string(), body, collider, law };
+        if rigid_contact {
+            self.rigid_pads.push(pad);
+        } else {
+            self.pads.push(pad);
         }
         Ok(index)
     }
@@ -241,6 +251,11 @@ impl World {
                 rb.add_force_at_point(lift::to_vector(&f.force()), lift::to_point(&f.point), true);
                 rb.add_torque(lift::to_angular(&f.couple()), true);
             }
+            self.pad_forces.push(f);
+        }
+        // The rigid pads: what Rapier's solver applied in the last step (telemetry only).
+        for i in 0..self.rigid_pads.len() {
+            let f = self.rigid_pad_force(&self.rigid_pads[i]);
             self.pad_forces.push(f);
         }
     }
@@ -336,6 +351,31 @@ impl World {
     pub fn servo_joint(&mut self, name: &str, target: f64, kp: f64, kd: f64) -> Result<f64, SimError> {
         let (q, rate) = self.joint_position_velocity(name)?;
         self.apply_joint_torque(name, kp * (target - q) - kd * rate)
+    }
+
+    /// The force Rapier's own solver applied to rigid pad `pad` over the last step: the
+    /// normal impulses of its contacts over the step time, at the sphere's lowest point.
+    /// Friction impulses are not read (the horizontal force is left zero).
+    fn rigid_pad_force(&self, pad: &Pad) -> PadForce {
+        let (mut normal, mut depth) = (0.0f64, 0.0f64);
+        for pair in self.physics.narrow_phase.contact_pairs_with(pad.collider) {
+            for m in pair.manifolds() {
+                for p in &m.points {
+                    normal += p.data.impulse.abs() as f64;
+                    depth = depth.max(-(p.dist as f64));
+                }
+            }
+        }
+        let center = lift::point(self.physics.colliders[pad.collider].position().translation);
+        let bottom = center - Vector3::z() * pad.law.radius();
+        let force = normal / self.dt();
+        PadForce {
+            depth: if force > 0.0 { depth.max(f64::MIN_POSITIVE) } else { 0.0 },
+            point: bottom,
+            cop: bottom,
+            normal_force: Vector3::z() * force,
+            ..PadForce::default()
+        }
     }
 
     /// The largest normal impulse Rapier's own solver applied to any contact of
