@@ -200,3 +200,19 @@ fn rigid_contact_loads_read_from_the_solver_carry_the_weight() {
     assert!(!s.fell && s.steps_completed == 20, "{:?}", s.stop_reason);
     assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
 }
+
+#[test]
+fn on_rigid_contact_the_controller_walks_twenty_steps_at_1_2_m_per_s() {
+    // The speed. On Rapier's rigid contact 12 of 27 neighbouring settings at
+    // 1.2 m/s walk 20 steps; on the volumetric pads none does (see `control::walk`).
+    // Measured here: 21 touchdowns in 6.3 s, COM within 7.7 mm of the SLIP.
+    let spec = GaitSpec { speed: 1.2, stiffness: 30_000.0, leg_angle: 0.3, foot_point: 0.095, ..GaitSpec::default() };
+    let o = WalkOptions { rigid_contact: true, ..WalkOptions::walk(spec, 20).unwrap() };
+    let s = walk::run(&o).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert!(s.steps_completed >= 20, "{} steps", s.steps_completed);
+    assert_eq!(s.double_stance_phases, s.steps_completed + 1, "every step through a double stance");
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    let g = walk::walk_gait(&o).unwrap();
+    assert!((g.length() / g.period() - 1.2).abs() < 1e-6);
+}

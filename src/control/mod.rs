@@ -32,7 +32,8 @@
 //!   mid-stance, 20 steps at 0.6 m/s, each through a double stance, the HAT COM within
 //!   6 mm of the SLIP, at one setting; its neighbours fall after 1.5–7.4 s, the commanded
 //!   hip torques exceed their limits in 4 % of the steps, and at 1.2 m/s it does not
-//!   walk (see [`walk`]). The FPE stopping step is not written.
+//!   walk on the volumetric pads; on Rapier's rigid contact the same controller walks 20
+//!   steps at 1.2 m/s, and 55 of 73 neighbouring settings walk (see [`walk`]). The FPE stopping step is not written.
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks

@@ -96,8 +96,9 @@
 //!     (the body bouncing on its pads, which the pinned feet of the control model do not
 //!     have), or the stance foot rocking heel to toe on one pad, 0.5 rad in 40 ms (a
 //!     foot on one pin turns freely in the control model).
-//!   - At 1.2 m/s no setting walks: the best tracks within 1 cm for 1.2 s (4 touchdowns)
-//!     and falls by 1.4–2.1 s. The steps that a flat foot allows (0.3–0.4 m) leave only
+//!   - At 1.2 m/s no setting walks on the volumetric pads: the best tracks within 1 cm
+//!     for 1.2 s (4 touchdowns) and falls by 1.4–2.1 s. On Rapier's rigid contact the
+//!     same controller does (below). The steps that a flat foot allows (0.3–0.4 m) leave only
 //!     0.20–0.27 s to swing. With the thesis's 13 kN/m, flat feet limit the step further:
 //!     the trailing ankle needs more than the URDF's 0.52 rad dorsiflexion from mid double
 //!     stance on, at spreads of 0.35–0.5 rad (0.43–0.61 m steps). A stiff leg at 1.2 m/s
@@ -111,8 +112,15 @@
 //!     zero and full from one step to the next and the peak vertical force is 4.4 W; on
 //!     Table A.2's Hunt–Crossley points it falls after 4 steps (2.6 s), the points sunk
 //!     34–49 mm; on Eq. 3.2's regularised friction (`stiction: None`) after 3 steps
-//!     (1.5 s). The pads' compliance is what the controller, whose feet are rigid pins,
-//!     handles worst: the bounce above.
+//!     (1.5 s). Over a scan of 73 settings (0.8, 1.0 and 1.2 m/s; stiffness 30/35/40
+//!     kN/m; spread 0.28/0.3/0.35 rad; foot point 65/80/95 mm) 55 walk 20 steps on rigid
+//!     contact (21 of 24 at 0.8 m/s, 22 of 22 at 1.0, 12 of 27 at 1.2) and none on the
+//!     volumetric pads. At 1.2 m/s on rigid contact (30 kN/m, 0.3 rad, foot point 95 mm;
+//!     `tests/control_gait.rs`):
+//!     21 steps, each through a double stance, COM within 7.7 mm (RMS 3.8 mm), torso
+//!     within 0.026 rad, saturation up to 553 N m, at a 0.37 m step of 0.31 s (a cadence
+//!     of 194 steps/min, where humans walk about 110). The pads' compliance, which the
+//!     control model's rigid pins leave out, is what breaks the walk: the bounce above.
 //!   - Tried and not kept:
 //!     - a start 20 ms after a touchdown: the trailing ankle starts at its limit;
 //!     - a heel rise in double stance (the trailing foot a `LegTask::Rolling` about its
