@@ -38,7 +38,8 @@ pub enum Command {
     /// Quiet standing of the 3D humanoid on its pads.
     Stand(stepping::StandArgs),
     /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
-    /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the SLIP (20 steps at the default 0.6 m/s; it falls at 1.2 m/s).
+    /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the
+    /// SLIP (20 steps at the default 0.6 m/s; at 1.2 m/s only on `--contact rigid`).
     Walk(walk::WalkArgs),
 }
 

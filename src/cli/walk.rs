@@ -1,8 +1,8 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
-//! cycle from a start in motion: 20 steps at the default 0.6 m/s; at 1.2 m/s it falls
-//! (see `control::walk` for what was measured).
+//! cycle from a start in motion: 20 steps at the default 0.6 m/s; at 1.2 m/s only on
+//! `--contact rigid` (see `control::walk` for what was measured).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -21,7 +21,7 @@ pub struct WalkArgs {
     pub model: Option<PathBuf>,
     /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
     /// stops; 2 or more walk on the SLIP's limit cycle from a start in motion
-    /// (20 steps at the default 0.6 m/s; it falls at 1.2 m/s).
+    /// (20 steps at the default 0.6 m/s; at 1.2 m/s only on `--contact rigid`).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
@@ -75,14 +75,13 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             if !(a.speed.is_finite() && a.speed > 0.0) {
                 anyhow::bail!("--speed {}: must be a positive speed in m/s", a.speed);
             }
-            let scenario = Scenario::Walk(GaitSpec {
+            let spec = GaitSpec {
                 speed: a.speed,
                 rest_length: a.slip_rest_length,
                 stiffness: a.slip_stiffness,
                 leg_angle: a.slip_leg_angle,
                 foot_point: a.slip_foot_point,
-            });
-            let Scenario::Walk(spec) = scenario else { unreachable!() };
+            };
             WalkOptions::walk(spec, n)?
         }
     };

@@ -189,8 +189,9 @@ pub enum Scenario {
     /// the new base of support over `shift_s` (gait initiation and
     /// termination in one step).
     Step { leg: usize, release_s: f64, unload_s: f64, swing_s: f64, step_length: f64, shift_s: f64 },
-    /// Walk on the SLIP's limit cycle, started early in a double stance already at speed
-    /// (both feet flat on their foot points, the body moving with the SLIP mass).
+    /// Walk on the SLIP's limit cycle, started already at speed at mid single stance (the
+    /// stance foot flat on its foot point, the other leg mid-swing, the body moving with
+    /// the SLIP mass).
     Walk(GaitSpec),
 }
 
@@ -574,9 +575,11 @@ fn flat_leg(legs: (f64, f64), flat_angle: f64, hip: [f64; 2], ankle: [f64; 2]) -
     swing::leg_ik(ankle[0] - hip[0], ankle[1] - hip[1], 0.0, flat_angle, legs.0, legs.1)
 }
 
-/// The start of a walk: early in a double stance of the gait, the HAT COM at the SLIP mass with
-/// its velocity, torso upright and still, both feet flat on their foot points with the
-/// standing pad compression and at rest. Returns the pose and the joint rates.
+/// The start of a walk at gait time `plan.t0`: the HAT COM at the SLIP mass with its
+/// velocity, torso upright and still; a stance foot flat on its foot point, at rest, its
+/// pads at their static compression; a swinging leg on the path from its last foot point
+/// to its next one, with that path's joint rates. Returns the pose, the joint rates and
+/// the swing under way.
 fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64) -> Result<WalkingStart> {
     let (gait, t0) = (&plan.gait, plan.t0);
     let g = gait.sample(t0);

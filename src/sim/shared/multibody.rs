@@ -151,7 +151,7 @@ pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Resul
             let index = world.add_pad(&pad.name, handle, center, pad_law(pad), rigid)?;
             // Pads query the ground themselves (rigid ones through Rapier's narrow phase):
             // none collides with the robot.
-            let collider = if rigid { world.rigid_pads.last().expect("just added").collider } else { world.pads[index].collider };
+            let collider = if rigid { world.rigid_pads[index].collider } else { world.pads[index].collider };
             world.physics.colliders[collider].set_collision_groups(robot_groups());
             if !rigid {
                 robot.pads.push(index);

@@ -146,9 +146,10 @@ impl World {
         self.names.iter().find(|(b, _)| *b == h).map(|(_, n)| n.as_str()).unwrap_or("?")
     }
 
-    /// Attaches a pad sphere centred at `center` (body frame, lifted 3D).
-    /// With `rigid_contact`, the sphere is an ordinary Rapier collider instead:
-    /// the rigid-contact baseline, with no hook and no force law.
+    /// Attaches a pad sphere centred at `center` (body frame, lifted 3D) and returns its
+    /// index in `pads`. With `rigid_contact`, the sphere is an ordinary Rapier collider
+    /// instead, indexed in `rigid_pads`: the rigid-contact baseline, with no hook and no
+    /// force law.
     pub fn add_pad(
         &mut self,
         name: &str,
@@ -169,7 +170,7 @@ impl World {
         if !self.physics.bodies.contains(body) {
             return Err(SimError::NoBody(format!("{body:?}")));
         }
-        let index = self.pads.len();
+        let index = if rigid_contact { self.rigid_pads.len() } else { self.pads.len() };
         let mut builder = ColliderBuilder::ball(law.radius() as Real)
             .translation(lift::to_point(&center))
             .density(0.0)
@@ -370,6 +371,7 @@ impl World {
         let bottom = center - Vector3::z() * pad.law.radius();
         let force = normal / self.dt();
         PadForce {
+            // In contact whenever the solver pushed, even at Rapier's allowed zero depth.
             depth: if force > 0.0 { depth.max(f64::MIN_POSITIVE) } else { 0.0 },
             point: bottom,
             cop: bottom,
