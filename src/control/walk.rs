@@ -137,6 +137,8 @@
 //!     - landing 0, 1, 5 or 8 mm deep instead of 3 mm: 2–12 steps;
 //!     - hysteresis on the flat-foot test: the default setting then falls after 3–5
 //!       steps;
+//!     - a first-order low-pass on the commanded torques (gain 0.5 or 0.3 per step): 0
+//!       of 12 neighbouring settings walk 20 steps, against 1 of 12 without;
 //!     - a stopping step placed by the planar foot placement estimator of the whole
 //!       body (Eqs. 6.1–6.9; at 0.6 m/s it put the foot 0.21 m ahead of the COM), the
 //!       COM reference then decelerated by a quintic to rest behind that foot and the
