@@ -36,6 +36,16 @@ fn run_in_app(o: &WalkOptions) -> App {
     app
 }
 
+/// The app's walker, checked to have run without error or fall and taken `steps` steps.
+fn completed(app: &App, steps: usize) -> &WalkerSim {
+    let sim = app.world().resource::<WalkerSim>();
+    assert!(sim.error.is_none(), "{:?}", sim.error);
+    let summary = sim.summary();
+    assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
+    assert_eq!(summary.steps_completed, steps);
+    sim
+}
+
 /// The app stepped exactly what a plain `walk::run_with` steps, one telemetry per step.
 fn equals_plain_runner(app: &App, o: &WalkOptions) {
     let end = (o.duration_s / o.dt).round() as u64;
@@ -53,13 +63,9 @@ fn equals_plain_runner(app: &App, o: &WalkOptions) {
 fn one_step_in_a_bevy_app_equals_the_plain_runner() {
     let o = WalkOptions::one_step();
     let app = run_in_app(&o);
-    let sim = app.world().resource::<WalkerSim>();
-    assert!(sim.error.is_none(), "{:?}", sim.error);
-    let summary = sim.summary();
-    assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
-    assert_eq!(summary.steps_completed, 1);
+    let sim = completed(&app, 1);
     // Standing still on both feet at the end: the pads carry the body weight.
-    let weight = summary.body_weight_n;
+    let weight = sim.summary().body_weight_n;
     let carried: f64 = sim.world.pad_forces().iter().map(|f| f.force().z).sum();
     assert!((carried - weight).abs() < 0.02 * weight, "pads carry {carried} N of {weight} N");
     equals_plain_runner(&app, &o);
@@ -71,10 +77,6 @@ fn walking_on_the_slip_in_a_bevy_app_equals_the_plain_runner() {
     // A whole number of the app's batches of fixed steps.
     o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
     let app = run_in_app(&o);
-    let sim = app.world().resource::<WalkerSim>();
-    assert!(sim.error.is_none(), "{:?}", sim.error);
-    let summary = sim.summary();
-    assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
-    assert_eq!(summary.steps_completed, 4);
+    completed(&app, 4);
     equals_plain_runner(&app, &o);
 }

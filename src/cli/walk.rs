@@ -82,7 +82,9 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                 leg_angle: a.slip_leg_angle,
                 foot_point: a.slip_foot_point,
             };
-            WalkOptions::walk(spec, n)?
+            // The gait's period comes from the model's HAT mass: the model first.
+            let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };
+            model.walking(spec, n)?
         }
     };
     match a.contact {

@@ -266,7 +266,13 @@ impl WalkOptions {
     /// [`Gains::walking`], from a start already moving: `steps` SLIP step periods and
     /// 0.1 s.
     pub fn walk(spec: GaitSpec, steps: usize) -> Result<Self> {
-        let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..WalkOptions::default() };
+        WalkOptions::default().walking(spec, steps)
+    }
+
+    /// [`WalkOptions::walk`] with these options' model (the SLIP's mass, and so its step
+    /// period, is the model's HAT mass) and contact settings.
+    pub fn walking(self, spec: GaitSpec, steps: usize) -> Result<Self> {
+        let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..self };
         o.duration_s = steps as f64 * walk_gait(&o)?.period() + 0.1;
         Ok(o)
     }
@@ -943,12 +949,13 @@ impl Walker {
         // control model, an uncontrolled mode that let the landed foot tip
         // toe-up about its heel and the trailing foot roll over its toe. One
         // foot at a time (its row replaces the moment share), the leading
-        // foot first.
-        let rolling = match (machine.phase, *landed) {
-            (Phase::Double { .. }, Some((lead, ..))) => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
-            (Phase::Double { leading: Some(lead) }, None) if plan.is_some() => [lead, 1 - lead].into_iter().find(|&k| !flat[k]),
+        // foot first (the step's landed leg, or a walk's leading leg).
+        let lead = match (machine.phase, *landed) {
+            (Phase::Double { .. }, Some((lead, ..))) => Some(lead),
+            (Phase::Double { leading }, None) if plan.is_some() => leading,
             _ => None,
         };
+        let rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !flat[k]));
 
         // Leg tasks.
         let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
