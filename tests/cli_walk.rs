@@ -100,6 +100,24 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/model.urdf"));
 }
 
+#[test]
+fn a_walk_with_stop_ends_standing_and_says_how() {
+    let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stop = &json["stop"];
+    assert_eq!(stop["standing"], true, "{json}");
+    assert!(stop["final_com_speed_mps"].as_f64().unwrap() < 0.01, "{stop}");
+    assert_eq!(json["steps_completed"], 4);
+    // A plain walk has no stop; `--stop` needs a walk.
+    let out = gaitlab().args(["walk", "--steps", "2", "--json"]).output().unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(json["stop"].is_null(), "{json}");
+    let out = gaitlab().args(["walk", "--steps", "1", "--stop"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--stop"));
+}
+
 /// `--contact hunt-crossley` swaps the pads for Table A.2's points: standing still, the
 /// four points share the weight, so each sinks about `y = (W / 4k)^(1/p)` (Eq. 3.1 at
 /// rest, k = 8e5 N/m^2.2, p = 2.2), about 23 mm for sagittal11 — deeper than the 22.8 mm

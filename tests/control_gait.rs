@@ -139,13 +139,12 @@ fn an_unreachable_walking_start_is_refused_clearly() {
 
 #[test]
 fn walks_twenty_steps_on_the_slip_through_double_stances() {
-    // The targets at the gait the model walks (0.6 m/s; at 1.2 m/s it does not
-    // yet, see `control::walk`): 20 steps without falling, each through a double
+    // The targets at the default gait (0.6 m/s; at 1.2 m/s it does not walk on
+    // the pads, see `control::walk`): 20 steps without falling, each through a double
     // stance, the HAT COM within 1 cm of the SLIP, the torso within a few degrees, the
     // pads compressed less than their thickness (Sec. 4.4: 22.8 mm heel, 13.2 mm
-    // forefoot). Measured: COM within 6.0 mm (RMS 1.7 mm), torso within 0.0098 rad,
-    // heel pads 22.2 mm, forefoot pads 11.9 mm. This setting is a fragile point:
-    // neighbouring ones fall after 1.5–7.4 s.
+    // forefoot). Measured: COM within 3.0 mm (RMS 0.9 mm), torso within 0.0066 rad,
+    // heel pads 14.4 mm, forefoot pads 7.3 mm.
     let o = WalkOptions::walk(GaitSpec::default(), 20).unwrap();
     let period = walk::walk_gait(&o).unwrap().period();
     // Vertical momentum over whole steps: the mean ground force is the body weight.

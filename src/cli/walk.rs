@@ -1,8 +1,9 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
-//! cycle from a start in motion: 20 steps at the default 0.6 m/s; at 1.2 m/s only on
-//! `--contact rigid` (see `control::walk` for what was measured).
+//! cycle from a start in motion (0.6–0.8 m/s on the pads; at 1.2 m/s only on
+//! `--contact rigid`), and `--stop` ends the walk standing on both feet (see
+//! `control::walk` and `control::stop` for what was measured).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -24,6 +25,11 @@ pub struct WalkArgs {
     /// (20 steps at the default 0.6 m/s; at 1.2 m/s only on `--contact rigid`).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
+    /// After the walk's steps, stop in the double stance of the last touchdown (the
+    /// capture point brought to rest over the leading foot, then to the middle of the
+    /// feet) and stand; for `--steps` 2 or more.
+    #[arg(long)]
+    pub stop: bool,
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().speed)]
     pub speed: f64,
@@ -84,9 +90,12 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             };
             // The gait's period comes from the model's HAT mass: the model first.
             let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };
-            model.walking(spec, n)?
+            if a.stop { model.walking_and_stopping(spec, n)? } else { model.walking(spec, n)? }
         }
     };
+    if a.stop && a.steps < 2 {
+        anyhow::bail!("--stop ends a walk: it needs --steps 2 or more (--steps 1 already stops)");
+    }
     match a.contact {
         FootContact::Volumetric => {}
         FootContact::HuntCrossley => opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY),

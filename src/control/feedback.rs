@@ -282,6 +282,18 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
     Ok(v - minv_jt * lam)
 }
 
+/// Contact-mode damping torques `−D (v − v_c)` on each leg's hip, knee and ankle
+/// (`[hip, knee, ankle]` per leg, like [`Solution::tau`]): `v` measured, `v_c` projected
+/// onto the stance constraints ([`project_velocity`]). The difference is the feet's motion
+/// on their compliant pads that the pinned control model leaves out, so the damping acts
+/// on that motion alone and vanishes where the model is exact.
+pub fn contact_mode_damping(map: &ModelMap, v: &DVector<f64>, vc: &DVector<f64>, damping: [f64; 3]) -> [[f64; 3]; 2] {
+    [0, 1].map(|k| [0, 1, 2].map(|j| {
+        let i = map.legs[k].v[j];
+        -damping[j] * (v[i] - vc[i])
+    }))
+}
+
 /// The local point of `body` at world point `p` (for the pin).
 fn local_point(k: &Kinematics, body: usize, p: &Point3<f64>) -> Result<Point3<f64>> {
     Ok(k.body_pose(body)?.inverse() * p)

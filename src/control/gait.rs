@@ -138,7 +138,8 @@ impl Default for GaitSpec {
     /// by a scan of speed (0.6–1.2 m/s), stiffness, spread, rest length and foot point:
     /// softer legs lengthen the double stance and with it the hip's travel over the planted
     /// foot, past the ankle's 0.52 rad dorsiflexion; faster gaits shorten the swing.
-    /// Neighbouring settings fall after 1.5–7.4 s (see `control::walk`).
+    /// With the contact-mode damping of `Gains::walking` most neighbouring settings at 0.6
+    /// and 0.8 m/s walk too (see `control::walk`).
     fn default() -> Self {
         GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095 }
     }

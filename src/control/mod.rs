@@ -13,6 +13,8 @@
 //!   feedback (Eqs. 5.76–5.77).
 //! - [`gait`]: the SLIP's walking limit cycle laid onto the ground (reference COM with
 //!   velocity and acceleration, foot points, leg forces as planned shares).
+//! - [`stop`]: gait termination, the capture-point loop that stops a walk in one double
+//!   stance.
 //! - [`phase`]: the gait phase state machine with blended leg loads.
 //! - [`walk`]: the runner: spawns `urdf/sagittal11.urdf` in a planar Rapier
 //!   world on a half-space and steps it at 1 kHz.
@@ -29,11 +31,14 @@
 //!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
 //!   `walk::Walker` in a Bevy app.
 //! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`): from a start in motion at
-//!   mid-stance, 20 steps at 0.6 m/s, each through a double stance, the HAT COM within
-//!   6 mm of the SLIP, at one setting; its neighbours fall after 1.5–7.4 s, the commanded
-//!   hip torques exceed their limits in 4 % of the steps, and at 1.2 m/s it does not
-//!   walk on the volumetric pads; on Rapier's rigid contact the same controller walks 20
-//!   steps at 1.2 m/s, and 55 of 73 neighbouring settings walk (see [`walk`]). The FPE stopping step is not written.
+//!   mid-stance, 0.6 m/s for 200 steps and more, each step through a double stance, the
+//!   HAT COM within 3 mm of the SLIP, and most neighbouring gaits at 0.6–0.8 m/s walk too,
+//!   with contact-mode damping ([`Gains::walking`]); the commanded hip torques exceed
+//!   their limits in 1 % of the steps, and at 1.2 m/s it does not walk on the volumetric
+//!   pads (on Rapier's rigid contact it does; see [`walk`]).
+//! - Stopping ([`stop`]): the walk ends in one double stance, the capture point of a
+//!   linear inverted pendulum brought to rest over the leading foot and then to the
+//!   middle of the feet, and the model stands (every stop of the default gait tried).
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks
@@ -55,6 +60,7 @@
 pub mod feedback;
 pub mod gait;
 pub mod phase;
+pub mod stop;
 pub mod swing;
 pub mod walk;
 
@@ -92,6 +98,13 @@ pub struct Gains {
     pub dtheta: f64,
     pub k_swing: f64,
     pub d_swing: f64,
+    /// Contact-mode damping (N m s/rad) of hip, knee and ankle: each joint gets
+    /// `−D (v − v_c)`, where `v − v_c` is the part of the measured velocity that the
+    /// control model's stance constraints project away ([`feedback::project_velocity`]):
+    /// the feet rocking and bouncing on their compliant pads, which the rigid pins of the
+    /// control model do not have and so cannot damp. Zero wherever the model is exact.
+    #[serde(default)]
+    pub contact_damping: [f64; 3],
 }
 
 impl Gains {
@@ -104,7 +117,7 @@ impl Gains {
     /// bandwidth of Eq. 5.72.
     pub fn thesis() -> Self {
         let w = 8.0 * 2.0 * std::f64::consts::PI;
-        Gains { kx: 1e3, dx: 1e3, ky: 1e3, dy: 1e3, ktheta: 1e4, dtheta: 1e4, k_swing: w * w, d_swing: 2.0 * w }
+        Gains { kx: 1e3, dx: 1e3, ky: 1e3, dy: 1e3, ktheta: 1e4, dtheta: 1e4, k_swing: w * w, d_swing: 2.0 * w, contact_damping: [0.0; 3] }
     }
 
     /// Gains usable at a 1 kHz sample rate on the compliant-foot model:
@@ -115,12 +128,17 @@ impl Gains {
         Gains { kx: 100.0, dx: 20.0, ky: 100.0, dy: 20.0, ktheta: 400.0, dtheta: 40.0, ..t }
     }
 
-    /// [`Gains::sampled`] with the vertical COM damping doubled (ζ = 2): walking on the
-    /// SLIP excites the body's bounce on its pads (≈ 14 Hz, unmodelled by the pinned
-    /// feet of the control model), and at ζ = 1 the stance foot's load grew into a
-    /// 0–2000 N oscillation after 14 steps at 0.6 m/s; at ζ = 2 the same walk goes on
-    /// past 23 steps (ζ = 1.5 and 2.5 fell after 11 and 18 touchdowns).
+    /// [`Gains::sampled`] with the vertical COM damping doubled (ζ = 2) and contact-mode
+    /// damping of 5, 10 and 5 N m s/rad at hip, knee and ankle. Walking on the SLIP
+    /// excites the feet's bounce and rocking on their pads (the trailing and landing feet
+    /// bounce on their forefoot pads at ≈ 30 Hz, the body on its pads at ≈ 14 Hz), which
+    /// the pinned feet of the control model neither see nor damp (the pads' own damping,
+    /// Table B.1, is under 2 % of their elastic force). Without the contact-mode damping 1 of
+    /// 59 neighbouring gaits (0.6–1.2 m/s) walked 20 steps; with it 16 do, and 63 of 77
+    /// around 0.8 m/s (see `control::walk`). 3/6/3 and 8/15/8 N m s/rad walked fewer
+    /// (10 and 3 of 20 around 0.8 m/s against 13). At ζ = 1 (no contact damping) the stance
+    /// foot's load grew into a 0–2000 N oscillation after 14 steps at 0.6 m/s.
     pub fn walking() -> Self {
-        Gains { dy: 40.0, ..Self::sampled() }
+        Gains { dy: 40.0, contact_damping: [5.0, 10.0, 5.0], ..Self::sampled() }
     }
 }

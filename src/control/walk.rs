@@ -62,73 +62,97 @@
 //!   the swing ends with the heel 3 mm into the ground, where the soft point
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
-//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks 20 steps at
-//!   0.6 m/s at one setting; fragile; does not walk at 1.2 m/s.** The walk starts in
-//!   motion at mid single stance (the limit cycle's section): the stance foot flat on its
-//!   foot point, the HAT COM at the SLIP mass with its velocity, the other leg mid-swing
-//!   on its path, all joint rates set (`World::set_robot_joint_rates`). The torso tracks
-//!   the SLIP's COM, velocity and acceleration; the double-stance shares are the SLIP
-//!   legs' vertical forces (zero at the SLIP's touchdown and lift-off, so the hand-over
-//!   is continuous); the trailing leg is released when the SLIP lifts it and swings along
-//!   a world-space ankle path ([`swing::FootSwing`]) to the SLIP's next foot point,
-//!   landing flat at the SLIP's touchdown time. [`WalkOptions::walk`] uses
-//!   [`Gains::walking`] (the vertical COM damping doubled). Measured
-//!   (`gaitlab walk --steps 20 --json --grf-csv F`, `tests/control_gait.rs`) at the
-//!   default [`GaitSpec`] (0.6 m/s, 35 kN/m, 0.3 rad, rest length 1.25 m, foot point
-//!   95 mm ahead of the ankle: a 0.37 m step of 0.62 s):
-//!   - 20 steps, each through a double stance (21 double stances, no fall; asked for
-//!     more, it falls after 29 steps, at 17.9 s); HAT COM
-//!     within 6.0 mm of the SLIP (RMS 1.7 mm); torso within 0.0098 rad; pads compressed
-//!     at most 22.2 mm (heel) and 11.9 mm (forefoot), under their 22.8 and 13.2 mm
-//!     thickness; the mean vertical GRF over 17 whole steps equals body weight within 1 %.
-//!   - Torques: medians 31 (hip), 49 (knee), 10 (ankle) N m, 95th percentiles 200, 160,
-//!     97 N m, but the commanded hip torque exceeds its 240 N m limit in 4.4 % of the
-//!     control steps (up to 1212 N m, saturated by the world), mostly in the 70–90 ms
-//!     before the trailing leg's lift-off and right after each phase change.
-//!   - GRF: the smoothed vertical force of a full stance has two humps (≈ 1.3–1.7 W at
-//!     20–30 % of stance, a 0.4–0.8 W valley, ≈ 1.15 W at 66 %), but with landing spikes
-//!     of 2–4 W and the landing foot bouncing off its pads for 0.14 s in some steps.
-//!   - Fragile: of the 26 neighbouring settings (stiffness 30/35/40 kN/m, spread
-//!     0.28/0.3/0.35 rad, foot point 80/95/110 mm) 15 cannot start (the start pose
-//!     is outside the joint limits or the SLIP has no cycle) and the 11 others fall
-//!     after 1.5–7.4 s; with the vertical damping of [`Gains::sampled`] the default
-//!     setting itself falls after 14 steps. The failure is the stance foot's load growing into a 0–2000 N oscillation
-//!     (the body bouncing on its pads, which the pinned feet of the control model do not
-//!     have), or the stance foot rocking heel to toe on one pad, 0.5 rad in 40 ms (a
-//!     foot on one pin turns freely in the control model).
-//!   - At 1.2 m/s no setting walks on the volumetric pads: the best tracks within 1 cm
-//!     for 1.2 s (4 touchdowns) and falls by 1.4–2.1 s. On Rapier's rigid contact the
-//!     same controller does (below). The steps that a flat foot allows (0.3–0.4 m) leave only
-//!     0.20–0.27 s to swing. With the thesis's 13 kN/m, flat feet limit the step further:
-//!     the trailing ankle needs more than the URDF's 0.52 rad dorsiflexion from mid double
-//!     stance on, at spreads of 0.35–0.5 rad (0.43–0.61 m steps). A stiff leg at 1.2 m/s
-//!     also leaves the SLIP nearly unloaded at mid-stance (0.19 of the HAT's weight at
-//!     35 kN/m, 0.4 rad, rest length 1.28 m).
+//! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks at 0.6–0.8 m/s on
+//!   the volumetric pads and stops standing; does not walk at 1.2 m/s on them.** The walk
+//!   starts in motion at mid single stance (the limit cycle's section): the stance foot flat
+//!   on its foot point, the HAT COM at the SLIP mass with its velocity, the other leg
+//!   mid-swing on its path, all joint rates set (`World::set_robot_joint_rates`). The torso
+//!   tracks the SLIP's COM, velocity and acceleration; the double-stance shares are the SLIP
+//!   legs' vertical forces (zero at the SLIP's touchdown and lift-off, so the hand-over is
+//!   continuous); the trailing leg is released when the SLIP lifts it and swings along a
+//!   world-space ankle path ([`swing::FootSwing`]) to the SLIP's next foot point, landing
+//!   flat at the SLIP's touchdown time. [`WalkOptions::walk`] uses [`Gains::walking`]: the
+//!   vertical COM damping doubled and **contact-mode damping**
+//!   ([`feedback::contact_mode_damping`], 5/10/5 N m s/rad at hip/knee/ankle on the part of
+//!   the measured velocity the stance constraints project away). The landing and trailing
+//!   feet bounce on their forefoot pads at about 30 Hz (loads swinging 0–1750 N within
+//!   60 ms, the landing foot off the ground for 60 ms) and the pinned feet of the control
+//!   model neither see nor damp it; the pads' own damping (Table B.1) is under 2 % of their
+//!   elastic force. Measured (`gaitlab walk --steps 20 --json --grf-csv F`,
+//!   `tests/control_gait.rs`) at the default [`GaitSpec`] (0.6 m/s, 35 kN/m, 0.3 rad, rest
+//!   length 1.25 m, foot point 95 mm ahead of the ankle: a 0.37 m step of 0.62 s):
+//!   - 20 steps, each through a double stance, and on past 200 steps without a fall
+//!     (before the contact-mode damping it fell after 29); HAT COM within 3.0 mm of the SLIP
+//!     (RMS 0.9 mm); torso within 0.0066 rad; pads compressed at most 14.4 mm (heel) and
+//!     7.3 mm (forefoot), under their 22.8 and 13.2 mm thickness; the mean vertical GRF over
+//!     17 whole steps equals body weight within 1 %. The same walk at 0.5 and 0.25 ms steps
+//!     walks too (without the damping, 0.25 ms fell after 4 steps).
+//!   - Torques (`examples`-style count over the 20 steps, commanded): medians 25 (hip), 51
+//!     (knee), 28 (ankle) N m, 95th percentiles 115, 162, 106 N m; a hip command exceeds its
+//!     240 N m limit in 1.2 % of the control steps (up to 903 N m, saturated by the world;
+//!     4.4 % and 1212 N m without the damping), mostly at phase changes.
+//!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.14–1.17
+//!     W at 30–40 % of stance and 1.17 W at 70 %, a 0.83–0.87 W valley at 50–60 %); the
+//!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
+//!   - Neighbours: of 59 settings (0.6–1.2 m/s; 30/35/40 kN/m; 0.28/0.3/0.35 rad; foot point
+//!     80/95 mm) 16 walk 20 steps (1 without the damping), 10 at 0.6 and 6 at 0.8 m/s, none
+//!     at 1.0 or 1.2; around 0.8 m/s (0.75/0.8/0.85 m/s × 32.5/35/37.5 kN/m × 0.35/0.375/0.4
+//!     rad × 80/87.5/95 mm) 63 of 77 walk 20 steps, every one at 0.75 and 0.8 m/s but 5.
+//!     Walking is still a narrow region: 0.85 m/s mostly falls, and on the thesis's softer
+//!     legs (13–25 kN/m) the start pose puts the swing ankle past its 0.52 rad limit.
+//!   - **Stopping** ([`WalkOptions::walk_and_stop`], `gaitlab walk --stop`, [`super::stop`]):
+//!     the step before the last touchdown is placed where the capture point will be after
+//!     a 50 ms hand-over (`stop::handover_capture`, a step about 4 cm longer than the
+//!     walk's); from that touchdown a capture-point loop sets the horizontal acceleration
+//!     and the shares (no leg released), brings the body to rest over the leading foot and
+//!     then to the middle of the feet. After 2–16 steps of the default gait every stop ends
+//!     standing still (HAT COM slower than 1 mm/s, 391/393 N on the two feet, the COM
+//!     within 0.2 mm of their middle; `tests/control_stop.rs`). On neighbouring gaits it
+//!     ends standing in 8, 7, 8, 6 and 1 of 8 stops (0.6 m/s 30 kN/m; 0.6 m/s 0.28 rad;
+//!     0.8 m/s 30 kN/m 0.35 rad 80 mm; 0.75 m/s 0.35 rad; 0.8 m/s 0.375 rad 87.5 mm): the
+//!     failures come during the shift back, with both feet rocked onto their forefoot pads.
+//!     Tried: an 80 ms hand-over with `k = 2/s` (one of 15 stops fell), 120 ms (one to two),
+//!     a slower shift (2–3 s), hysteresis on the flat-foot test (0.5–2 N off, fewer stops),
+//!     and a flat model for a nearly flat foot (no clear change).
+//!   - At 1.2 m/s no setting walks on the volumetric pads: the best reaches 7 steps. The
+//!     SLIP's step at 1.2 m/s is 0.31 s (194 steps/min, humans about 110), leaving a 0.2 s
+//!     swing whose start needs 1000+ N m at the hip against the 240 N m limit; the
+//!     saturated hips unbalance the torso. Longer, slower steps need the thesis's softer
+//!     legs, and those need the trailing heel to rise (the start pose and the swing keep the
+//!     foot flat): the LASLIP's heel-off and toe-off, not built.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
-//!     loads read back from the solver's impulses) it walks the 20 steps with the COM
-//!     within 5.1 mm (RMS 1.2 mm) and goes on past 40 steps (the volumetric pads fall
-//!     after 29), saturating by at most 527 N m, but the sensed loads flicker between
-//!     zero and full from one step to the next and the peak vertical force is 4.4 W; on
-//!     Table A.2's Hunt–Crossley points it falls after 4 steps (2.6 s), the points sunk
-//!     34–49 mm; on Eq. 3.2's regularised friction (`stiction: None`) after 3 steps
-//!     (1.5 s). Over a scan of 73 settings (0.8, 1.0 and 1.2 m/s; stiffness 30/35/40
-//!     kN/m; spread 0.28/0.3/0.35 rad; foot point 65/80/95 mm) 55 walk 20 steps on rigid
-//!     contact (21 of 24 at 0.8 m/s, 22 of 22 at 1.0, 12 of 27 at 1.2) and none on the
-//!     volumetric pads. At 1.2 m/s on rigid contact (30 kN/m, 0.3 rad, foot point 95 mm;
-//!     `tests/control_gait.rs`):
-//!     21 steps, each through a double stance, COM within 7.7 mm (RMS 3.8 mm), torso
-//!     within 0.026 rad, saturation up to 553 N m, at a 0.37 m step of 0.31 s (a cadence
-//!     of 194 steps/min, where humans walk about 110). The pads' compliance, which the
-//!     control model's rigid pins leave out, is what breaks the walk: the bounce above.
-//!   - Tried and not kept:
+//!     loads read back from the solver's impulses; there is no pad mode there, so the
+//!     contact-mode damping is off: with it 42 of 73 gaits walked, without 55) it walks the
+//!     20 steps with the COM within 5.1 mm (RMS 1.2 mm) and goes on past 40 steps,
+//!     saturating by at most 527 N m, but the sensed loads flicker between zero and full
+//!     from one step to the next and the peak vertical force is 4.4 W; on Table A.2's
+//!     Hunt–Crossley points (with the contact-mode damping) it falls after 5 steps (2.8 s),
+//!     the points sunk 28–47 mm (before it: after 4 steps, 34–49 mm); on
+//!     Eq. 3.2's regularised friction (`stiction: None`) after 3 steps (1.5 s). Over a scan
+//!     of 73 settings (0.8, 1.0 and 1.2 m/s; stiffness 30/35/40 kN/m; spread 0.28/0.3/0.35
+//!     rad; foot point 65/80/95 mm) 55 walk 20 steps on rigid contact (21 of 24 at 0.8 m/s,
+//!     22 of 22 at 1.0, 12 of 27 at 1.2). At 1.2 m/s on rigid contact (30 kN/m, 0.3 rad,
+//!     foot point 95 mm; `tests/control_gait.rs`): 21 steps, each through a double stance,
+//!     COM within 7.7 mm (RMS 3.8 mm), torso within 0.026 rad, saturation up to 553 N m, at
+//!     a 0.37 m step of 0.31 s.
+//!   - Pad damping: Table B.1's damping read as Eq. 4.1's `a` in s/m (the table calls it
+//!     dimensionless) loses 1.9 % of the loading work in a heel-pad load cycle at 0.2 m/s
+//!     (`gaitlab heel-drop`), where Sec. 4.5 reports 21–37 % for the tuned sphere; 21–37 %
+//!     at 0.2 m/s needs `a` = 0.79–1.53 s/m (`--fit-damping`). The pads keep Table B.1's
+//!     value. Scaling both pads' damping by 24 (37 % at 0.2 m/s) with the contact-mode
+//!     damping walked 18 of 59 settings against 16; without it, scaling by 12–150 walked
+//!     1–13.
+//!   - Tried and not kept (before the contact-mode damping; the numbers are from then):
 //!     - a start 20 ms after a touchdown: the trailing ankle starts at its limit;
 //!     - a heel rise in double stance (the trailing foot a `LegTask::Rolling` about its
 //!       forefoot pad once its heel unloads, 0.35 rad by the SLIP's lift-off): the loads
 //!       chattered between 0 and 3300 N from the first double stance;
 //!     - holding a single-stance COP that leaves the foot at the pad edge in place of
 //!       the torso-angle task (the COP manipulation of Fig. 7.2): the foot flipped
-//!       within 0.1 s;
+//!       within 0.1 s; the same with the foot pinned flat whenever its pads are within
+//!       1–2 mm of the ground and the COP kept 20–50 N inside a pad: the torso pitched
+//!       away, 2–3 steps;
 //!     - modelling the single-stance foot as flat whenever it is loaded: falls after
 //!       2–4 steps;
 //!     - turning a single-stance foot on one pad back to flat by its own row in place of
@@ -137,15 +161,21 @@
 //!     - landing 0, 1, 5 or 8 mm deep instead of 3 mm: 2–12 steps;
 //!     - hysteresis on the flat-foot test: the default setting then falls after 3–5
 //!       steps;
-//!     - a first-order low-pass on the commanded torques (gain 0.5 or 0.3 per step): 0
-//!       of 12 neighbouring settings walk 20 steps, against 1 of 12 without;
+//!     - a first-order low-pass on the commanded torques (gain 0.5 or 0.3 per step), or on
+//!       the measured COP of a one-pin foot (0.2 or 0.05 per step): no better;
+//!     - damping the pins in the control model (`J q̈ = −J̇v − K J v`, 50 or 150 /s) in
+//!       place of the joint-space contact-mode damping: 0 of 10 settings walked;
+//!     - the landing leg's share floored at its measured load after touchdown: 0 of 10;
 //!     - a stopping step placed by the planar foot placement estimator of the whole
 //!       body (Eqs. 6.1–6.9; at 0.6 m/s it put the foot 0.21 m ahead of the COM), the
 //!       COM reference then decelerated by a quintic to rest behind that foot and the
 //!       shares set from the COP the deceleration needs (x − h ẍ / g): the landed foot
 //!       carried only 50–200 N while the trailing foot, on its toe, carried the rest;
 //!       the COM overshot its rest point by 9 cm and the model fell 1 s after the
-//!       stopping touchdown.
+//!       stopping touchdown. Without the contact-mode damping the capture stop fell too,
+//!       both open-loop (the COM reference integrated once from the touchdown) and closed
+//!       on the measured capture point, within 0.5 s of the stopping touchdown: the landed
+//!       foot bounced off its pads and rocked onto its heel.
 //!   `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
@@ -169,6 +199,7 @@ use nalgebra::{DVector, Point3};
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
 use super::gait::{GaitSpec, SlipGait};
+use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams};
 use super::swing::{self, FootSwing, SwingTrajectory};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
@@ -241,6 +272,17 @@ pub struct WalkOptions {
     /// Leave the pads to Rapier's own rigid contact (the baseline of issue 6): no
     /// contact hook, the loads read back from the solver's impulses.
     pub rigid_contact: bool,
+    /// End a walk standing: stop in the double stance of this touchdown ([`super::stop`]).
+    pub stop: Option<WalkStop>,
+}
+
+/// When and how a walk stops.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct WalkStop {
+    /// The touchdown to stop on, counted as `steps_completed`: the step before it is
+    /// lengthened to where the capture point will be.
+    pub step: usize,
+    pub params: StopParams,
 }
 
 impl Default for WalkOptions {
@@ -257,6 +299,7 @@ impl Default for WalkOptions {
             stiction: Some(crate::contact::Stiction::default()),
             pads: None,
             rigid_contact: false,
+            stop: None,
         }
     }
 }
@@ -274,6 +317,21 @@ impl WalkOptions {
     pub fn walking(self, spec: GaitSpec, steps: usize) -> Result<Self> {
         let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..self };
         o.duration_s = steps as f64 * walk_gait(&o)?.period() + 0.1;
+        Ok(o)
+    }
+
+    /// [`WalkOptions::walk`] that stops on its last touchdown and stands: `steps` step
+    /// periods, the stop's hand-over, settling and shift, then a second of standing.
+    pub fn walk_and_stop(spec: GaitSpec, steps: usize) -> Result<Self> {
+        WalkOptions::default().walking_and_stopping(spec, steps)
+    }
+
+    /// [`WalkOptions::walking`] that stops on its last touchdown, as [`WalkOptions::walk_and_stop`].
+    pub fn walking_and_stopping(self, spec: GaitSpec, steps: usize) -> Result<Self> {
+        let params = StopParams::default();
+        let mut o = self.walking(spec, steps)?;
+        o.duration_s += params.duration() + STANDING_AFTER_STOP_S;
+        o.stop = Some(WalkStop { step: steps, params });
         Ok(o)
     }
 
@@ -303,6 +361,8 @@ pub struct WalkSample {
     pub horizontal: [f64; 2],
     pub tau: [[f64; 3]; 2],
     pub phase: Phase,
+    /// The capture-point loop of a stop under way.
+    pub capture: Option<CaptureCommand>,
 }
 
 /// Summary; the issue's JSON keys plus what the tests need.
@@ -331,8 +391,31 @@ pub struct WalkSummary {
     pub max_pad_compression_m: BTreeMap<String, f64>,
     /// The SLIP gait a walk follows.
     pub slip_gait: Option<GaitInfo>,
+    /// How a walk's stop went, once its stopping step has touched down.
+    pub stop: Option<StopSummary>,
     #[serde(skip)]
     pub samples: Vec<WalkSample>,
+}
+
+/// A walk's stop ([`WalkOptions::walk_and_stop`]), its final values taken at the last
+/// control step.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct StopSummary {
+    /// When the stopping step touched down (s).
+    pub touchdown_s: f64,
+    /// The stopping step's length, ankle to ankle (m).
+    pub step_length_m: f64,
+    /// The capture point at that touchdown, ahead of the leading foot's centre (m).
+    pub capture_point_ahead_of_lead_centre_m: f64,
+    /// HAT COM speed (m/s) at the end of the run.
+    pub final_com_speed_mps: f64,
+    /// HAT COM x ahead of the middle of the two feet's centres (m) at the end.
+    pub final_com_from_feet_middle_m: f64,
+    /// Each foot's vertical load (N, left then right) at the end.
+    pub final_loads_n: [f64; 2],
+    /// Standing still on both feet at the end: HAT COM slower than 1 cm/s and each foot
+    /// carrying a quarter to three quarters of the body weight.
+    pub standing: bool,
 }
 
 /// Timing and length of a SLIP walking gait.
@@ -524,6 +607,11 @@ struct FootGeometry {
     ankle_height: f64,
     /// Static pad compression when standing on both feet.
     depth: f64,
+    /// The middle of a flat foot's two pad bottoms ahead of the ankle, and half the
+    /// distance between them (m): where the double-stance sharing puts a foot's centre, and
+    /// how far its COP can move from it.
+    centre_ahead_of_ankle: f64,
+    half_span: f64,
 }
 
 impl GaitPlan {
@@ -552,6 +640,10 @@ impl GaitPlan {
 /// The swing foot aims its pads this far below the ground, so contact is made just
 /// before the swing ends, at low speed (m).
 const SWING_LANDING_DEPTH: f64 = 0.003;
+/// The part of a foot's half span its COP may use in a stop (the rest is margin).
+const STOP_FOOT_MARGIN: f64 = 0.8;
+/// Standing after a stop's shift, in [`WalkOptions::walk_and_stop`] (s).
+const STANDING_AFTER_STOP_S: f64 = 1.0;
 /// Extra ankle height at mid-swing (m).
 const SWING_CLEARANCE: f64 = 0.05;
 /// Shortest swing planned (s).
@@ -569,12 +661,22 @@ fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose)
     let hip = d.point_position(&q, lm.bodies[0], &Point3::origin())?;
     let ankle = d.point_position(&q, lm.hindfoot, &Point3::origin())?;
     let mut low = f64::INFINITY;
+    let mut xs = Vec::new();
     for b in [lm.hindfoot, lm.forefoot] {
         for pad in &model.bodies[b].pads {
-            low = low.min(d.point_position(&q, b, &pad.center)?.z - pad.radius);
+            let c = d.point_position(&q, b, &pad.center)?;
+            low = low.min(c.z - pad.radius);
+            xs.push(c.x);
         }
     }
-    Ok(FootGeometry { hip_offset: [hip.x - com.x, hip.z - com.z], ankle_height: ankle.z - low, depth: -low })
+    let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    Ok(FootGeometry {
+        hip_offset: [hip.x - com.x, hip.z - com.z],
+        ankle_height: ankle.z - low,
+        depth: -low,
+        centre_ahead_of_ankle: 0.5 * (lo + hi) - ankle.x,
+        half_span: 0.5 * (hi - lo),
+    })
 }
 
 /// Hip, knee and ankle angles that put a leg's ankle at `ankle` with the hip at `hip`,
@@ -706,6 +808,8 @@ pub struct Walker {
     last_cop: [Option<f64>; 2],
     /// The SLIP gait of [`Scenario::Walk`].
     plan: Option<GaitPlan>,
+    /// A stop under way: the leading leg and the capture loop.
+    stopping: Option<(usize, CaptureStop)>,
     /// Control steps taken.
     step: usize,
     summary: WalkSummary,
@@ -770,6 +874,7 @@ impl Walker {
             final_mean_vertical_force_n: 0.0,
             max_pad_compression_m: BTreeMap::new(),
             slip_gait: plan.as_ref().map(|p| GaitInfo::of(&p.gait)),
+            stop: None,
             samples: Vec::new(),
         };
         let walker = Walker {
@@ -783,6 +888,7 @@ impl Walker {
             landed: None,
             machine,
             plan,
+            stopping: None,
             swing_plan: None,
             last_qdd: None,
             last_cop: [None, None],
@@ -819,7 +925,7 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -895,6 +1001,20 @@ impl Walker {
                 release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
             }
         }
+        // Stopping: the capture-point loop sets the horizontal acceleration (its own
+        // feedback, so no COM error term) and the shares, the height is held, and no leg is
+        // released.
+        let mut capture = None;
+        if let Some((lead, cs)) = stopping.as_mut() {
+            let c = cs.command(t, pos[0], vel[0], o.dt);
+            target.com = [pos[0], cs.height];
+            target.com_vel = [vel[0], 0.0];
+            target.com_acc = [c.acc_x, 0.0];
+            share[*lead] = c.lead_share;
+            share[1 - *lead] = 1.0 - c.lead_share;
+            release = None;
+            capture = Some(c);
+        }
         let swing_phase = swing_plan
             .map(|(_, p)| p.phase(t))
             .or_else(|| plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t)))
@@ -921,7 +1041,15 @@ impl Walker {
                         let (t_td, foot) = p.gait.next_touchdown(tg, leg);
                         let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
-                        let to = [foot - p.spec.foot_point, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
+                        let mut land = foot - p.spec.foot_point;
+                        if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
+                            // The stopping step puts its foot's centre where the capture point
+                            // of the SLIP's touchdown state will be after the hand-over.
+                            let g = p.gait.sample(t_td);
+                            let xi = stop::handover_capture(MassState { pos: g.com, vel: g.vel, acc: g.acc }, ws.params.handover_s, ws.params.gravity)?;
+                            land = xi - p.geometry.centre_ahead_of_ankle;
+                        }
+                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
                         p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
                     }
                     Scenario::Stand => {}
@@ -933,6 +1061,24 @@ impl Walker {
                 *swing_plan = None;
                 if let Some(p) = plan.as_mut() {
                     p.swing = None;
+                    if let Some(ws) = o.stop.filter(|ws| s.steps_completed == ws.step) {
+                        // The stop starts: the capture loop on the two feet as they landed.
+                        let (lead_centre, trail_centre) = (foot_mid_x(d, map, model, &q, lead), foot_mid_x(d, map, model, &q, 1 - lead));
+                        let g = p.gait.sample(t + p.t0);
+                        let now = MassState { pos: [pos[0], pos[1]], vel: [vel[0], vel[1]], acc: g.acc };
+                        let rest = stop::handover_capture(now, ws.params.handover_s, ws.params.gravity)?;
+                        let cs = CaptureStop::new(ws.params, trail_centre, lead_centre, STOP_FOOT_MARGIN * p.geometry.half_span, g.com[1], t, rest)?;
+                        s.stop = Some(StopSummary {
+                            touchdown_s: t,
+                            step_length_m: lead_centre - trail_centre,
+                            capture_point_ahead_of_lead_centre_m: stop::capture_point(pos[0], vel[0], cs.omega()) - lead_centre,
+                            final_com_speed_mps: vel[0].hypot(vel[1]),
+                            final_com_from_feet_middle_m: pos[0] - 0.5 * (lead_centre + trail_centre),
+                            final_loads_n: loads,
+                            standing: false,
+                        });
+                        *stopping = Some((lead, cs));
+                    }
                 } else {
                     // COM reference: to the middle of the two ankles.
                     let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
@@ -1010,11 +1156,22 @@ impl Walker {
             }
         };
         *last_qdd = Some(sol.qdd.clone());
+        let mut tau = sol.tau;
+        // Rapier's rigid contact has no pad modes to damp (there the damping only fights
+        // the solver's own corrections: 42 of 73 gaits walked with it, 55 without).
+        if o.gains.contact_damping != [0.0; 3] && !o.rigid_contact {
+            let damping = feedback::contact_mode_damping(map, &v, &vc, o.gains.contact_damping);
+            for k in 0..2 {
+                for j in 0..3 {
+                    tau[k][j] += damping[k][j];
+                }
+            }
+        }
         for k in 0..2 {
             for j in 0..3 {
                 let name = &map.actuated[3 * k + j];
-                let applied = world.apply_joint_torque(name, sol.tau[k][j])?;
-                s.max_saturation_nm = s.max_saturation_nm.max((applied - sol.tau[k][j]).abs());
+                let applied = world.apply_joint_torque(name, tau[k][j])?;
+                s.max_saturation_nm = s.max_saturation_nm.max((applied - tau[k][j]).abs());
                 let peak = s.peak_joint_torque_nm.get_mut(name).expect("joint");
                 *peak = peak.max(applied.abs());
             }
@@ -1032,7 +1189,14 @@ impl Walker {
             let deepest = s.max_pad_compression_m.entry(pad.name.clone()).or_insert(0.0);
             *deepest = deepest.max(f.depth);
         }
-        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau: sol.tau, phase: machine.phase };
+        let weight = s.body_weight_n;
+        if let (Some((_, cs)), Some(st)) = (stopping.as_ref(), s.stop.as_mut()) {
+            st.final_com_speed_mps = vel[0].hypot(vel[1]);
+            st.final_com_from_feet_middle_m = pos[0] - 0.5 * (cs.lead_centre + cs.trail_centre);
+            st.final_loads_n = loads;
+            st.standing = st.final_com_speed_mps < 0.01 && loads.iter().all(|&f| f > 0.25 * weight && f < 0.75 * weight);
+        }
+        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau, phase: machine.phase, capture };
         if o.sample_every > 0 && *step % o.sample_every == 0 {
             s.samples.push(sample.clone());
         }

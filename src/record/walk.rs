@@ -44,6 +44,19 @@ pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]
     ] {
         rec.scalar(path, value)?;
     }
+    if let Some(c) = &sample.capture {
+        // The stop's capture-point loop: where the capture point is, where it is sent, and
+        // the COP and leading-foot share that send it there.
+        for (path, value) in [
+            ("walk/stop/capture_point_m", c.capture_point),
+            ("walk/stop/capture_target_m", c.target),
+            ("walk/stop/cop_m", c.cop),
+            ("walk/stop/lead_share", c.lead_share),
+        ] {
+            rec.scalar(path, value)?;
+        }
+        rec.stream.log("world/walk/capture_point", &rerun::Points3D::new([sagittal([c.capture_point, 0.0])]).with_radii([0.015]).with_colors([REFERENCE_COLOUR]))?;
+    }
     for (k, leg) in sample.tau.iter().enumerate() {
         for (j, tau) in leg.iter().enumerate() {
             rec.scalar(&format!("walk/torque/{}_nm", joints[3 * k + j]), *tau)?;

@@ -1,0 +1,113 @@
+//! Gait termination (`control::stop`): the capture point of a linear inverted pendulum,
+//! checked against the pendulum integrated here independently, and the walk that stops
+//! in one double stance and stands.
+
+use gaitlab::control::gait::GaitSpec;
+use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams};
+use gaitlab::control::walk::{self, WalkOptions};
+
+const G: f64 = 9.81;
+
+/// A walking-like start: the COM 0.15 m past a foot point at x = 0 and moving on, the
+/// acceleration that foot point's force gives (its COP at the foot point).
+fn start() -> MassState {
+    let (x, z) = (0.15, 1.23);
+    MassState { pos: [x, z], vel: [0.67, -0.1], acc: [G * x / z, 0.0] }
+}
+
+/// The pendulum `ẍ = (g/z)(x − p(t))` stepped by semi-implicit Euler at `h`.
+fn pendulum(x0: f64, v0: f64, z: f64, duration: f64, h: f64, cop: impl Fn(f64) -> f64) -> (f64, f64) {
+    let (mut x, mut v) = (x0, v0);
+    let n = (duration / h).round() as usize;
+    for i in 0..n {
+        v += h * G / z * (x - cop(i as f64 * h));
+        x += h * v;
+    }
+    (x, v)
+}
+
+#[test]
+fn the_hand_over_capture_cop_is_where_the_pendulum_comes_to_rest() {
+    let s = start();
+    let (x0, z) = (s.pos[0], s.pos[1]);
+    let w = (G / z).sqrt();
+    // No hand-over: the capture point itself.
+    let instant = stop::handover_capture(s, 1e-5, G).unwrap();
+    assert!((instant - stop::capture_point(x0, s.vel[0], w)).abs() < 1e-4, "{instant}");
+    // A hand-over of 80 ms: the COP moves from the foot point (x − z ẍ/g = 0) to p_f by
+    // minimum jerk. Integrated independently, the pendulum ends the hand-over with its
+    // capture point at p_f, so held there the COP brings it to rest (x − p_f then decays
+    // as e^{−ωt}); the pendulum is also followed for 1.5 s to see it settle.
+    let th = 0.08;
+    let pf = stop::handover_capture(s, th, G).unwrap();
+    assert!(pf > instant, "the capture point runs on during the hand-over: {pf} vs {instant}");
+    let blend = |r: f64| {
+        let r = r.clamp(0.0, 1.0);
+        r * r * r * (10.0 - 15.0 * r + 6.0 * r * r)
+    };
+    let (xt, vt) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| pf * blend(t / th));
+    assert!((stop::capture_point(xt, vt, w) - pf).abs() < 1e-5, "capture point {} after the hand-over, p_f {pf}", stop::capture_point(xt, vt, w));
+    let (x, v) = pendulum(x0, s.vel[0], z, 1.5, 1e-6, |t| pf * blend(t / th));
+    let settled = pf + (xt - pf) * (-w * (1.5 - th)).exp();
+    assert!((x - settled).abs() < 1e-3 && v.abs() < 0.02 && (x - pf).abs() < (xt - pf).abs() / 20.0, "after 1.5 s: x {x}, expected {settled} (p_f {pf}), v {v}");
+    // Hand over to a COP 1 cm short of p_f, and the capture point is left ahead of it: the
+    // body runs away.
+    let (x, v) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| (pf - 0.01) * blend(t / th));
+    assert!(stop::capture_point(x, v, w) - (pf - 0.01) > 0.005, "capture point {} left ahead of the COP", stop::capture_point(x, v, w));
+    assert!(stop::handover_capture(MassState { pos: [0.0, -1.0], ..s }, th, G).is_err());
+}
+
+#[test]
+fn the_capture_loop_brings_a_pendulum_to_rest_on_both_feet() {
+    // The loop closed on the pendulum (each step the COP it asks for acts for 1 ms).
+    let (z, dt) = (1.23, 1e-3);
+    let p = StopParams::default();
+    let (trail, lead, half) = (0.0, 0.41, 0.06);
+    let mut cs = CaptureStop::new(p, trail, lead, half, z, 0.0, lead).unwrap();
+    let (mut x, mut v) = (0.15, 0.67);
+    let mut last_share = 0.0;
+    let n = ((p.duration() + 1.5) / dt) as usize;
+    for i in 0..n {
+        let c = cs.command(i as f64 * dt, x, v, dt);
+        assert!((0.0..=1.0).contains(&c.lead_share));
+        assert!((c.lead_share - last_share).abs() <= dt / p.handover_s + 1e-12, "share jumped at step {i}");
+        let split = trail + c.lead_share * (lead - trail);
+        assert!((c.cop - split).abs() <= half + 1e-12, "COP {} outside the feet's reach of {split}", c.cop);
+        assert!((c.acc_x - G / z * (x - c.cop)).abs() < 1e-9);
+        last_share = c.lead_share;
+        let (nx, nv) = pendulum(x, v, z, dt, dt / 10.0, |_| c.cop);
+        (x, v) = (nx, nv);
+        if i == ((p.handover_s + p.settle_s) / dt) as usize {
+            // Settled over the leading foot's centre before the shift (the COM follows its
+            // capture point at the pendulum's own rate ω).
+            assert!((x - lead).abs() < 0.01 && v.abs() < 0.03, "before the shift: x {x}, v {v}");
+        }
+    }
+    // 1.5 s after the shift the capture point's error has decayed by e^{−k·1.5} (k = 3/s).
+    assert!((x - 0.5 * (trail + lead)).abs() < 2e-3 && v.abs() < 5e-3, "at the end: x {x}, v {v}");
+    assert!((last_share - 0.5).abs() < 0.01, "share {last_share}");
+    assert!(CaptureStop::new(p, 0.0, 0.0, half, z, 0.0, lead).is_err());
+    assert!(CaptureStop::new(StopParams { handover_s: 0.0, ..p }, trail, lead, half, z, 0.0, lead).is_err());
+}
+
+#[test]
+fn a_walk_stops_in_one_double_stance_and_stands_on_both_feet() {
+    // Six steps of the default gait, the stop on the sixth touchdown, then standing.
+    let o = WalkOptions::walk_and_stop(GaitSpec::default(), 6).unwrap();
+    let mut last = None;
+    let s = walk::run_with(&o, |_, x| last = Some(x.clone())).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 6, "no step after the stopping one");
+    let st = s.stop.expect("the stop started");
+    let last = last.unwrap();
+    assert!(last.t > st.touchdown_s + o.stop.unwrap().params.duration(), "the run outlasts the stop");
+    assert!(st.final_com_speed_mps < 0.005, "still moving at {} m/s", st.final_com_speed_mps);
+    assert!(st.final_com_from_feet_middle_m.abs() < 0.01, "COM {} m from the middle of the feet", st.final_com_from_feet_middle_m);
+    for f in st.final_loads_n {
+        assert!((f / s.body_weight_n - 0.5).abs() < 0.05, "loads {:?} N of {} N", st.final_loads_n, s.body_weight_n);
+    }
+    assert!(st.standing);
+    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(last.capture.is_some_and(|c| (c.lead_share - 0.5).abs() < 0.02), "{:?}", last.capture);
+}
