@@ -116,6 +116,15 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     let out = gaitlab().args(["walk", "--steps", "1", "--stop"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--stop"));
+    // From standing, walking, and standing again.
+    let out = gaitlab().args(["walk", "--steps", "4", "--from-standing", "--stop", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["stop"]["standing"], true, "{json}");
+    assert_eq!(json["steps_completed"], 4);
+    let out = gaitlab().args(["walk", "--steps", "0", "--from-standing"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--from-standing"));
 }
 
 /// `--contact hunt-crossley` swaps the pads for Table A.2's points: standing still, the

@@ -1,6 +1,6 @@
-//! Gait termination (`control::stop`): the capture point of a linear inverted pendulum,
-//! checked against the pendulum integrated here independently, and the walk that stops
-//! in one double stance and stands.
+//! Gait initiation and termination (`control::start`, `control::stop`): the pendulum
+//! references and the capture-point loop, checked against the pendulum integrated here
+//! independently, and walks that start from standing, stop in one double stance and stand.
 
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams};
@@ -110,4 +110,60 @@ fn a_walk_stops_in_one_double_stance_and_stands_on_both_feet() {
     assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
     assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
     assert!(last.capture.is_some_and(|c| (c.lead_share - 0.5).abs() < 0.02), "{:?}", last.capture);
+}
+
+/// The SLIP state at the trailing leg's lift-off of the default gait: where a start from
+/// standing must arrive.
+fn lift_off_state() -> (MassState, f64) {
+    let spec = GaitSpec::default();
+    let g = gaitlab::control::gait::SlipGait::new(&spec.slip(54.24), spec.speed, 0, 0.0).unwrap();
+    let e = g.sample(g.liftoff_s - 1e-9);
+    (MassState { pos: e.com, vel: e.vel, acc: e.acc }, e.foot[0].unwrap())
+}
+
+#[test]
+fn a_start_from_rest_reaches_the_slips_lift_off_state_on_the_pendulum() {
+    use gaitlab::control::start::{GaitStart, StartParams};
+    let (end, trail_foot) = lift_off_state();
+    let p = StartParams::default();
+    let s = GaitStart::plan(end, trail_foot - 0.06, p).unwrap();
+    let z = end.pos[1];
+    // At rest over the COP at the start, at the SLIP's state at the end.
+    let (x0, v0, a0, p0) = s.sample(0.0);
+    assert!(v0 == 0.0 && a0.abs() < 1e-9 && (p0 - x0).abs() < 1e-12, "start {x0} {v0} {a0} {p0}");
+    let (xt, vt, _, pt) = s.sample(s.duration());
+    assert!((xt - end.pos[0]).abs() < 1e-4 && (vt - end.vel[0]).abs() < 1e-3, "end ({xt}, {vt}) vs {:?}", end);
+    // The end COP is the SLIP's own: its force's line through the mass.
+    assert!((pt - (end.pos[0] - z * end.acc[0] / (G + end.acc[1]))).abs() < 1e-9);
+    // Integrated independently with the COP the plan reports, the pendulum follows it.
+    let (x, v) = pendulum(s.x0, 0.0, z, s.duration(), 1e-6, |t| s.sample(t).3);
+    assert!((x - xt).abs() < 1e-3 && (v - vt).abs() < 5e-3, "independent ({x}, {v}) vs plan ({xt}, {vt})");
+    // The COP stays between the standing point, the trailing foot and the end.
+    for i in 0..=100 {
+        let c = s.sample(s.duration() * i as f64 / 100.0).3;
+        assert!(c >= s.trail_cop - 1e-12 && c <= s.end_cop.max(s.x0) + 1e-12, "COP {c}");
+    }
+    // Too fast to reach from rest over these feet: refused.
+    let fast = MassState { vel: [3.0, 0.0], ..end };
+    assert!(GaitStart::plan(fast, trail_foot - 0.06, p).is_err());
+}
+
+#[test]
+fn a_walk_started_from_standing_walks_and_stops_standing() {
+    let o = WalkOptions::walk_and_stop(GaitSpec::default(), 6).unwrap().starting_from_standing().unwrap();
+    let mut first = Vec::new();
+    let s = walk::run_with(&o, |_, x| {
+        if x.t < 0.45 {
+            first.push(x.com);
+        }
+    })
+    .unwrap();
+    // Quiet standing before setting off: the HAT COM does not move.
+    let (a, b) = (first[0], *first.last().unwrap());
+    assert!((a[0] - b[0]).abs() < 1e-3 && (a[1] - b[1]).abs() < 1e-3, "moved from {a:?} to {b:?} while standing");
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 6);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
+    assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
 }

@@ -30,6 +30,11 @@ pub struct WalkArgs {
     /// feet) and stand; for `--steps` 2 or more.
     #[arg(long)]
     pub stop: bool,
+    /// Begin the walk from quiet standing in the SLIP's double-stance stance (the body
+    /// gathered into the walk by the pendulum over the feet) instead of already moving;
+    /// for `--steps` 2 or more.
+    #[arg(long)]
+    pub from_standing: bool,
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().speed)]
     pub speed: f64,
@@ -90,11 +95,12 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             };
             // The gait's period comes from the model's HAT mass: the model first.
             let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };
-            if a.stop { model.walking_and_stopping(spec, n)? } else { model.walking(spec, n)? }
+            let o = if a.stop { model.walking_and_stopping(spec, n)? } else { model.walking(spec, n)? };
+            if a.from_standing { o.starting_from_standing()? } else { o }
         }
     };
-    if a.stop && a.steps < 2 {
-        anyhow::bail!("--stop ends a walk: it needs --steps 2 or more (--steps 1 already stops)");
+    if (a.stop || a.from_standing) && a.steps < 2 {
+        anyhow::bail!("--stop and --from-standing shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
     }
     match a.contact {
         FootContact::Volumetric => {}

@@ -13,8 +13,8 @@
 //!   feedback (Eqs. 5.76–5.77).
 //! - [`gait`]: the SLIP's walking limit cycle laid onto the ground (reference COM with
 //!   velocity and acceleration, foot points, leg forces as planned shares).
-//! - [`stop`]: gait termination, the capture-point loop that stops a walk in one double
-//!   stance.
+//! - [`start`] and [`stop`]: gait initiation (a pendulum reference from rest into the
+//!   walk) and termination (the capture-point loop that stops a walk in one double stance).
 //! - [`phase`]: the gait phase state machine with blended leg loads.
 //! - [`walk`]: the runner: spawns `urdf/sagittal11.urdf` in a planar Rapier
 //!   world on a half-space and steps it at 1 kHz.
@@ -39,6 +39,9 @@
 //! - Stopping ([`stop`]): the walk ends in one double stance, the capture point of a
 //!   linear inverted pendulum brought to rest over the leading foot and then to the
 //!   middle of the feet, and the model stands (every stop of the default gait tried).
+//! - Starting ([`start`]): from quiet standing in the SLIP's double-stance stance, a
+//!   pendulum reference carries the body into the walk at the trailing leg's lift-off
+//!   (at 0.6 m/s; at 0.75–0.8 m/s the feet cannot gather the speed from rest).
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks
@@ -60,6 +63,7 @@
 pub mod feedback;
 pub mod gait;
 pub mod phase;
+pub mod start;
 pub mod stop;
 pub mod swing;
 pub mod walk;

@@ -63,7 +63,8 @@
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
 //! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks at 0.6–0.8 m/s on
-//!   the volumetric pads and stops standing; does not walk at 1.2 m/s on them.** The walk
+//!   the volumetric pads, starts from standing and stops standing; does not walk at 1.2 m/s
+//!   on them.** The walk
 //!   starts in motion at mid single stance (the limit cycle's section): the stance foot flat
 //!   on its foot point, the HAT COM at the SLIP mass with its velocity, the other leg
 //!   mid-swing on its path, all joint rates set (`World::set_robot_joint_rates`). The torso
@@ -114,6 +115,20 @@
 //!     Tried: an 80 ms hand-over with `k = 2/s` (one of 15 stops fell), 120 ms (one to two),
 //!     a slower shift (2–3 s), hysteresis on the flat-foot test (0.5–2 N off, fewer stops),
 //!     and a flat model for a nearly flat foot (no clear change).
+//!   - **Starting from standing** ([`WalkOptions::starting_from_standing`], `gaitlab walk
+//!     --from-standing`, [`super::start`]): the model stands still for 0.5 s with both
+//!     feet flat on the SLIP's first double-stance foot points, then a pendulum reference
+//!     (found by shooting: COP from under the body back onto the trailing foot in 0.3 s,
+//!     held there, then onto the leading foot point in 50 ms) carries the HAT COM from rest
+//!     to the SLIP's state at the trailing leg's lift-off, the shares the lever rule of that
+//!     COP; the height joins the SLIP's by a quintic over the last 0.3 s; then the walk
+//!     goes on. At the default gait (the body rests 4 cm ahead of the trailing foot point
+//!     and sets off after 0.5 s; 0.74 s to the lift-off) it walks 3, 6, 10 and 20 steps
+//!     within 6.0 mm of the references (torso within 0.012 rad) and stops standing after
+//!     each (`tests/control_stop.rs`); of four neighbouring 0.6 m/s gaits, two walk and stop
+//!     after 3, 6 and 10 steps, one walks but does not stop, one falls. At 0.75–0.8 m/s
+//!     there is no such reference: the trailing foot's COP range cannot gather that speed
+//!     from rest (the plan says so).
 //!   - At 1.2 m/s no setting walks on the volumetric pads: the best reaches 7 steps. The
 //!     SLIP's step at 1.2 m/s is 0.31 s (194 steps/min, humans about 110), leaving a 0.2 s
 //!     swing whose start needs 1000+ N m at the hip against the 240 N m limit; the
@@ -199,6 +214,7 @@ use nalgebra::{DVector, Point3};
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
 use super::gait::{GaitSpec, SlipGait};
+use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams};
 use super::swing::{self, FootSwing, SwingTrajectory};
 use super::{ControlError, Gains, Result};
@@ -224,7 +240,7 @@ pub enum Scenario {
     Step { leg: usize, release_s: f64, unload_s: f64, swing_s: f64, step_length: f64, shift_s: f64 },
     /// Walk on the SLIP's limit cycle, started already at speed at mid single stance (the
     /// stance foot flat on its foot point, the other leg mid-swing, the body moving with
-    /// the SLIP mass).
+    /// the SLIP mass), or from standing with [`WalkOptions::start_standing`].
     Walk(GaitSpec),
 }
 
@@ -274,6 +290,9 @@ pub struct WalkOptions {
     pub rigid_contact: bool,
     /// End a walk standing: stop in the double stance of this touchdown ([`super::stop`]).
     pub stop: Option<WalkStop>,
+    /// Begin a walk from quiet standing in the SLIP's double-stance stance instead of in
+    /// motion ([`super::start`]).
+    pub start_standing: Option<StartParams>,
 }
 
 /// When and how a walk stops.
@@ -300,6 +319,7 @@ impl Default for WalkOptions {
             pads: None,
             rigid_contact: false,
             stop: None,
+            start_standing: None,
         }
     }
 }
@@ -317,6 +337,15 @@ impl WalkOptions {
     pub fn walking(self, spec: GaitSpec, steps: usize) -> Result<Self> {
         let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..self };
         o.duration_s = steps as f64 * walk_gait(&o)?.period() + 0.1;
+        Ok(o)
+    }
+
+    /// [`WalkOptions::walking`] begun from quiet standing ([`super::start`]): half a second
+    /// standing still, the start, then `steps` steps.
+    pub fn starting_from_standing(self) -> Result<Self> {
+        let params = StartParams::default();
+        let mut o = WalkOptions { start_standing: Some(params), ..self };
+        o.duration_s += STANDING_BEFORE_START_S + plan_start(&walk_gait(&o)?, params)?.duration();
         Ok(o)
     }
 
@@ -644,6 +673,19 @@ const SWING_LANDING_DEPTH: f64 = 0.003;
 const STOP_FOOT_MARGIN: f64 = 0.8;
 /// Standing after a stop's shift, in [`WalkOptions::walk_and_stop`] (s).
 const STANDING_AFTER_STOP_S: f64 = 1.0;
+/// Standing still before a start from standing (s).
+const STANDING_BEFORE_START_S: f64 = 0.5;
+/// Where a start from standing holds its COP on the trailing foot: behind that foot's SLIP
+/// foot point (m; the heel pad's bottom is about 0.1 m behind it).
+const START_COP_BEHIND_FOOT_POINT: f64 = 0.06;
+
+/// The start from standing into `gait` (SLIP step 0, model leg `gait.first` trailing): the
+/// pendulum reference from rest to the SLIP at the trailing leg's lift-off.
+fn plan_start(gait: &SlipGait, params: StartParams) -> Result<GaitStart> {
+    let end = gait.sample(gait.liftoff_s - 1e-9);
+    let trail = end.foot[gait.first].ok_or_else(|| ControlError::Model("start: the trailing foot is not in stance at lift-off".into()))?;
+    GaitStart::plan(MassState { pos: end.com, vel: end.vel, acc: end.acc }, trail - START_COP_BEHIND_FOOT_POINT, params)
+}
 /// Extra ankle height at mid-swing (m).
 const SWING_CLEARANCE: f64 = 0.05;
 /// Shortest swing planned (s).
@@ -758,6 +800,60 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     Ok(WalkingStart { pose: start, rates, swing })
 }
 
+/// A start from standing under way (see [`Walker`]'s `starting`).
+#[derive(Clone, Debug)]
+struct Starting {
+    set_off: f64,
+    reference: GaitStart,
+    /// Centres of the trailing and leading feet (world x).
+    centres: [f64; 2],
+    lead: usize,
+    /// The HAT COM height from rest to the SLIP's height, vertical speed and acceleration at
+    /// the lift-off, over the start's last `START_HEIGHT_S`.
+    height: swing::Quintic,
+}
+
+/// The last part of a start from standing in which the height joins the SLIP's (s).
+const START_HEIGHT_S: f64 = 0.3;
+
+impl Starting {
+    /// Height, vertical speed and acceleration `t` s after setting off.
+    fn height(&self, t: f64) -> (f64, f64, f64) {
+        let d = START_HEIGHT_S.min(self.reference.duration());
+        let r = (t - (self.reference.duration() - d)) / d;
+        let (z, dz, ddz) = self.height.eval(r.clamp(0.0, 1.0));
+        (z, dz / d, ddz / (d * d))
+    }
+}
+
+/// The pose of a start from standing: both feet flat on their SLIP foot points of the
+/// first double stance (pads at the two-foot static compression), the HAT COM at rest at
+/// `(x0, height)`, torso upright. Returns the pose and the two feet's centres (trailing,
+/// leading).
+fn standing_walk_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64, x0: f64, height: f64) -> Result<(StartPose, [f64; 2])> {
+    let g = plan.gait.sample(plan.gait.liftoff_s - 1e-9);
+    let geo = plan.geometry;
+    let trail = plan.gait.first;
+    let mut start = StartPose::default();
+    let q = d.neutral_configuration();
+    let com = d.point_position(&q, map.hat, &map.hat_com)?;
+    start.joints.insert("base_x".into(), x0 - com.x);
+    start.joints.insert("base_z".into(), height - com.z);
+    let hip = [x0 + geo.hip_offset[0], height + geo.hip_offset[1]];
+    let mut centres = [0.0; 2];
+    for k in 0..2 {
+        let foot = g.foot[k].ok_or_else(|| ControlError::Model(format!("start: leg {k} not in stance in the first double stance")))?;
+        let ankle = [foot - plan.spec.foot_point, geo.ankle_height - geo.depth];
+        let angles = flat_leg(plan.legs, flat_angle, hip, ankle)
+            .ok_or_else(|| ControlError::Model(format!("start from standing: leg {k} cannot reach its foot point at x = {foot:.3} m from the hip at ({:.3}, {:.3})", hip[0], hip[1])))?;
+        for j in 0..3 {
+            start.joints.insert(feedback::LEG_JOINTS[k][j].to_string(), angles[j]);
+        }
+        centres[if k == trail { 0 } else { 1 }] = ankle[0] + geo.centre_ahead_of_ankle;
+    }
+    Ok((start, centres))
+}
+
 /// Where and how a walk starts: the pose, the joint rates, and the swing under way.
 struct WalkingStart {
     pose: StartPose,
@@ -810,6 +906,9 @@ pub struct Walker {
     plan: Option<GaitPlan>,
     /// A stop under way: the leading leg and the capture loop.
     stopping: Option<(usize, CaptureStop)>,
+    /// A start from standing: when it sets off (s), the reference, the foot centres
+    /// (trailing, leading) and the leading leg.
+    starting: Option<Starting>,
     /// Control steps taken.
     step: usize,
     summary: WalkSummary,
@@ -831,17 +930,34 @@ impl Walker {
         let mut start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
         let mut rates = Vec::new();
         let mut machine = PhaseMachine::standing();
+        let mut starting = None;
         let plan = match o.scenario {
             Scenario::Walk(spec) => {
                 let gait = gait_of(&o.scenario, &map)?;
                 // Gait time 0 is mid single stance on leg `first` (the limit cycle's section).
                 let mut plan = GaitPlan { spec, t0: 0.0, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
-                let w = walking_start(&plan, &d, &map, flat_angle)?;
-                (start, rates, plan.swing) = (w.pose, w.rates, w.swing);
-                machine.phase = match plan.swing {
-                    Some((k, _)) => Phase::Single { stance: 1 - k },
-                    None => Phase::Double { leading: Some(1 - plan.gait.first) },
-                };
+                if let Some(params) = o.start_standing {
+                    // From standing: the SLIP's first double stance, the body at rest over
+                    // the start's x0; gait time reaches the trailing leg's lift-off as the
+                    // start ends.
+                    let gs = plan_start(&plan.gait, params)?;
+                    let set_off = STANDING_BEFORE_START_S;
+                    plan.t0 = plan.gait.liftoff_s - (set_off + gs.duration());
+                    let (pose, centres) = standing_walk_start(&plan, &d, &map, flat_angle, gs.x0, gs.height)?;
+                    start = pose;
+                    let lead = 1 - plan.gait.first;
+                    machine.phase = Phase::Double { leading: Some(lead) };
+                    let end = plan.gait.sample(plan.gait.liftoff_s - 1e-9);
+                    let height = swing::Quintic::new(gs.height, 0.0, 0.0, end.com[1], end.vel[1], end.acc[1], START_HEIGHT_S.min(gs.duration()));
+                    starting = Some(Starting { set_off, reference: gs, centres, lead, height });
+                } else {
+                    let w = walking_start(&plan, &d, &map, flat_angle)?;
+                    (start, rates, plan.swing) = (w.pose, w.rates, w.swing);
+                    machine.phase = match plan.swing {
+                        Some((k, _)) => Phase::Single { stance: 1 - k },
+                        None => Phase::Double { leading: Some(1 - plan.gait.first) },
+                    };
+                }
                 Some(plan)
             }
             _ => None,
@@ -889,6 +1005,7 @@ impl Walker {
             machine,
             plan,
             stopping: None,
+            starting,
             swing_plan: None,
             last_qdd: None,
             last_cop: [None, None],
@@ -925,7 +1042,7 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, starting, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -1000,6 +1117,21 @@ impl Walker {
             if let Phase::Double { leading } = machine.phase {
                 release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
             }
+        }
+        // Starting from standing: the pendulum reference from rest to the SLIP's lift-off
+        // state, the shares the lever rule of its COP between the feet; no leg is released
+        // until the SLIP lifts the trailing one.
+        if let Some(st) = starting.as_ref().filter(|st| t < st.set_off + st.reference.duration()) {
+            let (x, xd, xdd, cop) = st.reference.sample(t - st.set_off);
+            let (z, zd, zdd) = st.height(t - st.set_off);
+            target.com = [x, z];
+            target.com_vel = [xd, zd];
+            target.com_acc = [xdd, zdd];
+            let [c_trail, c_lead] = st.centres;
+            let w = ((cop - c_trail) / (c_lead - c_trail)).clamp(0.0, 1.0);
+            share[st.lead] = w;
+            share[1 - st.lead] = 1.0 - w;
+            release = None;
         }
         // Stopping: the capture-point loop sets the horizontal acceleration (its own
         // feedback, so no COM error term) and the shares, the height is held, and no leg is
