@@ -16,7 +16,7 @@
 //! It is the time reverse, in spirit, of the capture stop: there the capture point is
 //! brought to rest over the feet, here it is sent ahead of them.
 
-use super::stop::{MassState, capture_point};
+use super::stop::{MassState, blend, capture_point, pendulum_rk4};
 use super::{ControlError, Result};
 
 /// Timing of a start.
@@ -53,19 +53,14 @@ pub struct GaitStart {
 /// Integration step of the reference (s).
 const STEP_S: f64 = 1e-4;
 
-fn blend(s: f64) -> f64 {
-    let s = s.clamp(0.0, 1.0);
-    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
-}
-
 /// The COP at `t` of a start from `x0` holding the trailing COP for `hold` s.
 fn cop(p: &StartParams, x0: f64, trail: f64, end: f64, hold: f64, t: f64) -> f64 {
     if t < p.shift_s {
-        x0 + (trail - x0) * blend(t / p.shift_s)
+        x0 + (trail - x0) * blend(t / p.shift_s).0
     } else if t < p.shift_s + hold {
         trail
     } else {
-        trail + (end - trail) * blend((t - p.shift_s - hold) / p.handover_s)
+        trail + (end - trail) * blend((t - p.shift_s - hold) / p.handover_s).0
     }
 }
 
@@ -73,22 +68,7 @@ fn cop(p: &StartParams, x0: f64, trail: f64, end: f64, hold: f64, t: f64) -> f64
 fn integrate(p: &StartParams, w2: f64, x0: f64, trail: f64, end: f64, hold: f64) -> Vec<[f64; 2]> {
     let total = p.shift_s + hold + p.handover_s;
     let n = (total / STEP_S).round().max(1.0) as usize;
-    let h = total / n as f64;
-    let acc = |t: f64, x: f64| w2 * (x - cop(p, x0, trail, end, hold, t));
-    let (mut x, mut v) = (x0, 0.0);
-    let mut out = Vec::with_capacity(n + 1);
-    out.push([x, v]);
-    for i in 0..n {
-        let t = i as f64 * h;
-        let (k1x, k1v) = (v, acc(t, x));
-        let (k2x, k2v) = (v + 0.5 * h * k1v, acc(t + 0.5 * h, x + 0.5 * h * k1x));
-        let (k3x, k3v) = (v + 0.5 * h * k2v, acc(t + 0.5 * h, x + 0.5 * h * k2x));
-        let (k4x, k4v) = (v + h * k3v, acc(t + h, x + h * k3x));
-        x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-        v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        out.push([x, v]);
-    }
-    out
+    pendulum_rk4(w2, x0, 0.0, total, n, |t| cop(p, x0, trail, end, hold, t))
 }
 
 impl GaitStart {

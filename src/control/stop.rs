@@ -74,9 +74,30 @@ pub fn capture_point(x: f64, v: f64, omega: f64) -> f64 {
 }
 
 /// Minimum-jerk blend `10s³ − 15s⁴ + 6s⁵` of `s ∈ [0, 1]` and its derivative in `s`.
-fn blend(s: f64) -> (f64, f64) {
+pub(super) fn blend(s: f64) -> (f64, f64) {
     let s = s.clamp(0.0, 1.0);
     (s * s * s * (10.0 - 15.0 * s + 6.0 * s * s), 30.0 * s * s * (1.0 - s) * (1.0 - s))
+}
+
+/// The pendulum `ẍ = ω² (x − p(t))` from `(x0, v0)` over `duration` in `n` RK4 steps:
+/// `(x, ẋ)` at every step, the start included.
+pub(super) fn pendulum_rk4(w2: f64, x0: f64, v0: f64, duration: f64, n: usize, cop: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
+    let h = duration / n as f64;
+    let acc = |t: f64, x: f64| w2 * (x - cop(t));
+    let (mut x, mut v) = (x0, v0);
+    let mut out = Vec::with_capacity(n + 1);
+    out.push([x, v]);
+    for i in 0..n {
+        let t = i as f64 * h;
+        let (k1x, k1v) = (v, acc(t, x));
+        let (k2x, k2v) = (v + 0.5 * h * k1v, acc(t + 0.5 * h, x + 0.5 * h * k1x));
+        let (k3x, k3v) = (v + 0.5 * h * k2v, acc(t + 0.5 * h, x + 0.5 * h * k2x));
+        let (k4x, k4v) = (v + h * k3v, acc(t + h, x + h * k3x));
+        x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        out.push([x, v]);
+    }
+    out
 }
 
 /// The point mass where a stop starts: `[x, z]`, `[ẋ, ż]`, `[ẍ, z̈]`.
@@ -100,19 +121,8 @@ pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Resu
     let p0 = x0 - z * start.acc[0] / support;
     let w2 = gravity / z;
     let xi_end = |pf: f64| {
-        const N: usize = 400;
-        let h = handover_s / N as f64;
-        let acc = |t: f64, x: f64| w2 * (x - (p0 + (pf - p0) * blend(t / handover_s).0));
-        let (mut x, mut v) = (x0, start.vel[0]);
-        for i in 0..N {
-            let t = i as f64 * h;
-            let (k1x, k1v) = (v, acc(t, x));
-            let (k2x, k2v) = (v + 0.5 * h * k1v, acc(t + 0.5 * h, x + 0.5 * h * k1x));
-            let (k3x, k3v) = (v + 0.5 * h * k2v, acc(t + 0.5 * h, x + 0.5 * h * k2x));
-            let (k4x, k4v) = (v + h * k3v, acc(t + h, x + h * k3x));
-            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        }
+        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (pf - p0) * blend(t / handover_s).0);
+        let [x, v] = *path.last().expect("integrated");
         capture_point(x, v, w2.sqrt())
     };
     let (a, slope) = (xi_end(0.0), xi_end(1.0) - xi_end(0.0));
