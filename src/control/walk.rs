@@ -88,7 +88,7 @@
 //!     7.3 mm (forefoot), under their 22.8 and 13.2 mm thickness; the mean vertical GRF over
 //!     17 whole steps equals body weight within 1 %. The same walk at 0.5 and 0.25 ms steps
 //!     walks too (without the damping, 0.25 ms fell after 4 steps).
-//!   - Torques (`examples`-style count over the 20 steps, commanded): medians 25 (hip), 51
+//!   - Torques (commanded, over every control step of the 20 steps): medians 25 (hip), 51
 //!     (knee), 28 (ankle) N m, 95th percentiles 115, 162, 106 N m; a hip command exceeds its
 //!     240 N m limit in 1.2 % of the control steps (up to 903 N m, saturated by the world;
 //!     4.4 % and 1212 N m without the damping), mostly at phase changes.
@@ -298,8 +298,8 @@ pub struct WalkOptions {
 /// When and how a walk stops.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct WalkStop {
-    /// The touchdown to stop on, counted as `steps_completed`: the step before it is
-    /// lengthened to where the capture point will be.
+    /// The touchdown to stop on, counted as `steps_completed`: that step is lengthened to
+    /// where the capture point will be.
     pub step: usize,
     pub params: StopParams,
 }
@@ -432,7 +432,7 @@ pub struct WalkSummary {
 pub struct StopSummary {
     /// When the stopping step touched down (s).
     pub touchdown_s: f64,
-    /// The stopping step's length, ankle to ankle (m).
+    /// The stopping step's length, between the two feet's centres (m).
     pub step_length_m: f64,
     /// The capture point at that touchdown, ahead of the leading foot's centre (m).
     pub capture_point_ahead_of_lead_centre_m: f64,
@@ -669,6 +669,11 @@ impl GaitPlan {
 /// The swing foot aims its pads this far below the ground, so contact is made just
 /// before the swing ends, at low speed (m).
 const SWING_LANDING_DEPTH: f64 = 0.003;
+/// Extra ankle height at mid-swing (m).
+const SWING_CLEARANCE: f64 = 0.05;
+/// Shortest swing planned (s).
+const MIN_SWING_S: f64 = 0.15;
+
 /// The part of a foot's half span its COP may use in a stop (the rest is margin).
 const STOP_FOOT_MARGIN: f64 = 0.8;
 /// Standing after a stop's shift, in [`WalkOptions::walk_and_stop`] (s).
@@ -686,10 +691,6 @@ fn plan_start(gait: &SlipGait, params: StartParams) -> Result<GaitStart> {
     let trail = end.foot[gait.first].ok_or_else(|| ControlError::Model("start: the trailing foot is not in stance at lift-off".into()))?;
     GaitStart::plan(MassState { pos: end.com, vel: end.vel, acc: end.acc }, trail - START_COP_BEHIND_FOOT_POINT, params)
 }
-/// Extra ankle height at mid-swing (m).
-const SWING_CLEARANCE: f64 = 0.05;
-/// Shortest swing planned (s).
-const MIN_SWING_S: f64 = 0.15;
 
 fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose) -> Result<FootGeometry> {
     let mut q = d.neutral_configuration();
