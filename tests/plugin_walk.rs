@@ -1,7 +1,8 @@
 //! The planar walker inside a Bevy app, headless: the plugin takes gait initiation, one
-//! step and stop (checked on the world's physical state and the pads' forces) and four
-//! steps of walking on the SLIP, sends one `WalkTelemetry` per fixed step, and steps
-//! exactly what a plain `walk::run_with` steps.
+//! step and stop (checked on the world's physical state and the pads' forces), four
+//! steps of walking on the SLIP, and a walk begun from standing that stops standing,
+//! sends one `WalkTelemetry` per fixed step, and steps exactly what a plain
+//! `walk::run_with` steps.
 #![cfg(feature = "bevy")]
 
 use bevy::prelude::*;
@@ -78,5 +79,17 @@ fn walking_on_the_slip_in_a_bevy_app_equals_the_plain_runner() {
     o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
     let app = run_in_app(&o);
     completed(&app, 4);
+    equals_plain_runner(&app, &o);
+}
+
+#[test]
+fn starting_from_standing_walking_and_stopping_in_a_bevy_app() {
+    // Quiet standing, the start, three steps, the stop, standing again: in the plugin's
+    // fixed-step systems, step for step as the plain runner.
+    let mut o = WalkOptions::walk_and_stop(gaitlab::control::gait::GaitSpec::default(), 3).unwrap().starting_from_standing().unwrap();
+    o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
+    let app = run_in_app(&o);
+    let sim = completed(&app, 3);
+    assert!(sim.summary().stop.is_some_and(|s| s.standing), "{:?}", sim.summary().stop);
     equals_plain_runner(&app, &o);
 }
