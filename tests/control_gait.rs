@@ -171,6 +171,25 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
 }
 
 #[test]
+fn walks_twenty_steps_at_1_0_m_per_s_on_the_volumetric_pads() {
+    // A softer, longer-legged SLIP (25 kN/m, 0.4 rad, foot point 90 mm: a 0.49 m step every
+    // 0.49 s, 122 steps/min). Measured: COM within 6.2 mm (RMS 2.4 mm), torso within
+    // 0.0094 rad, past 60 steps. Near the edge of what walks: 5 of 18 settings around it
+    // walk 20 steps (see `control::walk`).
+    let spec = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
+    let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 20);
+    assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
+    for (pad, depth) in &s.max_pad_compression_m {
+        let thickness = if pad.contains("heel") { 0.0228 } else { 0.0132 };
+        assert!(*depth < thickness, "{pad} compressed {depth} m");
+    }
+}
+
+#[test]
 fn joint_rates_set_on_a_spawned_model_read_back() {
     let o = WalkOptions::default();
     let (_walker, mut world) = walk::Walker::new(&o).unwrap();

@@ -1,7 +1,7 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
-//! cycle from a start in motion (0.6–0.8 m/s on the pads; at 1.2 m/s only on
+//! cycle from a start in motion (0.6–1.0 m/s on the pads; at 1.2 m/s only on
 //! `--contact rigid`), and `--stop` ends the walk standing on both feet (see
 //! `control::walk` and `control::stop` for what was measured).
 

@@ -32,7 +32,8 @@
 //!   `walk::Walker` in a Bevy app.
 //! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`): from a start in motion at
 //!   mid-stance, 0.6 m/s for 200 steps and more, each step through a double stance, the
-//!   HAT COM within 3 mm of the SLIP, and most neighbouring gaits at 0.6–0.8 m/s walk too,
+//!   HAT COM within 3 mm of the SLIP, most neighbouring gaits at 0.6–0.8 m/s and 1.0 m/s on
+//!   a softer SLIP walk too,
 //!   with contact-mode damping ([`Gains::walking`]); the commanded hip torques exceed
 //!   their limits in 1 % of the steps, and at 1.2 m/s it does not walk on the volumetric
 //!   pads (on Rapier's rigid contact it does; see [`walk`]).

@@ -63,8 +63,8 @@
 //!   carries about 2 N, below the touchdown threshold, and the model stays
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
 //! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks at 0.6–0.8 m/s on
-//!   the volumetric pads, starts from standing and stops standing; does not walk at 1.2 m/s
-//!   on them.** The walk
+//!   the volumetric pads (1.0 m/s on a softer SLIP), starts from standing and stops
+//!   standing; does not walk at 1.2 m/s on them.** The walk
 //!   starts in motion at mid single stance (the limit cycle's section): the stance foot flat
 //!   on its foot point, the HAT COM at the SLIP mass with its velocity, the other leg
 //!   mid-swing on its path, all joint rates set (`World::set_robot_joint_rates`). The torso
@@ -129,12 +129,23 @@
 //!     after 3, 6 and 10 steps, one walks but does not stop, one falls. At 0.75–0.8 m/s
 //!     there is no such reference: the trailing foot's COP range cannot gather that speed
 //!     from rest (the plan says so).
-//!   - At 1.2 m/s no setting walks on the volumetric pads: the best reaches 7 steps. The
-//!     SLIP's step at 1.2 m/s is 0.31 s (194 steps/min, humans about 110), leaving a 0.2 s
-//!     swing whose start needs 1000+ N m at the hip against the 240 N m limit; the
-//!     saturated hips unbalance the torso. Longer, slower steps need the thesis's softer
-//!     legs, and those need the trailing heel to rise (the start pose and the swing keep the
-//!     foot flat): the LASLIP's heel-off and toe-off, not built.
+//!   - **1.0 m/s** walks on softer, longer-legged SLIPs: at 25 kN/m, 0.4 rad, foot point
+//!     90 mm (a 0.49 m step every 0.49 s, 122 steps/min, near human cadence) 20 steps and
+//!     on past 60, each through a double stance, COM within 6.2 mm (RMS 2.4 mm), torso
+//!     within 0.0094 rad, pads 18.2/8.9 mm (`tests/control_gait.rs`); but the commanded
+//!     knee exceeds its limit in 3.9 % of the control steps (hip 0.5 %). 5 of 18 settings
+//!     around it (22.5/25/27.5 kN/m × 0.375/0.4/0.425 rad × 85/90/95 mm) walk 20 steps.
+//!   - At 1.2 m/s no setting walks on the volumetric pads. The stiff SLIPs of the 0.6 m/s
+//!     gait give a 0.31 s step (194 steps/min, humans about 110) and a 0.2 s swing whose
+//!     start needs 1000+ N m at the hip against its 240 N m limit (best: 7 steps). Softer
+//!     ones (17.5–27.5 kN/m, 0.4–0.55 rad, foot point 60–90 mm, rest length 1.22–1.28 m)
+//!     give human cadences (22.5 kN/m, 0.5 rad, 70 mm: a 0.61 m step every 0.51 s) and the
+//!     best walks 12 steps: the landing foot comes down on its forefoot with the leg near
+//!     full extension, its heel never loads, and the double-stance model, near-singular
+//!     there, asks for 10⁴ N m. A heel strike with a flexed knee, or the LASLIP's heel-off
+//!     and toe-off, would be next; neither is built. Tilting the swing foot toe-down at
+//!     mid-swing (0.2–0.4 rad) lets more of the softer gaits start (30 of 54 against 11)
+//!     but none walk further.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
