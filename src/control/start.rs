@@ -30,6 +30,10 @@ pub struct StartParams {
 }
 
 impl Default for StartParams {
+    /// A 0.3 s shift and a 50 ms hand-over. The hand-over must be short: while the COP
+    /// moves forward it brakes the body, and with 0.2 s no hold time reaches the default
+    /// gait's lift-off state from rest (the body arrives at least 3 cm too far and 0.08 m/s
+    /// too slow).
     fn default() -> Self {
         StartParams { shift_s: 0.3, handover_s: 0.05, gravity: crate::sim::GRAVITY }
     }
