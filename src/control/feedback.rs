@@ -142,7 +142,11 @@ impl ModelMap {
 /// clockwise in the (x, z) plane, zero upright (the ASLIP angle of Eq. 5.10
 /// minus π/2).
 pub fn torso_state(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>) -> Result<([f64; 3], [f64; 3])> {
-    let k = d.kinematics(q, Some(v))?;
+    torso_state_of(&d.kinematics(q, Some(v))?, map)
+}
+
+/// [`torso_state`] from a kinematic pass already made at the state.
+pub fn torso_state_of(k: &Kinematics, map: &ModelMap) -> Result<([f64; 3], [f64; 3])> {
     let pose = k.body_pose(map.hat)?;
     let p = pose * map.hat_com;
     let fv = k.frame_velocity(map.hat, &map.hat_com)?;
@@ -249,8 +253,14 @@ pub struct Solution {
 /// pads at a few hundred hertz; without this the control model would read that
 /// motion as motion of pinned points and feed it back through `J̇v`.
 pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVector<f64>, legs: &[LegTask; 2]) -> Result<DVector<f64>> {
-    let nv = map.nv;
     let kin = d.kinematics(q, None)?;
+    project_velocity_of(&kin, &kin.mass_matrix(), map, v, legs)
+}
+
+/// [`project_velocity`] from a kinematic pass at `q` (any velocity: only its poses are
+/// read) and the mass matrix there.
+pub fn project_velocity_of(kin: &Kinematics, mass: &DMatrix<f64>, map: &ModelMap, v: &DVector<f64>, legs: &[LegTask; 2]) -> Result<DVector<f64>> {
+    let nv = map.nv;
     let mut rows: Vec<DVector<f64>> = Vec::new();
     for k in 0..2 {
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { continue };
@@ -275,7 +285,7 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
         return Ok(v.clone());
     }
     let jc = DMatrix::from_fn(rows.len(), nv, |r, c| rows[r][c]);
-    let chol = kin.mass_matrix().cholesky().ok_or_else(|| ControlError::Singular("mass matrix".into()))?;
+    let chol = mass.clone().cholesky().ok_or_else(|| ControlError::Singular("mass matrix".into()))?;
     let minv_jt = chol.solve(&jc.transpose());
     let a = &jc * &minv_jt;
     let lam = a.lu().solve(&(&jc * v)).ok_or_else(|| ControlError::Singular("constraint projection".into()))?;
@@ -310,8 +320,16 @@ pub fn solve(
     legs: &[LegTask; 2],
     sharing: Sharing,
 ) -> Result<Solution> {
-    let nv = map.nv;
     let kin = d.kinematics(q, Some(v))?;
+    let m = kin.mass_matrix();
+    solve_with_mass(&kin, &m, map, torso_acc, legs, sharing)
+}
+
+/// [`solve`] from a kinematic pass at `(q, v)` and the mass matrix at `q` (which a
+/// controller may already have from [`project_velocity_of`]).
+pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso_acc: [f64; 3], legs: &[LegTask; 2], sharing: Sharing) -> Result<Solution> {
+    let d = kin.dynamics();
+    let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
     let rolling: Vec<(usize, f64)> = (0..2).filter_map(|k| on_ground(&legs[k]).and_then(|g| g.3).map(|a| (k, a))).collect();
     if !rolling.is_empty() && (stance.len() != 2 || rolling.len() != 1) {
@@ -331,11 +349,10 @@ pub fn solve(
     let nx = nv + 6 + nc;
     let mut a = DMatrix::<f64>::zeros(nx, nx);
     let mut b = DVector::<f64>::zeros(nx);
-    let m = kin.mass_matrix();
     let h = kin.bias_forces()?;
     let passive = kin.passive_forces()?;
     // Dynamics rows: M q̈ − Sᵀ τ − Jcᵀ λ = τ_passive − C.
-    a.view_mut((0, 0), (nv, nv)).copy_from(&m);
+    a.view_mut((0, 0), (nv, nv)).copy_from(m);
     for k in 0..2 {
         for j in 0..3 {
             a[(map.legs[k].v[j], nv + 3 * k + j)] = -1.0;

@@ -1074,7 +1074,11 @@ impl Walker {
         // equal in quiet standing. (Measured loads as weights feed back on
         // themselves: the more loaded leg is told to push harder.)
         let mut share = [1.0, 1.0];
-        let (pos, vel) = feedback::torso_state(d, map, &q, &v)?;
+        // One kinematic pass at the measured state serves the torso state and the velocity
+        // projection (which reads only its poses), one mass matrix the projection and solve.
+        let kin = d.kinematics(&q, Some(&v))?;
+        let mass = kin.mass_matrix();
+        let (pos, vel) = feedback::torso_state_of(&kin, map)?;
 
         // Fall detection: HAT COM height or torso angle out of range.
         if pos[1] < 0.9 || pos[2].abs() > 0.6 {
@@ -1290,8 +1294,8 @@ impl Walker {
         }
 
         let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
-        let vc = feedback::project_velocity(d, map, &q, &v, &legs)?;
-        let solved = feedback::solve(d, map, &q, &vc, acc, &legs, sharing);
+        let vc = feedback::project_velocity_of(&kin, &mass, map, &v, &legs)?;
+        let solved = d.kinematics(&q, Some(&vc)).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => {
