@@ -137,6 +137,21 @@ fn an_unreachable_walking_start_is_refused_clearly() {
     assert!(e.contains("stiffness") && e.contains("-1"), "{e}");
 }
 
+/// The targets for a 20-step walk: no fall, each step through a double stance,
+/// the HAT COM within 1 cm of the SLIP, the torso within a few degrees, and the pads
+/// compressed less than their thickness (Sec. 4.4: 22.8 mm heel, 13.2 mm forefoot).
+fn assert_walked_twenty_steps_on_the_pads(s: &walk::WalkSummary) {
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 20);
+    assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
+    for (pad, depth) in &s.max_pad_compression_m {
+        let thickness = if pad.contains("heel") { 0.0228 } else { 0.0132 };
+        assert!(*depth < thickness, "{pad} compressed {depth} m");
+    }
+}
+
 #[test]
 fn walks_twenty_steps_on_the_slip_through_double_stances() {
     // The targets at the default gait (0.6 m/s; at 1.2 m/s it does not walk on
@@ -157,15 +172,7 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
         }
     })
     .unwrap();
-    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
-    assert_eq!(s.steps_completed, 20);
-    assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
-    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
-    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
-    for (pad, depth) in &s.max_pad_compression_m {
-        let thickness = if pad.contains("heel") { 0.0228 } else { 0.0132 };
-        assert!(*depth < thickness, "{pad} compressed {depth} m");
-    }
+    assert_walked_twenty_steps_on_the_pads(&s);
     let mean = fz / n as f64;
     assert!((mean / s.body_weight_n - 1.0).abs() < 0.01, "mean vertical GRF {mean} N, weight {} N", s.body_weight_n);
 }
@@ -178,15 +185,7 @@ fn walks_twenty_steps_at_1_0_m_per_s_on_the_volumetric_pads() {
     // walk 20 steps (see `control::walk`).
     let spec = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
-    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
-    assert_eq!(s.steps_completed, 20);
-    assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
-    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
-    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
-    for (pad, depth) in &s.max_pad_compression_m {
-        let thickness = if pad.contains("heel") { 0.0228 } else { 0.0132 };
-        assert!(*depth < thickness, "{pad} compressed {depth} m");
-    }
+    assert_walked_twenty_steps_on_the_pads(&s);
 }
 
 #[test]

@@ -16,7 +16,8 @@
 //! It is the time reverse, in spirit, of the capture stop: there the capture point is
 //! brought to rest over the feet, here it is sent ahead of them.
 
-use super::stop::{MassState, blend, capture_point, pendulum_rk4};
+use super::stop::{MassState, capture_point, pendulum_rk4};
+use super::swing::min_jerk;
 use super::{ControlError, Result};
 
 /// Timing of a start.
@@ -60,11 +61,11 @@ const STEP_S: f64 = 1e-4;
 /// The COP at `t` of a start from `x0` holding the trailing COP for `hold` s.
 fn cop(p: &StartParams, x0: f64, trail: f64, end: f64, hold: f64, t: f64) -> f64 {
     if t < p.shift_s {
-        x0 + (trail - x0) * blend(t / p.shift_s).0
+        x0 + (trail - x0) * min_jerk(t / p.shift_s).0
     } else if t < p.shift_s + hold {
         trail
     } else {
-        trail + (end - trail) * blend((t - p.shift_s - hold) / p.handover_s).0
+        trail + (end - trail) * min_jerk((t - p.shift_s - hold) / p.handover_s).0
     }
 }
 

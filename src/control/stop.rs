@@ -27,6 +27,7 @@
 //! disagree with it drive one foot onto its toe or heel (the FPE stopping step that was
 //! tried first, see `control::walk`).
 
+use super::swing::min_jerk;
 use super::{ControlError, Result};
 
 /// Timing and gain of a stop.
@@ -73,12 +74,6 @@ pub fn capture_point(x: f64, v: f64, omega: f64) -> f64 {
     x + v / omega
 }
 
-/// Minimum-jerk blend `10s³ − 15s⁴ + 6s⁵` of `s ∈ [0, 1]` and its derivative in `s`.
-pub(super) fn blend(s: f64) -> (f64, f64) {
-    let s = s.clamp(0.0, 1.0);
-    (s * s * s * (10.0 - 15.0 * s + 6.0 * s * s), 30.0 * s * s * (1.0 - s) * (1.0 - s))
-}
-
 /// The pendulum `ẍ = ω² (x − p(t))` from `(x0, v0)` over `duration` in `n` RK4 steps:
 /// `(x, ẋ)` at every step, the start included.
 pub(super) fn pendulum_rk4(w2: f64, x0: f64, v0: f64, duration: f64, n: usize, cop: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
@@ -121,7 +116,7 @@ pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Resu
     let p0 = x0 - z * start.acc[0] / support;
     let w2 = gravity / z;
     let xi_end = |pf: f64| {
-        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (pf - p0) * blend(t / handover_s).0);
+        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (pf - p0) * min_jerk(t / handover_s).0);
         let [x, v] = *path.last().expect("integrated");
         capture_point(x, v, w2.sqrt())
     };
@@ -183,7 +178,7 @@ impl CaptureStop {
     pub fn target(&self, t: f64) -> (f64, f64) {
         let p = &self.params;
         let mid = 0.5 * (self.trail_centre + self.lead_centre);
-        let (b, db) = blend((t - self.t0 - p.handover_s - p.settle_s) / p.shift_s);
+        let (b, db, _) = min_jerk((t - self.t0 - p.handover_s - p.settle_s) / p.shift_s);
         (self.rest + (mid - self.rest) * b, (mid - self.rest) * db / p.shift_s)
     }
 

@@ -58,6 +58,13 @@ impl Quintic {
     }
 }
 
+/// Minimum-jerk blend `10r³ − 15r⁴ + 6r⁵` of `r ∈ [0, 1]` (clamped) with its first two
+/// derivatives in `r`.
+pub fn min_jerk(r: f64) -> (f64, f64, f64) {
+    let r = r.clamp(0.0, 1.0);
+    (r * r * r * (10.0 - 15.0 * r + 6.0 * r * r), 30.0 * r * r * (1.0 - r) * (1.0 - r), 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r))
+}
+
 /// `64 s³(1 − s)³` and its first two derivatives: peak 1 at s = ½, flat to
 /// second order at both ends.
 pub fn bump(s: f64) -> (f64, f64, f64) {

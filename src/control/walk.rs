@@ -224,10 +224,10 @@ use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
-use super::gait::{GaitSpec, SlipGait};
+use super::gait::{GaitSample, GaitSpec, SlipGait};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams};
-use super::swing::{self, FootSwing, SwingTrajectory};
+use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
 use crate::model::{LoadOptions, Model, StartPose, load_file};
@@ -265,13 +265,6 @@ impl Scenario {
             }
         }
     }
-}
-
-/// Minimum-jerk blend `10r³ − 15r⁴ + 6r⁵` of `r ∈ [0, 1]` with its first two
-/// derivatives in `r`.
-fn min_jerk(r: f64) -> (f64, f64, f64) {
-    let r = r.clamp(0.0, 1.0);
-    (r * r * r * (10.0 - 15.0 * r + 6.0 * r * r), 30.0 * r * r * (1.0 - r) * (1.0 - r), 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r))
 }
 
 /// Options of [`run`].
@@ -356,7 +349,7 @@ impl WalkOptions {
     pub fn starting_from_standing(self) -> Result<Self> {
         let params = StartParams::default();
         let mut o = WalkOptions { start_standing: Some(params), ..self };
-        o.duration_s += STANDING_BEFORE_START_S + plan_start(&walk_gait(&o)?, params)?.duration();
+        o.duration_s += STANDING_BEFORE_START_S + plan_start(&walk_gait(&o)?, params)?.0.duration();
         Ok(o)
     }
 
@@ -696,11 +689,13 @@ const STANDING_BEFORE_START_S: f64 = 0.5;
 const START_COP_BEHIND_FOOT_POINT: f64 = 0.06;
 
 /// The start from standing into `gait` (SLIP step 0, model leg `gait.first` trailing): the
-/// pendulum reference from rest to the SLIP at the trailing leg's lift-off.
-fn plan_start(gait: &SlipGait, params: StartParams) -> Result<GaitStart> {
+/// pendulum reference from rest to the SLIP at the trailing leg's lift-off, and the SLIP
+/// there.
+fn plan_start(gait: &SlipGait, params: StartParams) -> Result<(GaitStart, GaitSample)> {
     let end = gait.sample(gait.liftoff_s - 1e-9);
     let trail = end.foot[gait.first].ok_or_else(|| ControlError::Model("start: the trailing foot is not in stance at lift-off".into()))?;
-    GaitStart::plan(MassState { pos: end.com, vel: end.vel, acc: end.acc }, trail - START_COP_BEHIND_FOOT_POINT, params)
+    let start = GaitStart::plan(MassState { pos: end.com, vel: end.vel, acc: end.acc }, trail - START_COP_BEHIND_FOOT_POINT, params)?;
+    Ok((start, end))
 }
 
 fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose) -> Result<FootGeometry> {
@@ -839,11 +834,10 @@ impl Starting {
 }
 
 /// The pose of a start from standing: both feet flat on their SLIP foot points of the
-/// first double stance (pads at the two-foot static compression), the HAT COM at rest at
-/// `(x0, height)`, torso upright. Returns the pose and the two feet's centres (trailing,
-/// leading).
-fn standing_walk_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64, x0: f64, height: f64) -> Result<(StartPose, [f64; 2])> {
-    let g = plan.gait.sample(plan.gait.liftoff_s - 1e-9);
+/// first double stance (`g`, the SLIP at the trailing leg's lift-off; pads at the two-foot
+/// static compression), the HAT COM at rest at `(x0, height)`, torso upright. Returns the
+/// pose and the two feet's centres (trailing, leading).
+fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &ModelMap, flat_angle: f64, x0: f64, height: f64) -> Result<(StartPose, [f64; 2])> {
     let geo = plan.geometry;
     let trail = plan.gait.first;
     let mut start = StartPose::default();
@@ -952,14 +946,13 @@ impl Walker {
                     // From standing: the SLIP's first double stance, the body at rest over
                     // the start's x0; gait time reaches the trailing leg's lift-off as the
                     // start ends.
-                    let gs = plan_start(&plan.gait, params)?;
+                    let (gs, end) = plan_start(&plan.gait, params)?;
                     let set_off = STANDING_BEFORE_START_S;
                     plan.t0 = plan.gait.liftoff_s - (set_off + gs.duration());
-                    let (pose, centres) = standing_walk_start(&plan, &d, &map, flat_angle, gs.x0, gs.height)?;
+                    let (pose, centres) = standing_walk_start(&plan, &end, &d, &map, flat_angle, gs.x0, gs.height)?;
                     start = pose;
                     let lead = 1 - plan.gait.first;
                     machine.phase = Phase::Double { leading: Some(lead) };
-                    let end = plan.gait.sample(plan.gait.liftoff_s - 1e-9);
                     let height = swing::Quintic::new(gs.height, 0.0, 0.0, end.com[1], end.vel[1], end.acc[1], START_HEIGHT_S.min(gs.duration()));
                     starting = Some(Starting { set_off, reference: gs, centres, lead, height });
                 } else {
