@@ -133,17 +133,20 @@ impl Gains {
         Gains { kx: 100.0, dx: 20.0, ky: 100.0, dy: 20.0, ktheta: 400.0, dtheta: 40.0, ..t }
     }
 
-    /// [`Gains::sampled`] with the vertical COM damping doubled (ζ = 2) and contact-mode
-    /// damping of 5, 10 and 5 N m s/rad at hip, knee and ankle. Walking on the SLIP
-    /// excites the feet's bounce and rocking on their pads (the trailing and landing feet
-    /// bounce on their forefoot pads at ≈ 30 Hz, the body on its pads at ≈ 14 Hz), which
-    /// the pinned feet of the control model neither see nor damp (the pads' own damping,
-    /// Table B.1, is under 2 % of their elastic force). Without the contact-mode damping 1 of
-    /// 59 neighbouring gaits (0.6–1.2 m/s) walked 20 steps; with it 16 do, and 63 of 77
-    /// around 0.8 m/s (see `control::walk`). 3/6/3 and 8/15/8 N m s/rad walked fewer
-    /// (10 and 3 of 20 around 0.8 m/s against 13). At ζ = 1 (no contact damping) the stance
+    /// [`Gains::sampled`] with a stiffer vertical COM loop (20 rad/s, ζ = 1: `ky = 400`,
+    /// `dy = 40`) and contact-mode damping of 5, 10 and 5 N m s/rad at hip, knee and ankle.
+    /// Walking on the SLIP excites the feet's bounce and rocking on their pads (the
+    /// trailing and landing feet bounce on their forefoot pads at ≈ 30 Hz, the body on its
+    /// pads at ≈ 14 Hz), which the pinned feet of the control model neither see nor damp
+    /// (the pads' own damping, Table B.1, is under 2 % of their elastic force). Without the
+    /// contact-mode damping 1 of 59 neighbouring gaits (0.6–1.2 m/s) walked 20 steps; with
+    /// it and `ky = 100`, `dy = 40` (ζ = 2) 16 did, and 63 of 77 around 0.8 m/s; with
+    /// `ky = 400` 23 and 74 do (see `control::walk`), and the sag of the COM while a knee
+    /// saturates at 1.2 m/s recovers four times faster (RMS error 24.4 → 6.8 mm).
+    /// 3/6/3 and 8/15/8 N m s/rad of contact damping walked fewer (10 and 3 of 20 around
+    /// 0.8 m/s against 13). At ζ = 1 and `ky = 100` without contact damping the stance
     /// foot's load grew into a 0–2000 N oscillation after 14 steps at 0.6 m/s.
     pub fn walking() -> Self {
-        Gains { dy: 40.0, contact_damping: [5.0, 10.0, 5.0], ..Self::sampled() }
+        Gains { ky: 400.0, dy: 40.0, contact_damping: [5.0, 10.0, 5.0], ..Self::sampled() }
     }
 }

@@ -392,7 +392,11 @@ pub struct WalkSample {
     /// Vertical and horizontal (+x) ground force on each foot (N), left then right.
     pub loads: [f64; 2],
     pub horizontal: [f64; 2],
+    /// `[heel, forefoot]` vertical pad loads of each foot (N).
+    pub pads: [[f64; 2]; 2],
     pub tau: [[f64; 3]; 2],
+    /// Measured `[hip, knee, ankle]` angles of each leg (rad), like `tau`.
+    pub joints: [[f64; 3]; 2],
     pub phase: Phase,
     /// The capture-point loop of a stop under way.
     pub capture: Option<CaptureCommand>,
@@ -1337,7 +1341,7 @@ impl Walker {
             st.final_loads_n = loads;
             st.standing = st.final_com_speed_mps < 0.01 && loads.iter().all(|&f| f > 0.25 * weight && f < 0.75 * weight);
         }
-        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, tau, phase: machine.phase, capture };
+        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, pads: fl.pads, tau, joints: [0, 1].map(|k| [0, 1, 2].map(|j| q[map.legs[k].q[j]])), phase: machine.phase, capture };
         if o.sample_every > 0 && *step % o.sample_every == 0 {
             s.samples.push(sample.clone());
         }
