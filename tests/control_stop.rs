@@ -2,8 +2,9 @@
 //! references and the capture-point loop, checked against the pendulum integrated here
 //! independently, and walks that start from standing, stop in one double stance and stand.
 
+use gaitlab::balance::{FpeOptions, PlanarState};
 use gaitlab::control::gait::GaitSpec;
-use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams};
+use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams, StopPlacement};
 use gaitlab::control::walk::{self, WalkOptions};
 
 const G: f64 = 9.81;
@@ -58,6 +59,46 @@ fn the_hand_over_capture_cop_is_where_the_pendulum_comes_to_rest() {
 }
 
 #[test]
+fn the_stopping_fpe_accounts_for_the_hand_over() {
+    // The FPE of the HAT of sagittal11 (54.2 kg, 3.59 kg m², upright, not turning) at a walking
+    // touchdown state. With an instant hand-over it is Eqs. 6.1–6.9's own point.
+    let s = start();
+    let (mass, inertia) = (54.2, 3.586);
+    let instant = stop::fpe_step(s, mass, inertia, G).unwrap().expect("a stopping step exists");
+    let fpe = gaitlab::balance::fpe::solve_planar_fpe(
+        &PlanarState { mass, inertia, height: s.pos[1], vx: s.vel[0], vz: s.vel[1], spin: 0.0, gravity: G },
+        &FpeOptions::default(),
+    )
+    .unwrap();
+    assert!((instant - s.pos[0] - fpe.step().unwrap().x).abs() < 1e-12);
+    // Over an 80 ms hand-over the pendulum runs on; integrated independently with the COP
+    // moving onto the returned foot centre c, the FPE of the state it reaches (height held,
+    // so no vertical speed) is c again: the fixed point.
+    let th = 0.08;
+    let c = stop::fpe_after_handover(s, th, mass, inertia, G).unwrap().expect("a stopping step exists");
+    assert!(c > instant, "the body runs on during the hand-over: {c} vs {instant}");
+    let (x0, z) = (s.pos[0], s.pos[1]);
+    let p0 = x0 - z * s.acc[0] / G;
+    let blend = |r: f64| {
+        let r = r.clamp(0.0, 1.0);
+        r * r * r * (10.0 - 15.0 * r + 6.0 * r * r)
+    };
+    let (xt, vt) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| p0 + (c - p0) * blend(t / th));
+    let after = gaitlab::balance::fpe::solve_planar_fpe(
+        &PlanarState { mass, inertia, height: z, vx: vt, vz: 0.0, spin: 0.0, gravity: G },
+        &FpeOptions::default(),
+    )
+    .unwrap();
+    assert!((xt + after.step().unwrap().x - c).abs() < 1e-4, "FPE after the hand-over at {}, foot centre {c}", xt + after.step().unwrap().x);
+    // The FPE's rigid-body step is a little shorter than the pendulum's capture point
+    // (its leg lengthens as it swings up, Eq. 6.4), and a body moving backwards steps back.
+    assert!(c < stop::handover_capture(s, th, G).unwrap());
+    let back = MassState { vel: [-s.vel[0], s.vel[1]], ..s };
+    assert!(stop::fpe_after_handover(back, th, mass, inertia, G).unwrap().is_some_and(|b| b < x0));
+    assert!(stop::fpe_after_handover(MassState { pos: [0.0, -1.0], ..s }, th, mass, inertia, G).is_err());
+}
+
+#[test]
 fn the_capture_loop_brings_a_pendulum_to_rest_on_both_feet() {
     // The loop closed on the pendulum (each step the COP it asks for acts for 1 ms).
     let (z, dt) = (1.23, 1e-3);
@@ -92,13 +133,23 @@ fn the_capture_loop_brings_a_pendulum_to_rest_on_both_feet() {
 
 #[test]
 fn a_walk_stops_in_one_double_stance_and_stands_on_both_feet() {
-    // Six steps of the default gait, the stop on the sixth touchdown, then standing.
-    let o = WalkOptions::walk_and_stop(GaitSpec::default(), 6).unwrap();
+    // Six steps of the default gait, the stop on the sixth touchdown, then standing, the
+    // stopping step placed by the FPE (the default) and, in a second run, at the capture
+    // point.
+    for placement in [StopPlacement::Fpe, StopPlacement::CapturePoint] {
+        stops_and_stands(placement);
+    }
+}
+
+fn stops_and_stands(placement: StopPlacement) {
+    let mut o = WalkOptions::walk_and_stop(GaitSpec::default(), 6).unwrap();
+    o.stop.as_mut().unwrap().params.placement = placement;
     let mut last = None;
     let s = walk::run_with(&o, |_, x| last = Some(x.clone())).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     assert_eq!(s.steps_completed, 6, "no step after the stopping one");
     let st = s.stop.expect("the stop started");
+    assert_eq!(st.aimed.fpe_ahead_of_com_m.is_some(), placement == StopPlacement::Fpe, "{:?}", st.aimed);
     let last = last.unwrap();
     assert!(last.t > st.touchdown_s + o.stop.unwrap().params.duration(), "the run outlasts the stop");
     assert!(st.final_com_speed_mps < 0.005, "still moving at {} m/s", st.final_com_speed_mps);

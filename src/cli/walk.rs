@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use gaitlab::control::gait::GaitSpec;
+use gaitlab::control::stop::StopPlacement;
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
 
 use super::output::OutputArgs;
@@ -30,6 +31,11 @@ pub struct WalkArgs {
     /// feet) and stand; for `--steps` 2 or more.
     #[arg(long)]
     pub stop: bool,
+    /// Where `--stop` puts the stopping step's foot: at the foot placement estimator
+    /// (thesis Eqs. 6.1–6.9, evaluated for the load hand-over; the capture point where it
+    /// has no root) or at the linear inverted pendulum's capture point after the hand-over.
+    #[arg(long, value_enum, default_value_t = StopAt::Fpe, requires = "stop")]
+    pub stop_at: StopAt,
     /// Begin the walk from quiet standing in the SLIP's double-stance stance (the body
     /// gathered into the walk by the pendulum over the feet) instead of already moving;
     /// for `--steps` 2 or more.
@@ -69,6 +75,12 @@ pub struct WalkArgs {
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopAt {
+    Fpe,
+    CapturePoint,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FootContact {
     Volumetric,
     HuntCrossley,
@@ -101,6 +113,12 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     };
     if (a.stop || a.from_standing) && a.steps < 2 {
         anyhow::bail!("--stop and --from-standing shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
+    }
+    if let Some(ws) = opts.stop.as_mut() {
+        ws.params.placement = match a.stop_at {
+            StopAt::Fpe => StopPlacement::Fpe,
+            StopAt::CapturePoint => StopPlacement::CapturePoint,
+        };
     }
     match a.contact {
         FootContact::Volumetric => {}

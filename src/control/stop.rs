@@ -29,10 +29,24 @@
 
 use super::swing::min_jerk;
 use super::{ControlError, Result};
+use crate::balance::fpe::solve_planar_fpe;
+use crate::balance::{FpeOptions, PlanarState};
+
+/// Where the stopping step puts its foot's centre.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopPlacement {
+    /// At the foot placement estimator (Eqs. 6.1–6.9, [`fpe_step`]) of the SLIP mass at the
+    /// SLIP's touchdown, or at the hand-over capture point where Eq. 6.8 has no root.
+    Fpe,
+    /// At the capture point after the hand-over ([`handover_capture`]).
+    CapturePoint,
+}
 
 /// Timing and gain of a stop.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StopParams {
+    pub placement: StopPlacement,
     /// Shortest hand-over of the vertical load to the leading foot (s).
     pub handover_s: f64,
     /// Time over the leading foot before the shift to both feet (s).
@@ -49,7 +63,7 @@ impl Default for StopParams {
     /// every step count tried (2–16); with 80 ms and `k = 2/s` one of them fell, and 120 ms
     /// lost more (see `control::walk`).
     fn default() -> Self {
-        StopParams { handover_s: 0.05, settle_s: 1.2, shift_s: 1.0, gain: 3.0, gravity: crate::sim::GRAVITY }
+        StopParams { placement: StopPlacement::Fpe, handover_s: 0.05, settle_s: 1.2, shift_s: 1.0, gain: 3.0, gravity: crate::sim::GRAVITY }
     }
 }
 
@@ -123,6 +137,43 @@ pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Resu
     let (a, slope) = (xi_end(0.0), xi_end(1.0) - xi_end(0.0));
     // ξ(T) = a + slope p_f = p_f; the slope is negative (a COP further ahead holds ξ back).
     Ok(a / (1.0 - slope))
+}
+
+/// Where a rigid body of `mass` and pitch `inertia` about its COM, moving as `state` (the
+/// torso upright and not turning), comes to rest upright over a rigid leg placed now: the
+/// planar foot placement estimator (thesis Eqs. 6.1–6.9), world x. `None` where Eq. 6.8
+/// has no root within reach.
+pub fn fpe_step(state: MassState, mass: f64, inertia: f64, gravity: f64) -> Result<Option<f64>> {
+    let body = PlanarState { mass, inertia, height: state.pos[1], vx: state.vel[0], vz: state.vel[1], spin: 0.0, gravity };
+    let outcome = solve_planar_fpe(&body, &FpeOptions::default()).map_err(|e| ControlError::Model(format!("stop: foot placement estimator: {e}")))?;
+    Ok(outcome.step().map(|f| state.pos[0] + f.x))
+}
+
+/// [`fpe_step`] for a support that moves onto the new foot over `handover_s` instead of at
+/// once (Eq. 6.1's impact): the FPE of the state the pendulum reaches at the end of the
+/// hand-over, its COP moving from the start's own onto that foot by minimum jerk and its
+/// height held, as in the stop. The foot centre `c` is the fixed point
+/// `c = x(T; c) + X_FPE(ẋ(T; c))`, found by iteration (`x(T)` and `ẋ(T)` depend on `c`
+/// only through the hand-over, weakly).
+pub fn fpe_after_handover(start: MassState, handover_s: f64, mass: f64, inertia: f64, gravity: f64) -> Result<Option<f64>> {
+    let [x0, z] = start.pos;
+    let support = gravity + start.acc[1];
+    if !(z > 0.0 && support > 0.0 && handover_s > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
+        return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {handover_s} s)")));
+    }
+    let p0 = x0 - z * start.acc[0] / support;
+    let w2 = gravity / z;
+    let Some(mut c) = fpe_step(start, mass, inertia, gravity)? else { return Ok(None) };
+    for _ in 0..50 {
+        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (c - p0) * min_jerk(t / handover_s).0);
+        let [x, v] = *path.last().expect("integrated");
+        let Some(next) = fpe_step(MassState { pos: [x, z], vel: [v, 0.0], acc: [0.0; 2] }, mass, inertia, gravity)? else { return Ok(None) };
+        if (next - c).abs() < 1e-9 {
+            return Ok(Some(next));
+        }
+        c = next;
+    }
+    Ok(Some(c))
 }
 
 /// The closed-loop stop on two feet (see the module docs).

@@ -226,7 +226,7 @@ use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
 use super::gait::{GaitSample, GaitSpec, SlipGait};
 use super::start::{GaitStart, StartParams};
-use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams};
+use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
 use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
@@ -450,9 +450,21 @@ pub struct StopSummary {
     pub final_com_from_feet_middle_m: f64,
     /// Each foot's vertical load (N, left then right) at the end.
     pub final_loads_n: [f64; 2],
+    /// Where the stopping step was aimed.
+    pub aimed: StopStep,
     /// Standing still on both feet at the end: HAT COM slower than 1 cm/s and each foot
     /// carrying a quarter to three quarters of the body weight.
     pub standing: bool,
+}
+
+/// Where a stopping step's foot centre was aimed, ahead of the SLIP mass at the SLIP's
+/// touchdown: at the FPE if it was asked for and found, else at the capture point.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct StopStep {
+    /// The foot placement estimator's point (m), if used and found.
+    pub fpe_ahead_of_com_m: Option<f64>,
+    /// The capture point after the hand-over (m).
+    pub capture_ahead_of_com_m: f64,
 }
 
 /// Timing and length of a SLIP walking gait.
@@ -916,6 +928,8 @@ pub struct Walker {
     plan: Option<GaitPlan>,
     /// A stop under way: the leading leg and the capture loop.
     stopping: Option<(usize, CaptureStop)>,
+    /// Where the stopping step was aimed, once its swing is planned.
+    stop_step: Option<StopStep>,
     /// A start from standing: when it sets off (s), the reference, the foot centres
     /// (trailing, leading) and the leading leg.
     starting: Option<Starting>,
@@ -1014,6 +1028,7 @@ impl Walker {
             machine,
             plan,
             stopping: None,
+            stop_step: None,
             starting,
             swing_plan: None,
             last_qdd: None,
@@ -1051,7 +1066,7 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, starting, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, stop_step, starting, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -1191,8 +1206,14 @@ impl Walker {
                             // The stopping step puts its foot's centre where the capture point
                             // of the SLIP's touchdown state will be after the hand-over.
                             let g = p.gait.sample(t_td);
-                            let xi = stop::handover_capture(MassState { pos: g.com, vel: g.vel, acc: g.acc }, ws.params.handover_s, ws.params.gravity)?;
-                            land = xi - p.geometry.centre_ahead_of_ankle;
+                            let at_touchdown = MassState { pos: g.com, vel: g.vel, acc: g.acc };
+                            let capture = stop::handover_capture(at_touchdown, ws.params.handover_s, ws.params.gravity)?;
+                            let fpe = match ws.params.placement {
+                                StopPlacement::Fpe => stop::fpe_after_handover(at_touchdown, ws.params.handover_s, map.hat_mass, model.bodies[map.hat].inertia.inertia_com[(1, 1)], ws.params.gravity)?,
+                                StopPlacement::CapturePoint => None,
+                            };
+                            *stop_step = Some(StopStep { fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]), capture_ahead_of_com_m: capture - g.com[0] });
+                            land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
                         }
                         let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
                         p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
@@ -1220,6 +1241,7 @@ impl Walker {
                             final_com_speed_mps: vel[0].hypot(vel[1]),
                             final_com_from_feet_middle_m: pos[0] - 0.5 * (lead_centre + trail_centre),
                             final_loads_n: loads,
+                            aimed: stop_step.unwrap_or(StopStep { fpe_ahead_of_com_m: None, capture_ahead_of_com_m: rest - pos[0] }),
                             standing: false,
                         });
                         *stopping = Some((lead, cs));
