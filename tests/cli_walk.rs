@@ -109,6 +109,16 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     assert_eq!(stop["standing"], true, "{json}");
     assert!(stop["final_com_speed_mps"].as_f64().unwrap() < 0.01, "{stop}");
     assert_eq!(json["steps_completed"], 4);
+    // The stopping step went to the FPE (the default), a little short of the capture point;
+    // `--stop-at capture-point` puts it there instead.
+    let (fpe, capture) = (stop["aimed"]["fpe_ahead_of_com_m"].as_f64().unwrap(), stop["aimed"]["capture_ahead_of_com_m"].as_f64().unwrap());
+    assert!(fpe > 0.15 && fpe < capture, "{stop}");
+    let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--stop-at", "capture-point", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(json["stop"]["aimed"]["fpe_ahead_of_com_m"].is_null() && json["stop"]["standing"] == true, "{json}");
+    let out = gaitlab().args(["walk", "--steps", "4", "--stop-at", "fpe"]).output().unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--stop"));
     // A plain walk has no stop; `--stop` needs a walk.
     let out = gaitlab().args(["walk", "--steps", "2", "--json"]).output().unwrap();
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -141,10 +141,15 @@ fn an_unreachable_walking_start_is_refused_clearly() {
 /// the HAT COM within 1 cm of the SLIP, the torso within a few degrees, and the pads
 /// compressed less than their thickness (Sec. 4.4: 22.8 mm heel, 13.2 mm forefoot).
 fn assert_walked_twenty_steps_on_the_pads(s: &walk::WalkSummary) {
+    assert_walked_twenty_steps_within(s, 0.01);
+}
+
+/// [`assert_walked_twenty_steps_on_the_pads`] with the COM within `com_error` (m).
+fn assert_walked_twenty_steps_within(s: &walk::WalkSummary, com_error: f64) {
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     assert_eq!(s.steps_completed, 20);
     assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
-    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_com_tracking_error_m < com_error, "COM error {} m", s.max_com_tracking_error_m);
     assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
     for (pad, depth) in &s.max_pad_compression_m {
         let thickness = if pad.contains("heel") { 0.0228 } else { 0.0132 };
@@ -154,8 +159,8 @@ fn assert_walked_twenty_steps_on_the_pads(s: &walk::WalkSummary) {
 
 #[test]
 fn walks_twenty_steps_on_the_slip_through_double_stances() {
-    // The issue's targets at the default gait (0.6 m/s; at 1.2 m/s it does not walk on
-    // the pads, see `control::walk`): 20 steps without falling, each through a double
+    // The issue's targets at the default gait (0.6 m/s; at 1.2 m/s it walks on the pads
+    // but not within 1 cm, see the test below): 20 steps without falling, each through a double
     // stance, the HAT COM within 1 cm of the SLIP, the torso within a few degrees, the
     // pads compressed less than their thickness (Sec. 4.4: 22.8 mm heel, 13.2 mm
     // forefoot). Measured: COM within 3.0 mm (RMS 0.9 mm), torso within 0.0066 rad,
@@ -186,6 +191,20 @@ fn walks_twenty_steps_at_1_0_m_per_s_on_the_volumetric_pads() {
     let spec = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
     assert_walked_twenty_steps_on_the_pads(&s);
+}
+
+#[test]
+fn walks_twenty_steps_at_1_2_m_per_s_on_the_volumetric_pads_but_not_within_1_cm() {
+    // The issue's speed on a soft SLIP (20 kN/m, rest length 1.26 m, 0.5 rad, foot point
+    // 110 mm, near the forefoot pad: a 0.62 m step every 0.51 s, 117 steps/min). Measured:
+    // 20 steps and on past 60, COM within 26.4 mm (RMS 6.8 mm) — the issue asks for 1 cm:
+    // the COM sags while a knee command exceeds its 240 N m limit (in 20 % of the control
+    // steps, mostly the trailing knee in double stance), see `control::walk`.
+    let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11 };
+    let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
+    assert_walked_twenty_steps_within(&s, 0.03);
+    let g = s.slip_gait.unwrap();
+    assert!((g.step_length_m / g.step_period_s - 1.2).abs() < 1e-6);
 }
 
 #[test]
