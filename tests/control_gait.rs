@@ -163,8 +163,8 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     // but not within 1 cm, see the test below): 20 steps without falling, each through a double
     // stance, the HAT COM within 1 cm of the SLIP, the torso within a few degrees, the
     // pads compressed less than their thickness (Sec. 4.4: 22.8 mm heel, 13.2 mm
-    // forefoot). Measured: COM within 3.0 mm (RMS 0.9 mm), torso within 0.0066 rad,
-    // heel pads 14.4 mm, forefoot pads 7.3 mm.
+    // forefoot). Measured: COM within 2.8 mm (RMS 0.8 mm), torso within 0.0066 rad,
+    // heel pads 14.2 mm, forefoot pads 7.2 mm.
     let o = WalkOptions::walk(GaitSpec::default(), 20).unwrap();
     let period = walk::walk_gait(&o).unwrap().period();
     // Vertical momentum over whole steps: the mean ground force is the body weight.
@@ -185,9 +185,9 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
 #[test]
 fn walks_twenty_steps_at_1_0_m_per_s_on_the_volumetric_pads() {
     // A softer, longer-legged SLIP (25 kN/m, 0.4 rad, foot point 90 mm: a 0.49 m step every
-    // 0.49 s, 122 steps/min). Measured: COM within 6.2 mm (RMS 2.4 mm), torso within
-    // 0.0094 rad, past 60 steps. Near the edge of what walks: 5 of 18 settings around it
-    // walk 20 steps (see `control::walk`).
+    // 0.49 s, 122 steps/min). Measured: COM within 5.9 mm (RMS 2.3 mm), torso within
+    // 0.011 rad, past 60 steps; 12 of 18 settings around it walk 20 steps (see
+    // `control::walk`).
     let spec = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
     assert_walked_twenty_steps_on_the_pads(&s);
@@ -231,7 +231,7 @@ fn rigid_contact_loads_read_from_the_solver_carry_the_weight() {
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     let rel = (s.final_mean_vertical_force_n - s.body_weight_n).abs() / s.body_weight_n;
     assert!(rel < 0.01, "rigid pads carry {} N of {} N", s.final_mean_vertical_force_n, s.body_weight_n);
-    // And the SLIP walk runs on them too (measured: 20 steps, COM within 5.1 mm).
+    // And the SLIP walk runs on them too (measured: 20 steps, COM within 3.1 mm).
     let s = walk::run(&WalkOptions { rigid_contact: true, ..WalkOptions::walk(GaitSpec::default(), 20).unwrap() }).unwrap();
     assert!(!s.fell && s.steps_completed == 20, "{:?}", s.stop_reason);
     assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
@@ -239,9 +239,9 @@ fn rigid_contact_loads_read_from_the_solver_carry_the_weight() {
 
 #[test]
 fn on_rigid_contact_the_controller_walks_twenty_steps_at_1_2_m_per_s() {
-    // The speed. On Rapier's rigid contact 12 of 27 neighbouring settings at
-    // 1.2 m/s walk 20 steps; on the volumetric pads none does (see `control::walk`).
-    // Measured here: 21 touchdowns in 6.3 s, COM within 7.7 mm of the SLIP.
+    // The speed. On Rapier's rigid contact 20 of 27 neighbouring settings at
+    // 1.2 m/s walk 20 steps; on the volumetric pads this stiff SLIP does not (see
+    // `control::walk`). Measured here: 21 touchdowns in 6.3 s, COM within 6.2 mm of the SLIP.
     let spec = GaitSpec { speed: 1.2, stiffness: 30_000.0, leg_angle: 0.3, foot_point: 0.095, ..GaitSpec::default() };
     let o = WalkOptions { rigid_contact: true, ..WalkOptions::walk(spec, 20).unwrap() };
     let s = walk::run(&o).unwrap();

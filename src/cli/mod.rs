@@ -39,7 +39,7 @@ pub enum Command {
     Stand(stepping::StandArgs),
     /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
     /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the
-    /// SLIP (20 steps at the default 0.6 m/s; at 1.2 m/s only on `--contact rigid`).
+    /// SLIP (20 steps at the default 0.6 m/s; at 1.2 m/s on a soft SLIP, 2.6 cm from it).
     Walk(walk::WalkArgs),
 }
 

@@ -1,8 +1,9 @@
 //! `walk`: the 11-dof sagittal model on its volumetric feet under torso-tracking control
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
-//! cycle from a start in motion (0.6–1.0 m/s on the pads; at 1.2 m/s only on
-//! `--contact rigid`), and `--stop` ends the walk standing on both feet (see
+//! cycle from a start in motion (0.6–1.0 m/s on the pads within 1 cm of the SLIP, 1.2 m/s
+//! within 3 cm; within 1 cm at 1.2 m/s on `--contact rigid`), and `--stop` ends the walk
+//! standing on both feet (see
 //! `control::walk` and `control::stop` for what was measured).
 
 use std::io::Write;
@@ -23,7 +24,7 @@ pub struct WalkArgs {
     pub model: Option<PathBuf>,
     /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
     /// stops; 2 or more walk on the SLIP's limit cycle from a start in motion
-    /// (20 steps at the default 0.6 m/s; at 1.2 m/s only on `--contact rigid`).
+    /// (20 steps at the default 0.6 m/s; at 1.2 m/s on a soft SLIP, see the README).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
     /// After the walk's steps, stop in the double stance of the last touchdown (the

@@ -35,11 +35,13 @@
 //!   HAT COM within 3 mm of the SLIP, most neighbouring gaits at 0.6–0.8 m/s and 1.0 m/s on
 //!   a softer SLIP walk too,
 //!   with contact-mode damping ([`Gains::walking`]); the commanded hip torques exceed
-//!   their limits in 1 % of the steps, and at 1.2 m/s it does not walk on the volumetric
-//!   pads (on Rapier's rigid contact it does; see [`walk`]).
-//! - Stopping ([`stop`]): the walk ends in one double stance, the capture point of a
-//!   linear inverted pendulum brought to rest over the leading foot and then to the
-//!   middle of the feet, and the model stands (every stop of the default gait tried).
+//!   their limits in 1 % of the steps. At 1.2 m/s it walks on the volumetric pads on a
+//!   soft SLIP but only within 2.6 cm of it, the knees saturating in a fifth of the steps
+//!   (on Rapier's rigid contact, at a stiffer SLIP, within 1 cm; see [`walk`]).
+//! - Stopping ([`stop`]): the walk ends in one double stance on a step placed by the foot
+//!   placement estimator, the capture point of a linear inverted pendulum brought to
+//!   rest over the leading foot and then to the middle of the feet, and the model stands
+//!   (every stop of the default gait tried).
 //! - Starting ([`start`]): from quiet standing in the SLIP's double-stance stance, a
 //!   pendulum reference carries the body into the walk at the trailing leg's lift-off
 //!   (at 0.6 m/s; at 0.75–0.8 m/s the feet cannot gather the speed from rest).
@@ -141,8 +143,11 @@ impl Gains {
     /// (the pads' own damping, Table B.1, is under 2 % of their elastic force). Without the
     /// contact-mode damping 1 of 59 neighbouring gaits (0.6–1.2 m/s) walked 20 steps; with
     /// it and `ky = 100`, `dy = 40` (ζ = 2) 16 did, and 63 of 77 around 0.8 m/s; with
-    /// `ky = 400` 23 and 74 do (see `control::walk`), and the sag of the COM while a knee
-    /// saturates at 1.2 m/s recovers four times faster (RMS error 24.4 → 6.8 mm).
+    /// `ky = 400` 23 and 74 do (see `control::walk`), and the COM's sag while a knee
+    /// saturates at 1.2 m/s recovers faster (at rest length 1.26 m, 20 kN/m, 0.5 rad, foot
+    /// point 120 mm: COM error 38.9 → 28.7 mm, RMS 24.4 → 8.2 mm). The default gait then
+    /// falls at 0.5 and 0.25 ms steps, where with `ky = 100` it walked; the 77 gaits around
+    /// 0.8 m/s all walk at both (with `ky = 100`, 55 and 52).
     /// 3/6/3 and 8/15/8 N m s/rad of contact damping walked fewer (10 and 3 of 20 around
     /// 0.8 m/s against 13). At ζ = 1 and `ky = 100` without contact damping the stance
     /// foot's load grew into a 0–2000 N oscillation after 14 steps at 0.6 m/s.

@@ -1,5 +1,6 @@
-//! Stopping a walk in one double stance, by the capture point of a linear inverted
-//! pendulum (gait termination). Pure functions and plain data, no engine.
+//! Stopping a walk in one double stance, on a step placed by the foot placement estimator,
+//! by the capture point of a linear inverted pendulum (gait termination). Pure functions
+//! and plain data, no engine.
 //!
 //! At the stopping step's touchdown the reference leaves the SLIP. The body stays the
 //! SLIP's point mass (the HAT COM) at a constant height `z`, its ground force passing
@@ -23,9 +24,16 @@
 //!   computed from the state at the touchdown (a foot that lands early or short leaves the
 //!   capture point behind its centre).
 //!
+//! - **[`fpe_after_handover`]** places the stopping step by the thesis's foot placement
+//!   estimator (Eqs. 6.1–6.9, [`crate::balance::fpe`]) of the SLIP mass as a rigid body,
+//!   the choice of stopping step: the FPE assumes the support moves to the new
+//!   foot at once, so it is evaluated at the state the pendulum reaches after the same
+//!   hand-over (a fixed point, as above). At the default gait it lands 7 mm short of the
+//!   hand-over capture point ([`StopPlacement`] chooses; the loop is the same).
+//!
 //! The planned shares ask the feet for the COP the deceleration needs: shares that
-//! disagree with it drive one foot onto its toe or heel (the FPE stopping step that was
-//! tried first, see `control::walk`).
+//! disagree with it drive one foot onto its toe or heel (a stop that followed an
+//! open-loop deceleration to rest behind an FPE step, tried first, see `control::walk`).
 
 use super::swing::min_jerk;
 use super::{ControlError, Result};

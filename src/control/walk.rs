@@ -64,7 +64,7 @@
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
 //! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks at 0.6–0.8 m/s on
 //!   the volumetric pads (1.0 m/s on a softer SLIP), starts from standing and stops
-//!   standing; does not walk at 1.2 m/s on them.** The walk
+//!   standing; walks at 1.2 m/s on a soft SLIP but 2.6 cm from it, not within 1 cm.** The walk
 //!   starts in motion at mid single stance (the limit cycle's section): the stance foot flat
 //!   on its foot point, the HAT COM at the SLIP mass with its velocity, the other leg
 //!   mid-swing on its path, all joint rates set (`World::set_robot_joint_rates`). The torso
@@ -72,8 +72,8 @@
 //!   legs' vertical forces (zero at the SLIP's touchdown and lift-off, so the hand-over is
 //!   continuous); the trailing leg is released when the SLIP lifts it and swings along a
 //!   world-space ankle path ([`swing::FootSwing`]) to the SLIP's next foot point, landing
-//!   flat at the SLIP's touchdown time. [`WalkOptions::walk`] uses [`Gains::walking`]: the
-//!   vertical COM damping doubled and **contact-mode damping**
+//!   flat at the SLIP's touchdown time. [`WalkOptions::walk`] uses [`Gains::walking`]: a
+//!   stiffer vertical COM loop (20 rad/s, ζ = 1) and **contact-mode damping**
 //!   ([`feedback::contact_mode_damping`], 5/10/5 N m s/rad at hip/knee/ankle on the part of
 //!   the measured velocity the stance constraints project away). The landing and trailing
 //!   feet bounce on their forefoot pads at about 30 Hz (loads swinging 0–1750 N within
@@ -83,35 +83,46 @@
 //!   `tests/control_gait.rs`) at the default [`GaitSpec`] (0.6 m/s, 35 kN/m, 0.3 rad, rest
 //!   length 1.25 m, foot point 95 mm ahead of the ankle: a 0.37 m step of 0.62 s):
 //!   - 20 steps, each through a double stance, and on past 200 steps without a fall
-//!     (before the contact-mode damping it fell after 29); HAT COM within 3.0 mm of the SLIP
-//!     (RMS 0.9 mm); torso within 0.0066 rad; pads compressed at most 14.4 mm (heel) and
-//!     7.3 mm (forefoot), under their 22.8 and 13.2 mm thickness; the mean vertical GRF over
-//!     17 whole steps equals body weight within 1 %. The same walk at 0.5 and 0.25 ms steps
-//!     walks too (without the damping, 0.25 ms fell after 4 steps).
-//!   - Torques (commanded, over every control step of the 20 steps): medians 25 (hip), 51
-//!     (knee), 28 (ankle) N m, 95th percentiles 115, 162, 106 N m; a hip command exceeds its
-//!     240 N m limit in 1.2 % of the control steps (up to 903 N m, saturated by the world;
-//!     4.4 % and 1212 N m without the damping), mostly at phase changes.
-//!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.14–1.17
-//!     W at 30–40 % of stance and 1.17 W at 70 %, a 0.83–0.87 W valley at 50–60 %); the
+//!     (before the contact-mode damping it fell after 29); HAT COM within 2.8 mm of the SLIP
+//!     (RMS 0.8 mm); torso within 0.0066 rad; pads compressed at most 14.2 mm (heel) and
+//!     7.2 mm (forefoot), under their 22.8 and 13.2 mm thickness (14.4 and 8.0 mm over 200
+//!     steps); the mean vertical GRF over 17 whole steps equals body weight within 1 %. At
+//!     0.5 and 0.25 ms steps this gait falls after 3 steps, its trailing ankle held at its
+//!     −0.87 rad plantarflexion limit through a double stance that does not end (with
+//!     `ky = 100` it walked at both); over the 77 gaits around 0.8 m/s below, every one
+//!     walks at 0.5 and at 0.25 ms (`ky = 100`: 55 and 52).
+//!   - Torques (commanded, over every control step of the 20 steps): medians 26 (hip), 50
+//!     (knee), 28 (ankle) N m, 95th percentiles 116, 163, 106 N m (1.5, 2.0, 1.3 N m/kg;
+//!     human walking peaks near 1, 1 and 1.5 N m/kg); a hip command exceeds its 240 N m
+//!     limit in 1.1 % of the control steps (up to 820 N m, saturated by the world; 4.4 %
+//!     and 1212 N m without the damping), the knee and ankle in 0.9 and 1.0 %, mostly at
+//!     phase changes.
+//!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.17–1.46
+//!     W at 26–33 % of stance and 1.18–1.19 W at 69 %, a 0.77 W valley at 51–53 %); the
 //!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
 //!   - Neighbours: of 59 settings (0.6–1.2 m/s; 30/35/40 kN/m; 0.28/0.3/0.35 rad; foot point
-//!     80/95 mm) 16 walk 20 steps (1 without the damping), 10 at 0.6 and 6 at 0.8 m/s, none
-//!     at 1.0 or 1.2; around 0.8 m/s (0.75/0.8/0.85 m/s × 32.5/35/37.5 kN/m × 0.35/0.375/0.4
-//!     rad × 80/87.5/95 mm) 63 of 77 walk 20 steps, every one at 0.75 and 0.8 m/s but 5.
-//!     Walking is still a narrow region: 0.85 m/s mostly falls, and on the thesis's softer
-//!     legs (13–25 kN/m) the start pose puts the swing ankle past its 0.52 rad limit.
+//!     80/95 mm) 23 walk 20 steps (16 with `ky = 100`, 1 without the damping), 11 of 12 at
+//!     0.6 and 12 of 15 at 0.8 m/s, none at 1.0 or 1.2; around 0.8 m/s (0.75/0.8/0.85 m/s ×
+//!     32.5/35/37.5 kN/m × 0.35/0.375/0.4 rad × 80/87.5/95 mm) 74 of 77 walk 20 steps
+//!     (`ky = 100`: 63). On the thesis's softer legs (13–25 kN/m) at these speeds the start
+//!     pose puts the swing ankle past its 0.52 rad limit.
 //!   - **Stopping** ([`WalkOptions::walk_and_stop`], `gaitlab walk --stop`, [`super::stop`]):
-//!     the step before the last touchdown is placed where the capture point will be after
-//!     a 50 ms hand-over (`stop::handover_capture`, a step about 4 cm longer than the
-//!     walk's); from that touchdown a capture-point loop sets the horizontal acceleration
-//!     and the shares (no leg released), brings the body to rest over the leading foot and
-//!     then to the middle of the feet. After 2–16 steps of the default gait every stop ends
-//!     standing still (HAT COM slower than 1 mm/s, 391/393 N on the two feet, the COM
-//!     within 0.2 mm of their middle; `tests/control_stop.rs`). On neighbouring gaits it
-//!     ends standing in 8, 7, 8, 6 and 1 of 8 stops (0.6 m/s 30 kN/m; 0.6 m/s 0.28 rad;
-//!     0.8 m/s 30 kN/m 0.35 rad 80 mm; 0.75 m/s 0.35 rad; 0.8 m/s 0.375 rad 87.5 mm): the
-//!     failures come during the shift back, with both feet rocked onto their forefoot pads.
+//!     the stopping step's foot centre goes to the foot placement estimator of the SLIP
+//!     mass at the SLIP's touchdown, evaluated for a 50 ms load hand-over
+//!     (`stop::fpe_after_handover`, Eqs. 6.1–6.9: 0.258 m ahead of the COM at the default
+//!     gait, 7 mm short of the hand-over capture point, a step about 3 cm longer than the
+//!     walk's; `StopPlacement::CapturePoint`, `--stop-at capture-point`, puts it at that
+//!     capture point); from that touchdown a capture-point loop sets the horizontal
+//!     acceleration and the shares (no leg released), brings the body to rest over the
+//!     leading foot and then to the middle of the feet. After 2–16 steps of the default
+//!     gait every stop ends standing still (HAT COM slower than 3 mm/s, 392/393 N on the two
+//!     feet; `tests/control_stop.rs`), at the FPE and at the capture point alike. On
+//!     neighbouring gaits it ends standing in 7, 6, 7, 6 and 3 of 8 stops at the FPE and 8,
+//!     7, 7, 4 and 6 of 8 at the capture point (0.6 m/s 30 kN/m; 0.6 m/s 0.28 rad; 0.8 m/s
+//!     30 kN/m 0.35 rad 80 mm; 0.75 m/s 0.35 rad; 0.8 m/s 0.375 rad 87.5 mm): the failures
+//!     come during the shift back, with both feet rocked onto their forefoot pads. The
+//!     FPE evaluated at the touchdown itself (its impact taken as instantaneous, 0.224 m
+//!     ahead) stopped 13 of 15 default walks and 29 of 40 neighbouring ones.
 //!     Tried: an 80 ms hand-over with `k = 2/s` (one of 15 stops fell), 120 ms (one to two),
 //!     a slower shift (2–3 s), hysteresis on the flat-foot test (0.5–2 N off, fewer stops),
 //!     and a flat model for a nearly flat foot (no clear change).
@@ -124,44 +135,66 @@
 //!     COP; the height joins the SLIP's by a quintic over the last 0.3 s; then the walk
 //!     goes on. At the default gait (the body rests 4 cm ahead of the trailing foot point
 //!     and sets off after 0.5 s; 0.74 s to the lift-off) it walks 3, 6, 10 and 20 steps
-//!     within 6.0 mm of the references (torso within 0.012 rad) and stops standing after
-//!     each (`tests/control_stop.rs`); of four neighbouring 0.6 m/s gaits, two walk and stop
-//!     after 3, 6 and 10 steps, one walks but does not stop, one falls. At 0.75–0.8 m/s
+//!     within 4.4 mm of the references (torso within 0.0101 rad) and stops standing after
+//!     each (`tests/control_stop.rs`); of four neighbouring 0.6 m/s gaits (30 kN/m; 0.28 rad;
+//!     80 mm; 30 kN/m and 0.28 rad), two walk and stop after 3, 6 and 10 steps, one after 6
+//!     and 10 but not 3, one walks but does not stop. At 0.75–0.8 m/s
 //!     there is no such reference: the trailing foot's COP range cannot gather that speed
 //!     from rest (the plan says so).
 //!   - **1.0 m/s** walks on softer, longer-legged SLIPs: at 25 kN/m, 0.4 rad, foot point
 //!     90 mm (a 0.49 m step every 0.49 s, 122 steps/min, near human cadence) 20 steps and
-//!     on past 60, each through a double stance, COM within 6.2 mm (RMS 2.4 mm), torso
-//!     within 0.0094 rad, pads 18.2/8.9 mm (`tests/control_gait.rs`); but the commanded
-//!     knee exceeds its limit in 3.9 % of the control steps (hip 0.5 %). 5 of 18 settings
-//!     around it (22.5/25/27.5 kN/m × 0.375/0.4/0.425 rad × 85/90/95 mm) walk 20 steps.
-//!   - At 1.2 m/s no setting walks on the volumetric pads. The stiff SLIPs of the 0.6 m/s
-//!     gait give a 0.31 s step (194 steps/min, humans about 110) and a 0.2 s swing whose
-//!     start needs 1000+ N m at the hip against its 240 N m limit (best: 7 steps). Softer
-//!     ones (17.5–27.5 kN/m, 0.4–0.55 rad, foot point 60–90 mm, rest length 1.22–1.28 m)
-//!     give human cadences (22.5 kN/m, 0.5 rad, 70 mm: a 0.61 m step every 0.51 s) and the
-//!     best walks 12 steps: the landing foot comes down on its forefoot with the leg near
-//!     full extension, its heel never loads, and the double-stance model, near-singular
-//!     there, asks for 10⁴ N m. A heel strike with a flexed knee, or the LASLIP's heel-off
-//!     and toe-off, would be next; neither is built. Tilting the swing foot toe-down at
-//!     mid-swing (0.2–0.4 rad) lets more of the softer gaits start (30 of 54 against 11)
-//!     but none walk further.
+//!     on past 60, each through a double stance, COM within 5.9 mm (RMS 2.3 mm), torso
+//!     within 0.011 rad, pads 18.6/8.8 mm (`tests/control_gait.rs`); but a commanded knee
+//!     exceeds its limit in 9.0 % of the control steps (mostly the trailing knee in double
+//!     stance; hip and ankle 0.9 %). 12 of 18 settings around it (22.5/25/27.5 kN/m ×
+//!     0.375/0.4/0.425 rad × 85/90/95 mm) walk 20 steps (5 with `ky = 100`), 10 of them
+//!     within 1 cm.
+//!   - **1.2 m/s** walks on a soft SLIP whose foot point is near the forefoot pad (rest
+//!     length 1.26 m, 20 kN/m, 0.5 rad, 110 mm: a 0.62 m step every 0.51 s, 117 steps/min,
+//!     84 ms of double stance): 20 steps and on past 60, each through a double stance,
+//!     torso within 0.023 rad, pads 20.2/9.7 mm (under 22.8/13.2), but the COM only within
+//!     26.4 mm of the SLIP (RMS 6.8 mm; with `ky = 100` 38.9 and 24.4 mm at foot point
+//!     120 mm), against the 1 cm (`tests/control_gait.rs`). The COM sags in each
+//!     double stance while a knee command is over its 240 N m limit: a knee in 20 % of the
+//!     control steps, the hip in 8 % (medians 70/37/9 N m, 95th percentiles 259/362/108 N m,
+//!     up to 1206 N m). The gait is crouched (stance knee 0.8–1.4 rad) and the stance foot
+//!     rolls onto its forefoot pad early in single stance (a flat trailing foot cannot reach
+//!     the SLIP's lift-off point: at the lift-off the reference hip is 0.924 m from that
+//!     ankle, and the leg is 0.884 m long; 0.889 m at 1.0 m/s, 0.876 m at 0.6 m/s);
+//!     the free foot of the one-pin model then turns on until the ankle meets its −0.87 rad
+//!     limit, where the control model no longer matches the body. On Rapier's rigid contact
+//!     the same gait sags alike (23.6 mm), so it is the legs', not the pads'. GRF, 30 ms
+//!     smoothing: humps of 1.45–1.91 W at 14–30 % and 1.32–1.42 W at 75 % of stance, a
+//!     0.36–0.44 W valley (humans at this speed: about 1.1–1.2 W and 0.7 W). 12 of 33
+//!     settings around it (rest length 1.26/1.27 m × 18/20/21 kN/m × 0.5/0.52 rad × 110/120/
+//!     130 mm) walk 20 steps, all 25–38 mm from the SLIP. Stiffer SLIPs give a 0.31 s step
+//!     (194 steps/min) whose 0.2 s swing needs 1000+ N m at the hip (best: 7 steps); foot
+//!     points of 60–90 mm land the leading leg near full extension on its forefoot (best:
+//!     12 steps, the double-stance model near-singular, 10⁴ N m asked for). Tried and not
+//!     kept: a double-stance sharing that holds a torque over its limit at the limit in
+//!     place of a share row (1.2 m/s fell after 4 steps: moving load onto the just-landed,
+//!     bouncing foot), and, in single stance on the forefoot, the foot's angle commanded
+//!     (a heel rise that keeps the knee at 0.1–0.6 rad) in place of the HAT's x (every
+//!     gait fell within 1–4 steps, the COM running 15 mm ahead of the SLIP by the
+//!     touchdown). Tilting the swing foot toe-down at mid-swing (0.2–0.4 rad) let more of
+//!     the stiffer gaits start (30 of 54 against 11) but none walk further.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
-//!     contact-mode damping is off: with it 42 of 73 gaits walked, without 55) it walks the
-//!     20 steps with the COM within 5.1 mm (RMS 1.2 mm) and goes on past 40 steps,
-//!     saturating by at most 527 N m, but the sensed loads flicker between zero and full
-//!     from one step to the next and the peak vertical force is 4.4 W; on Table A.2's
-//!     Hunt–Crossley points (with the contact-mode damping) it falls after 5 steps (2.8 s),
-//!     the points sunk 28–47 mm (before it: after 4 steps, 34–49 mm); on
-//!     Eq. 3.2's regularised friction (`stiction: None`) after 3 steps (1.5 s). Over a scan
-//!     of 73 settings (0.8, 1.0 and 1.2 m/s; stiffness 30/35/40 kN/m; spread 0.28/0.3/0.35
-//!     rad; foot point 65/80/95 mm) 55 walk 20 steps on rigid contact (21 of 24 at 0.8 m/s,
-//!     22 of 22 at 1.0, 12 of 27 at 1.2). At 1.2 m/s on rigid contact (30 kN/m, 0.3 rad,
-//!     foot point 95 mm; `tests/control_gait.rs`): 21 steps, each through a double stance,
-//!     COM within 7.7 mm (RMS 3.8 mm), torso within 0.026 rad, saturation up to 553 N m, at
-//!     a 0.37 m step of 0.31 s.
+//!     contact-mode damping is off: with it 42 of 73 gaits walked, without 55, at
+//!     `ky = 100`) it walks the 20 steps with the COM within 3.1 mm (RMS 1.0 mm) and goes
+//!     on past 40 steps, saturating by at most 478 N m, but the sensed loads flicker
+//!     between zero and full from one step to the next and the peak vertical force is
+//!     3.7 W; on Table A.2's Hunt–Crossley points (with the contact-mode damping) it falls
+//!     after 5 steps (2.75 s), the points sunk 26–48 mm (before the damping: after 4 steps,
+//!     34–49 mm), and at the 1.2 m/s gait above after 2; on Eq. 3.2's regularised friction
+//!     (`stiction: None`) after 3 steps (1.5 s). Over a scan of 73 settings (0.8, 1.0 and
+//!     1.2 m/s; stiffness 30/35/40 kN/m; spread 0.28/0.3/0.35 rad; foot point 65/80/95 mm)
+//!     66 walk 20 steps on rigid contact (24 of 24 at 0.8 m/s, 22 of 22 at 1.0, 20 of 27 at
+//!     1.2; 55 with `ky = 100`). At 1.2 m/s on rigid contact (30 kN/m, 0.3 rad, foot point
+//!     95 mm; `tests/control_gait.rs`): 21 steps, each through a double stance, COM within
+//!     6.2 mm (RMS 3.1 mm), torso within 0.018 rad, saturation up to 545 N m, at a 0.37 m
+//!     step of 0.31 s.
 //!   - Pad damping: Table B.1's damping read as Eq. 4.1's `a` in s/m (the table calls it
 //!     dimensionless) loses 1.9 % of the loading work in a heel-pad load cycle at 0.2 m/s
 //!     (`gaitlab heel-drop`), where Sec. 4.5 reports 21–37 % for the tuned sphere; 21–37 %

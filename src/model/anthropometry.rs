@@ -18,7 +18,7 @@ pub struct SegmentRow {
     pub r_longitudinal: f64,
 }
 
-/// Winter's conventional values as Table A.1 uses them (the thesis's reference [110]).
+/// Winter's conventional values as Table A.1 uses them (the thesis's reference \[110\]).
 pub mod winter {
     use super::SegmentRow;
     /// HAT: m = 0.678 BM; J = m (0.496 HL)²; COM 0.66 HL above the hip (Table A.1, "dHr").

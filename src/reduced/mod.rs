@@ -83,7 +83,7 @@ pub trait Reference {
 
 /// Anthropometry of the thesis subject (1.80 m, 80 kg man) from Winter's
 /// segment tables (Winter, *Biomechanics and Motor Control of Human
-/// Movement*), which the thesis cites as [110]:
+/// Movement*), which the thesis cites as \[110\]:
 /// - HAT (head, arms, trunk) mass fraction 0.678 → 54.2 kg (thesis m);
 /// - HAT length 0.288 H (greater trochanter to glenohumeral joint), COM at
 ///   0.626 of it above the hip → `hip_to_com` L = 0.626 · 0.288 · H = 0.3245 m;
