@@ -218,3 +218,21 @@ fn a_walk_started_from_standing_walks_and_stops_standing() {
     assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
     assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
 }
+
+#[test]
+fn a_0_75_m_per_s_walk_starts_from_standing_with_the_cop_further_back_and_stops() {
+    // From rest, the COP held 6 cm behind the trailing foot point cannot gather 0.83 m/s by
+    // the SLIP's lift-off; 8 cm behind (still on the heel pad) can. Measured: COM within
+    // 9.0 mm, stopping standing after 3, 6 and 10 steps.
+    let spec = GaitSpec { speed: 0.75, leg_angle: 0.35, ..GaitSpec::default() };
+    let o = WalkOptions::walk_and_stop(spec, 6).unwrap().starting_from_standing().unwrap();
+    let s = walk::run(&o).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 6);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
+    // 0.8 m/s is out of reach from rest even so, and says where the COP was held.
+    let fast = GaitSpec { speed: 0.8, leg_angle: 0.375, foot_point: 0.0875, ..GaitSpec::default() };
+    let e = WalkOptions::walk(fast, 4).unwrap().starting_from_standing().err().expect("no start at 0.8 m/s").to_string();
+    assert!(e.contains("cannot reach the SLIP's lift-off state") && e.contains("-0.080"), "{e}");
+}

@@ -44,7 +44,7 @@
 //!   (every stop of the default gait tried).
 //! - Starting ([`start`]): from quiet standing in the SLIP's double-stance stance, a
 //!   pendulum reference carries the body into the walk at the trailing leg's lift-off
-//!   (at 0.6 m/s; at 0.75–0.8 m/s the feet cannot gather the speed from rest).
+//!   (at 0.6–0.75 m/s; at 0.8 m/s the feet cannot gather the speed from rest).
 //!
 //! Four things were needed to make the torso controller stable on the
 //! compliant pads at 1 kHz, each found by measurement: the start pose sinks

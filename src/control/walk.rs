@@ -138,9 +138,14 @@
 //!     within 4.4 mm of the references (torso within 0.0101 rad) and stops standing after
 //!     each (`tests/control_stop.rs`); of four neighbouring 0.6 m/s gaits (30 kN/m; 0.28 rad;
 //!     80 mm; 30 kN/m and 0.28 rad), two walk and stop after 3, 6 and 10 steps, one after 6
-//!     and 10 but not 3, one walks but does not stop. At 0.75–0.8 m/s
-//!     there is no such reference: the trailing foot's COP range cannot gather that speed
-//!     from rest (the plan says so).
+//!     and 10 but not 3, one walks but does not stop. The COP is held 6 cm behind the
+//!     trailing foot point, or 7 or 8 cm where 6 cm cannot gather the gait's speed from
+//!     rest: at 0.7 m/s (0.35 rad, from 6 cm) and 0.75 m/s (0.35 rad, from 8 cm) the model
+//!     starts, walks and stops standing after 3, 6 and 10 steps, within 7.3 and 9.0 mm
+//!     (`tests/control_stop.rs`;
+//!     of two more 0.7–0.75 m/s gaits, one stops standing once in three, one walks without
+//!     stopping). At 0.8 m/s there is no such reference even 8 cm back, and further back the
+//!     standing pose puts the leading foot out of reach (the plan says which).
 //!   - **1.0 m/s** walks on softer, longer-legged SLIPs: at 25 kN/m, 0.4 rad, foot point
 //!     90 mm (a 0.49 m step every 0.49 s, 122 steps/min, near human cadence) 20 steps and
 //!     on past 60, each through a double stance, COM within 5.9 mm (RMS 2.3 mm), torso
@@ -733,9 +738,13 @@ const STOP_FOOT_MARGIN: f64 = 0.8;
 const STANDING_AFTER_STOP_S: f64 = 1.0;
 /// Standing still before a start from standing (s).
 const STANDING_BEFORE_START_S: f64 = 0.5;
-/// Where a start from standing holds its COP on the trailing foot: behind that foot's SLIP
-/// foot point (m; the heel pad's bottom is about 0.1 m behind it).
-const START_COP_BEHIND_FOOT_POINT: f64 = 0.06;
+/// Where a start from standing holds its COP on the trailing foot, behind that foot's SLIP
+/// foot point (m; the heel pad's bottom is about 0.1 m behind it): the first of these from
+/// which the pendulum reaches the gait. Further back gathers more speed (0.75 m/s gaits
+/// need 0.08 m) but puts the COP nearer the heel pad's edge: held at 0.06 m, 3 of 5
+/// 0.6 m/s gaits started, walked and stopped standing after each of 3, 6 and 10 steps;
+/// held at 0.08 m, 2 of 5.
+const START_COP_BEHIND_FOOT_POINT: [f64; 3] = [0.06, 0.07, 0.08];
 
 /// The start from standing into `gait` (SLIP step 0, model leg `gait.first` trailing): the
 /// pendulum reference from rest to the SLIP at the trailing leg's lift-off, and the SLIP
@@ -743,8 +752,15 @@ const START_COP_BEHIND_FOOT_POINT: f64 = 0.06;
 fn plan_start(gait: &SlipGait, params: StartParams) -> Result<(GaitStart, GaitSample)> {
     let end = gait.sample(gait.liftoff_s - 1e-9);
     let trail = end.foot[gait.first].ok_or_else(|| ControlError::Model("start: the trailing foot is not in stance at lift-off".into()))?;
-    let start = GaitStart::plan(MassState { pos: end.com, vel: end.vel, acc: end.acc }, trail - START_COP_BEHIND_FOOT_POINT, params)?;
-    Ok((start, end))
+    let state = MassState { pos: end.com, vel: end.vel, acc: end.acc };
+    let mut planned = Err(ControlError::Model("start: no COP to hold".into()));
+    for behind in START_COP_BEHIND_FOOT_POINT {
+        planned = GaitStart::plan(state, trail - behind, params);
+        if planned.is_ok() {
+            break;
+        }
+    }
+    Ok((planned?, end))
 }
 
 fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose) -> Result<FootGeometry> {
