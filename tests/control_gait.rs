@@ -99,7 +99,14 @@ fn walk_options(spec: GaitSpec, seconds: f64) -> WalkOptions {
 
 #[test]
 fn a_walk_starts_mid_stance_moving_with_the_slip() {
-    let o = WalkOptions::walk(GaitSpec::default(), 1).unwrap();
+    // Upright, and with the torso leaned forward.
+    for lean in [0.0, 0.1] {
+        starts_mid_stance_moving_with_the_slip(lean);
+    }
+}
+
+fn starts_mid_stance_moving_with_the_slip(lean: f64) {
+    let o = WalkOptions::walk(GaitSpec { torso_lean: lean, ..GaitSpec::default() }, 1).unwrap();
     let (_walker, world) = walk::Walker::new(&o).unwrap();
     let (model, d, map) = walk::load_model(&o).unwrap();
     let (q, v) = walk::read_state(&world, &d).unwrap();
@@ -112,7 +119,14 @@ fn a_walk_starts_mid_stance_moving_with_the_slip() {
         assert!((pos[j] - r.com[j]).abs() < 1e-6, "HAT COM {pos:?}, SLIP {:?}", r.com);
         assert!((vel[j] - r.vel[j]).abs() < 1e-4, "HAT COM velocity {vel:?}, SLIP {:?}", r.vel);
     }
-    assert!(pos[2].abs() < 1e-9 && vel[2].abs() < 1e-4, "torso {pos:?} {vel:?}");
+    // (Rapier keeps joint positions in f32.)
+    assert!((pos[2] + lean).abs() < 1e-6 && vel[2].abs() < 1e-4, "torso {pos:?} {vel:?}");
+    // Leaning forward by `lean` about the hips carries them back under the HAT COM by
+    // |hip − COM| sin(lean) (0.342 m from the HAT COM to the hips, upright).
+    let hip = d.point_position(&q, map.legs[0].bodies[0], &Point3::origin()).unwrap();
+    let reach = (hip.x - pos[0]).hypot(hip.z - pos[1]);
+    assert!((reach - 0.342).abs() < 1e-3, "hips {reach} m from the HAT COM");
+    assert!((hip.x - pos[0] + reach * lean.sin()).abs() < 1e-6, "hips {} m ahead of the HAT COM at a {lean} rad lean", hip.x - pos[0]);
     // The stance foot is planted: its pad centres do not move.
     let stance = &map.legs[0];
     for (body, (c, _)) in [(stance.hindfoot, stance.heel_pad), (stance.forefoot, stance.fore_pad)] {
@@ -200,11 +214,25 @@ fn walks_twenty_steps_at_1_2_m_per_s_on_the_volumetric_pads_but_not_within_1_cm(
     // 20 steps and on past 60, COM within 26.4 mm (RMS 6.8 mm) — the issue asks for 1 cm:
     // the COM sags while a knee command exceeds its 240 N m limit (in 20 % of the control
     // steps, mostly the trailing knee in double stance), see `control::walk`.
-    let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11 };
+    let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11, torso_lean: 0.0 };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
     assert_walked_twenty_steps_within(&s, 0.03);
     let g = s.slip_gait.unwrap();
     assert!((g.step_length_m / g.step_period_s - 1.2).abs() < 1e-6);
+}
+
+#[test]
+fn walks_with_the_torso_leaned_forward() {
+    // θ₀ = −0.1 rad (Eq. 5.49's set point): the torso is held there, the COM on the SLIP.
+    // Measured over 20 steps: COM within 3.4 mm, torso within 0.01 rad of −0.1.
+    let spec = GaitSpec { torso_lean: 0.1, ..GaitSpec::default() };
+    let mut torso = Vec::new();
+    let s = walk::run_with(&WalkOptions::walk(spec, 10).unwrap(), |_, x| torso.push(x.torso)).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none() && s.steps_completed == 10, "{:?}", s.stop_reason);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
+    let mean = torso.iter().sum::<f64>() / torso.len() as f64;
+    assert!((mean + 0.1).abs() < 0.01, "mean torso angle {mean} rad");
 }
 
 #[test]

@@ -58,6 +58,9 @@ pub struct WalkArgs {
     /// Where the SLIP's foot point sits on the flat foot, ahead of the ankle (m).
     #[arg(long, default_value_t = GaitSpec::default().foot_point)]
     pub slip_foot_point: f64,
+    /// Forward lean of the torso held while walking (rad), for `--steps` 2 or more.
+    #[arg(long, default_value_t = GaitSpec::default().torso_lean, allow_hyphen_values = true)]
+    pub torso_lean: f64,
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -105,6 +108,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                 stiffness: a.slip_stiffness,
                 leg_angle: a.slip_leg_angle,
                 foot_point: a.slip_foot_point,
+                torso_lean: a.torso_lean,
             };
             // The gait's period comes from the model's HAT mass: the model first.
             let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };

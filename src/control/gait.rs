@@ -128,6 +128,10 @@ pub struct GaitSpec {
     pub leg_angle: f64,
     /// The SLIP's foot point ahead of the model's ankle joint (m).
     pub foot_point: f64,
+    /// Forward lean of the torso that the walk holds (rad; the torso-angle set point
+    /// `θ₀ = −torso_lean`, Eq. 5.49): it carries the hips back under the HAT COM, toward the
+    /// trailing foot.
+    pub torso_lean: f64,
 }
 
 impl Default for GaitSpec {
@@ -141,7 +145,7 @@ impl Default for GaitSpec {
     /// With the contact-mode damping of `Gains::walking` most neighbouring settings at 0.6
     /// and 0.8 m/s walk too (see `control::walk`).
     fn default() -> Self {
-        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095 }
+        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095, torso_lean: 0.0 }
     }
 }
 

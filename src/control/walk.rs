@@ -181,7 +181,11 @@
 //!     bouncing foot), and, in single stance on the forefoot, the foot's angle commanded
 //!     (a heel rise that keeps the knee at 0.1–0.6 rad) in place of the HAT's x (every
 //!     gait fell within 1–4 steps, the COM running 15 mm ahead of the SLIP by the
-//!     touchdown). Tilting the swing foot toe-down at mid-swing (0.2–0.4 rad) let more of
+//!     touchdown); a forward torso lean ([`GaitSpec::torso_lean`], 0.05–0.2 rad), which
+//!     carries the hips 2–7 cm back toward the trailing foot (0 of 48 settings at 1.2 m/s
+//!     walked: mid-stance the stance ankle now meets its 0.52 rad dorsiflexion limit; at
+//!     0.6 m/s leans of 0.05–0.2 rad walk 20 steps within 3.0–4.4 mm, the torso within
+//!     0.012 rad of its lean, `tests/control_gait.rs`). Tilting the swing foot toe-down at mid-swing (0.2–0.4 rad) let more of
 //!     the stiffer gaits start (30 of 54 against 11) but none walk further.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
@@ -702,22 +706,31 @@ struct FootGeometry {
 }
 
 impl GaitPlan {
+    /// The torso angle the walk holds (counter-clockwise, rad).
+    fn theta0(&self) -> f64 {
+        -self.spec.torso_lean
+    }
+
+    /// The hip joint with the HAT COM at `com` and the torso at [`GaitPlan::theta0`].
+    fn hip(&self, com: [f64; 2]) -> [f64; 2] {
+        let ([x, z], (s, c)) = (self.geometry.hip_offset, self.theta0().sin_cos());
+        [com[0] + c * x - s * z, com[1] + s * x + c * z]
+    }
+
     /// The swing leg's joint reference at `t`: inverse kinematics from the hip's
-    /// reference (the SLIP mass carried to the hip, torso upright) to the foot swing,
+    /// reference (the SLIP mass carried to the hip, the torso at its set point) to the foot swing,
     /// differentiated by central differences over `h`. `None` if out of
     /// reach or not swinging.
     fn swing_reference(&self, t: f64, h: f64) -> Option<swing::JointReference> {
         let (_, fs) = self.swing?;
-        let geo = self.geometry;
         let at = |tt: f64| {
-            let g = self.gait.sample(tt + self.t0);
-            let hip = [g.com[0] + geo.hip_offset[0], g.com[1] + geo.hip_offset[1]];
+            let hip = self.hip(self.gait.sample(tt + self.t0).com);
             let [x, z, angle] = fs.pose(tt);
             // A foot just out of reach (the trailing foot at lift-off, a few mm beyond
             // the reference hip's reach) is aimed at the nearest point the leg reaches.
             let (dx, dz) = (x - hip[0], z - hip[1]);
             let scale = (0.999 * (self.legs.0 + self.legs.1) / dx.hypot(dz)).min(1.0);
-            swing::leg_ik(dx * scale, dz * scale, 0.0, angle, self.legs.0, self.legs.1)
+            swing::leg_ik(dx * scale, dz * scale, self.theta0(), angle, self.legs.0, self.legs.1)
         };
         let (a, b, c) = (at(t - h)?, at(t)?, at(t + h)?);
         Some(swing::JointReference { q: b, qd: [0, 1, 2].map(|j| (c[j] - a[j]) / (2.0 * h)), qdd: [0, 1, 2].map(|j| (c[j] - 2.0 * b[j] + a[j]) / (h * h)) })
@@ -794,9 +807,21 @@ fn foot_geometry(model: &Model, d: &Dynamics, map: &ModelMap, start: &StartPose)
 }
 
 /// Hip, knee and ankle angles that put a leg's ankle at `ankle` with the hip at `hip`,
-/// torso upright and the foot flat; `legs` is (thigh, shank).
-fn flat_leg(legs: (f64, f64), flat_angle: f64, hip: [f64; 2], ankle: [f64; 2]) -> Option<[f64; 3]> {
-    swing::leg_ik(ankle[0] - hip[0], ankle[1] - hip[1], 0.0, flat_angle, legs.0, legs.1)
+/// the torso at `torso` and the foot flat; `legs` is (thigh, shank).
+fn flat_leg(legs: (f64, f64), flat_angle: f64, torso: f64, hip: [f64; 2], ankle: [f64; 2]) -> Option<[f64; 3]> {
+    swing::leg_ik(ankle[0] - hip[0], ankle[1] - hip[1], torso, flat_angle, legs.0, legs.1)
+}
+
+/// The start pose's base: the torso at `torso` and its HAT COM at `com`. Returns the
+/// configuration (legs at zero) and sets `base_*` in `start`.
+fn place_torso(d: &Dynamics, map: &ModelMap, start: &mut StartPose, com: [f64; 2], torso: f64) -> Result<DVector<f64>> {
+    let mut q = d.neutral_configuration();
+    q[d.joint_slot("base_pitch")?.q_offset] = torso;
+    let at = d.point_position(&q, map.hat, &map.hat_com)?;
+    start.joints.insert("base_x".into(), com[0] - at.x);
+    start.joints.insert("base_z".into(), com[1] - at.z);
+    start.joints.insert("base_pitch".into(), torso);
+    Ok(q)
 }
 
 /// The start of a walk at gait time `plan.t0`: the HAT COM at the SLIP mass with its
@@ -809,11 +834,8 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     let g = gait.sample(t0);
     let geo = plan.geometry;
     let mut start = StartPose::default();
-    let mut q = d.neutral_configuration();
-    let com = d.point_position(&q, map.hat, &map.hat_com)?;
-    start.joints.insert("base_x".into(), g.com[0] - com.x);
-    start.joints.insert("base_z".into(), g.com[1] - com.z);
-    let hip = |c: [f64; 2]| [c[0] + geo.hip_offset[0], c[1] + geo.hip_offset[1]];
+    let mut q = place_torso(d, map, &mut start, g.com, plan.theta0())?;
+    let hip = |c: [f64; 2]| plan.hip(c);
     let mut rates = vec![("base_x".to_string(), g.vel[0]), ("base_z".to_string(), g.vel[1])];
     // One foot carries the weight in single stance: about √2 the two-foot compression
     // (a sphere cap's volume grows as the depth squared).
@@ -825,7 +847,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                 let ankle = [foot - plan.spec.foot_point, geo.ankle_height - stance_depth];
                 let at = |dt: f64| {
                     let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
-                    flat_leg(plan.legs, flat_angle, hip(c), ankle)
+                    flat_leg(plan.legs, flat_angle, plan.theta0(), hip(c), ankle)
                         .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
                 };
                 let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
@@ -906,16 +928,13 @@ fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &Mode
     let geo = plan.geometry;
     let trail = plan.gait.first;
     let mut start = StartPose::default();
-    let q = d.neutral_configuration();
-    let com = d.point_position(&q, map.hat, &map.hat_com)?;
-    start.joints.insert("base_x".into(), x0 - com.x);
-    start.joints.insert("base_z".into(), height - com.z);
-    let hip = [x0 + geo.hip_offset[0], height + geo.hip_offset[1]];
+    place_torso(d, map, &mut start, [x0, height], plan.theta0())?;
+    let hip = plan.hip([x0, height]);
     let mut centres = [0.0; 2];
     for k in 0..2 {
         let foot = g.foot[k].ok_or_else(|| ControlError::Model(format!("start: leg {k} not in stance in the first double stance")))?;
         let ankle = [foot - plan.spec.foot_point, geo.ankle_height - geo.depth];
-        let angles = flat_leg(plan.legs, flat_angle, hip, ankle)
+        let angles = flat_leg(plan.legs, flat_angle, plan.theta0(), hip, ankle)
             .ok_or_else(|| ControlError::Model(format!("start from standing: leg {k} cannot reach its foot point at x = {foot:.3} m from the hip at ({:.3}, {:.3})", hip[0], hip[1])))?;
         for j in 0..3 {
             start.joints.insert(feedback::LEG_JOINTS[k][j].to_string(), angles[j]);
@@ -1067,7 +1086,7 @@ impl Walker {
         };
         let walker = Walker {
             options: o.clone(),
-            target: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: 0.0 },
+            target: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: plan.as_ref().map_or(0.0, GaitPlan::theta0) },
             model,
             d,
             map,
