@@ -119,6 +119,19 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     assert!(json["stop"]["aimed"]["fpe_ahead_of_com_m"].is_null() && json["stop"]["standing"] == true, "{json}");
     let out = gaitlab().args(["walk", "--steps", "4", "--stop-at", "fpe"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--stop"));
+    // The walk's stances against the measured human half cycle.
+    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/referenceGRF.sto");
+    let out = gaitlab().args(["walk", "--steps", "6", "--json", "--reference-grf", reference]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let c = &json["grf_comparison"];
+    assert!(c["model_stances"].as_u64().unwrap() >= 4 && c["rms_difference_bw"].as_f64().unwrap() > 0.0, "{c}");
+    for who in ["model", "reference"] {
+        let s = &c[who];
+        assert!(s["first_peak_at"].as_f64() < s["valley_at"].as_f64() && s["valley_at"].as_f64() < s["second_peak_at"].as_f64(), "{who}: {s}");
+    }
+    let out = gaitlab().args(["walk", "--steps", "2", "--reference-grf", "no_such.sto"]).output().unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no_such.sto"));
     // A plain walk has no stop; `--stop` needs a walk.
     let out = gaitlab().args(["walk", "--steps", "2", "--json"]).output().unwrap();
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -14,6 +14,7 @@ use clap::Args;
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::StopPlacement;
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
+use gaitlab::experiments::reference_grf;
 
 use super::output::OutputArgs;
 
@@ -74,6 +75,12 @@ pub struct WalkArgs {
     /// at every step to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub grf_csv: Option<PathBuf>,
+    /// Compare the walk's vertical ground forces, stance by stance, with the measured
+    /// human half gait cycle in this OpenSim `.sto` file (e.g.
+    /// `../shared/real-world/referenceGRF.sto`): `grf_comparison` in the summary gives
+    /// both stances' humps and valley and their RMS difference.
+    #[arg(long, value_name = "FILE")]
+    pub reference_grf: Option<PathBuf>,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -151,12 +158,23 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
+    let reference = match &a.reference_grf {
+        Some(path) => Some(reference_grf::read_sto(path)?),
+        None => None,
+    };
+    let (mut time, mut loads) = (Vec::new(), [Vec::new(), Vec::new()]);
     let rec = a.output.recorder("gaitlab walk")?;
     let bar = super::output::progress(opts.duration_s, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;
     let summary = walk::run_with(&opts, |world, sample| {
         bar.inc(1);
+        if reference.is_some() {
+            time.push(sample.t);
+            for f in 0..2 {
+                loads[f].push(sample.loads[f]);
+            }
+        }
         if let Some((path, w)) = &mut csv {
             let [lv, rv] = sample.loads;
             let [lh, rh] = sample.horizontal;
@@ -190,5 +208,22 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!(e);
     }
-    a.output.print(&summary)
+    let grf_comparison = match &reference {
+        Some(r) => Some(reference_grf::compare(r, &time, [&loads[0], &loads[1]], summary.body_weight_n, GRF_SMOOTHING_S)?),
+        None => None,
+    };
+    a.output.print(&WalkReport { summary: &summary, grf_comparison })
+}
+
+/// The model's loads are smoothed over this before their stances are compared (s): the
+/// pads' 30 Hz bounce is not in force-plate data sampled at about 100 Hz.
+const GRF_SMOOTHING_S: f64 = 0.03;
+
+/// The walk's summary, with the GRF comparison when one was asked for.
+#[derive(serde::Serialize)]
+struct WalkReport<'a> {
+    #[serde(flatten)]
+    summary: &'a walk::WalkSummary,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grf_comparison: Option<reference_grf::GrfComparison>,
 }

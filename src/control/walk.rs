@@ -100,6 +100,15 @@
 //!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.17–1.46
 //!     W at 26–33 % of stance and 1.18–1.19 W at 69 %, a 0.77 W valley at 51–53 %); the
 //!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
+//!     Against the measured human stance of `shared/real-world/referenceGRF.sto` (a
+//!     0.52 s stance of a 62 kg walker: a 1.86 W loading peak at 11 %, a 0.73 W valley at
+//!     30 %, 1.01 W at 82 %; `gaitlab walk --reference-grf`, `experiments::reference_grf`)
+//!     the mean of 19 stances (0.74 s: 1.25 W at 29 %, 0.78 W at 49 %, 1.18 W at 67 %)
+//!     differs by 0.34 W RMS; at 1.0 m/s by 0.33 W, at 1.2 m/s by 0.45 W (1.66 W at
+//!     30 %, 0.45 W at 53 %, 1.33 W at 73 %). The model's humps sit nearer mid-stance than
+//!     the human's, and its loading peak is lower: the SLIP's leg force starts from zero at
+//!     touchdown, where a heel strike loads at once. On Rapier's rigid contact the 1.2 m/s
+//!     gait has its first peak at 11 % like the human's (1.29 W; RMS 0.33 W).
 //!   - Neighbours: of 59 settings (0.6–1.2 m/s; 30/35/40 kN/m; 0.28/0.3/0.35 rad; foot point
 //!     80/95 mm) 23 walk 20 steps (16 with `ky = 100`, 1 without the damping), 11 of 12 at
 //!     0.6 and 12 of 15 at 0.8 m/s, none at 1.0 or 1.2; around 0.8 m/s (0.75/0.8/0.85 m/s ×

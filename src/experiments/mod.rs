@@ -4,3 +4,4 @@
 pub mod drop;
 pub mod foot;
 pub mod heel_drop;
+pub mod reference_grf;
