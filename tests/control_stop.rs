@@ -90,8 +90,8 @@ fn the_stopping_fpe_accounts_for_the_hand_over() {
     )
     .unwrap();
     assert!((xt + after.step().unwrap().x - c).abs() < 1e-4, "FPE after the hand-over at {}, foot centre {c}", xt + after.step().unwrap().x);
-    // The FPE's rigid-body step is a little shorter than the pendulum's capture point
-    // (its leg lengthens as it swings up, Eq. 6.4), and a body moving backwards steps back.
+    // Here the FPE's rigid-body step is a little shorter than the pendulum's capture point
+    // (as at the default gait, 7 mm), and a body moving backwards steps back.
     assert!(c < stop::handover_capture(s, th, G).unwrap());
     let back = MassState { vel: [-s.vel[0], s.vel[1]], ..s };
     assert!(stop::fpe_after_handover(back, th, mass, inertia, G).unwrap().is_some_and(|b| b < x0));

@@ -208,10 +208,14 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!(e);
     }
-    let grf_comparison = match &reference {
-        Some(r) => Some(reference_grf::compare(r, &time, [&loads[0], &loads[1]], summary.body_weight_n, GRF_SMOOTHING_S)?),
-        None => None,
-    };
+    // A walk that ended before a whole stance still reports how it ended.
+    let grf_comparison = reference.and_then(|r| match reference_grf::compare(&r, &time, [&loads[0], &loads[1]], summary.body_weight_n, GRF_SMOOTHING_S) {
+        Ok(c) => Some(c),
+        Err(e) => {
+            eprintln!("gaitlab walk: no GRF comparison with {}: {e}", r.source.display());
+            None
+        }
+    });
     a.output.print(&WalkReport { summary: &summary, grf_comparison })
 }
 

@@ -44,8 +44,9 @@ use crate::balance::{FpeOptions, PlanarState};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopPlacement {
-    /// At the foot placement estimator (Eqs. 6.1–6.9, [`fpe_step`]) of the SLIP mass at the
-    /// SLIP's touchdown, or at the hand-over capture point where Eq. 6.8 has no root.
+    /// At the foot placement estimator (Eqs. 6.1–6.9) of the SLIP mass, evaluated for the
+    /// hand-over ([`fpe_after_handover`]), or at the hand-over capture point where Eq. 6.8
+    /// has no root.
     Fpe,
     /// At the capture point after the hand-over ([`handover_capture`]).
     CapturePoint,
@@ -54,6 +55,7 @@ pub enum StopPlacement {
 /// Timing and gain of a stop.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StopParams {
+    /// How the stopping step is placed.
     pub placement: StopPlacement,
     /// Shortest hand-over of the vertical load to the leading foot (s).
     pub handover_s: f64,
@@ -125,18 +127,24 @@ pub struct MassState {
     pub acc: [f64; 2],
 }
 
-/// The COP `p_f` at which a linear inverted pendulum at the start's height comes to rest
-/// when its COP moves there from the start's own, `x − z ẍ/(g + z̈)`, by minimum jerk over
-/// `handover_s`: the capture point at the end of that hand-over. `ξ(T)` is affine in
-/// `p_f`, so two RK4 integrations give it.
-pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Result<f64> {
+/// The pendulum of a hand-over from `start`: its position, the COP it starts from
+/// (`x − z ẍ/(g + z̈)`) and `ω²`; an error unless the mass is above the ground and pressing
+/// on it.
+fn handover_pendulum(start: MassState, handover_s: f64, gravity: f64) -> Result<(f64, f64, f64)> {
     let [x0, z] = start.pos;
     let support = gravity + start.acc[1];
     if !(z > 0.0 && support > 0.0 && handover_s > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
         return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {handover_s} s)")));
     }
-    let p0 = x0 - z * start.acc[0] / support;
-    let w2 = gravity / z;
+    Ok((x0, x0 - z * start.acc[0] / support, gravity / z))
+}
+
+/// The COP `p_f` at which a linear inverted pendulum at the start's height comes to rest
+/// when its COP moves there from the start's own, `x − z ẍ/(g + z̈)`, by minimum jerk over
+/// `handover_s`: the capture point at the end of that hand-over. `ξ(T)` is affine in
+/// `p_f`, so two RK4 integrations give it.
+pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Result<f64> {
+    let (x0, p0, w2) = handover_pendulum(start, handover_s, gravity)?;
     let xi_end = |pf: f64| {
         let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (pf - p0) * min_jerk(t / handover_s).0);
         let [x, v] = *path.last().expect("integrated");
@@ -164,13 +172,8 @@ pub fn fpe_step(state: MassState, mass: f64, inertia: f64, gravity: f64) -> Resu
 /// `c = x(T; c) + X_FPE(ẋ(T; c))`, found by iteration (`x(T)` and `ẋ(T)` depend on `c`
 /// only through the hand-over, weakly).
 pub fn fpe_after_handover(start: MassState, handover_s: f64, mass: f64, inertia: f64, gravity: f64) -> Result<Option<f64>> {
-    let [x0, z] = start.pos;
-    let support = gravity + start.acc[1];
-    if !(z > 0.0 && support > 0.0 && handover_s > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
-        return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {handover_s} s)")));
-    }
-    let p0 = x0 - z * start.acc[0] / support;
-    let w2 = gravity / z;
+    let (x0, p0, w2) = handover_pendulum(start, handover_s, gravity)?;
+    let z = start.pos[1];
     let Some(mut c) = fpe_step(start, mass, inertia, gravity)? else { return Ok(None) };
     for _ in 0..50 {
         let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (c - p0) * min_jerk(t / handover_s).0);

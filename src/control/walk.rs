@@ -194,8 +194,9 @@
 //!     carries the hips 2–7 cm back toward the trailing foot (0 of 48 settings at 1.2 m/s
 //!     walked: mid-stance the stance ankle now meets its 0.52 rad dorsiflexion limit; at
 //!     0.6 m/s leans of 0.05–0.2 rad walk 20 steps within 3.0–4.4 mm, the torso within
-//!     0.012 rad of its lean, `tests/control_gait.rs`). Tilting the swing foot toe-down at mid-swing (0.2–0.4 rad) let more of
-//!     the stiffer gaits start (30 of 54 against 11) but none walk further.
+//!     0.012 rad of its lean, `tests/control_gait.rs`). Tilting the swing foot toe-down
+//!     at mid-swing (0.2–0.4 rad) let more of the stiffer gaits start (30 of 54 against
+//!     11) but none walk further.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
@@ -501,7 +502,9 @@ pub struct StopSummary {
     pub final_com_from_feet_middle_m: f64,
     /// Each foot's vertical load (N, left then right) at the end.
     pub final_loads_n: [f64; 2],
-    /// Where the stopping step was aimed.
+    /// Where the stopping step was aimed (a stop on a walk's first touchdown, whose swing
+    /// was already under way at the start, is not aimed: then the hand-over capture point of
+    /// the state at that touchdown).
     pub aimed: StopStep,
     /// Standing still on both feet at the end: HAT COM slower than 1 cm/s and each foot
     /// carrying a quarter to three quarters of the body weight.
@@ -1280,8 +1283,9 @@ impl Walker {
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
                         let mut land = foot - p.spec.foot_point;
                         if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
-                            // The stopping step puts its foot's centre where the capture point
-                            // of the SLIP's touchdown state will be after the hand-over.
+                            // The stopping step puts its foot's centre at the FPE (or the capture
+                            // point) of the SLIP's touchdown state, each evaluated for the
+                            // hand-over.
                             let g = p.gait.sample(t_td);
                             let at_touchdown = MassState { pos: g.com, vel: g.vel, acc: g.acc };
                             let capture = stop::handover_capture(at_touchdown, ws.params.handover_s, ws.params.gravity)?;
