@@ -190,7 +190,12 @@
 //!     bouncing foot), and, in single stance on the forefoot, the foot's angle commanded
 //!     (a heel rise that keeps the knee at 0.1–0.6 rad) in place of the HAT's x (every
 //!     gait fell within 1–4 steps, the COM running 15 mm ahead of the SLIP by the
-//!     touchdown); a forward torso lean ([`GaitSpec::torso_lean`], 0.05–0.2 rad), which
+//!     touchdown); in single stance on one pin, the stance ankle's acceleration commanded
+//!     off its plantarflexion limit (a 0.1–0.3 rad guard) in place of the HAT's x (1.2 m/s
+//!     fell after 2–16 steps or drifted to 29 mm; 1.0 m/s fell at a 0.2 rad guard); a
+//!     lift-off forced 20–80 ms after the SLIP releases a still-loaded trailing leg (the
+//!     default gait at 0.5 ms steps then walked at 40 ms, 24.6 mm from the SLIP, and fell
+//!     at 20 and 80 ms; nothing changed at 1 ms); a forward torso lean ([`GaitSpec::torso_lean`], 0.05–0.2 rad), which
 //!     carries the hips 2–7 cm back toward the trailing foot (0 of 48 settings at 1.2 m/s
 //!     walked: mid-stance the stance ankle now meets its 0.52 rad dorsiflexion limit; at
 //!     0.6 m/s leans of 0.05–0.2 rad walk 20 steps within 3.0–4.4 mm, the torso within
