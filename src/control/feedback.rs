@@ -484,7 +484,7 @@ pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso
         row += 1;
     }
     debug_assert_eq!(row, nx);
-    let x = a.clone().lu().solve(&b).ok_or_else(|| ControlError::Singular("control model matrix".into()))?;
+    let x = a.lu().solve(&b).ok_or_else(|| ControlError::Singular("control model matrix".into()))?;
     if x.iter().any(|v| !v.is_finite()) {
         return Err(ControlError::Singular("non-finite control solution".into()));
     }

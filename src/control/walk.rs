@@ -1439,8 +1439,13 @@ impl Walker {
             *fz_n += 1;
         }
         for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
-            let deepest = s.max_pad_compression_m.entry(pad.name.clone()).or_insert(0.0);
-            *deepest = deepest.max(f.depth);
+            // (The name is cloned only the first time: this runs every control step.)
+            match s.max_pad_compression_m.get_mut(&pad.name) {
+                Some(deepest) => *deepest = deepest.max(f.depth),
+                None => {
+                    s.max_pad_compression_m.insert(pad.name.clone(), f.depth.max(0.0));
+                }
+            }
         }
         let weight = s.body_weight_n;
         if let (Some((_, cs)), Some(st)) = (stopping.as_ref(), s.stop.as_mut()) {
