@@ -124,8 +124,9 @@
 //!     capture point); from that touchdown a capture-point loop sets the horizontal
 //!     acceleration and the shares (no leg released), brings the body to rest over the
 //!     leading foot and then to the middle of the feet. After 2–16 steps of the default
-//!     gait every stop ends standing still (HAT COM slower than 3 mm/s, 392/393 N on the two
-//!     feet; `tests/control_stop.rs`), at the FPE and at the capture point alike. On
+//!     gait every stop ends standing still, at the FPE and at the capture point alike (at
+//!     the FPE: HAT COM at 1.2 mm/s and 392/393 N on the two feet after most step counts,
+//!     at most 4.2 mm/s, and 353/430 N after 2 steps; `tests/control_stop.rs`). On
 //!     neighbouring gaits it ends standing in 7, 6, 7, 6 and 3 of 8 stops at the FPE and 8,
 //!     7, 7, 4 and 6 of 8 at the capture point (0.6 m/s 30 kN/m; 0.6 m/s 0.28 rad; 0.8 m/s
 //!     30 kN/m 0.35 rad 80 mm; 0.75 m/s 0.35 rad; 0.8 m/s 0.375 rad 87.5 mm): the failures
