@@ -27,6 +27,12 @@ fn pendulum(x0: f64, v0: f64, z: f64, duration: f64, h: f64, cop: impl Fn(f64) -
     (x, v)
 }
 
+/// The minimum-jerk blend `10r³ − 15r⁴ + 6r⁵`, written here apart from the library's.
+fn blend(r: f64) -> f64 {
+    let r = r.clamp(0.0, 1.0);
+    r * r * r * (10.0 - 15.0 * r + 6.0 * r * r)
+}
+
 #[test]
 fn the_hand_over_capture_cop_is_where_the_pendulum_comes_to_rest() {
     let s = start();
@@ -42,10 +48,6 @@ fn the_hand_over_capture_cop_is_where_the_pendulum_comes_to_rest() {
     let th = 0.08;
     let pf = stop::handover_capture(s, th, G).unwrap();
     assert!(pf > instant, "the capture point runs on during the hand-over: {pf} vs {instant}");
-    let blend = |r: f64| {
-        let r = r.clamp(0.0, 1.0);
-        r * r * r * (10.0 - 15.0 * r + 6.0 * r * r)
-    };
     let (xt, vt) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| pf * blend(t / th));
     assert!((stop::capture_point(xt, vt, w) - pf).abs() < 1e-5, "capture point {} after the hand-over, p_f {pf}", stop::capture_point(xt, vt, w));
     let (x, v) = pendulum(x0, s.vel[0], z, 1.5, 1e-6, |t| pf * blend(t / th));
@@ -79,10 +81,6 @@ fn the_stopping_fpe_accounts_for_the_hand_over() {
     assert!(c > instant, "the body runs on during the hand-over: {c} vs {instant}");
     let (x0, z) = (s.pos[0], s.pos[1]);
     let p0 = x0 - z * s.acc[0] / G;
-    let blend = |r: f64| {
-        let r = r.clamp(0.0, 1.0);
-        r * r * r * (10.0 - 15.0 * r + 6.0 * r * r)
-    };
     let (xt, vt) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| p0 + (c - p0) * blend(t / th));
     let after = gaitlab::balance::fpe::solve_planar_fpe(
         &PlanarState { mass, inertia, height: z, vx: vt, vz: 0.0, spin: 0.0, gravity: G },

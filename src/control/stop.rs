@@ -127,16 +127,32 @@ pub struct MassState {
     pub acc: [f64; 2],
 }
 
-/// The pendulum of a hand-over from `start`: its position, the COP it starts from
-/// (`x − z ẍ/(g + z̈)`) and `ω²`; an error unless the mass is above the ground and pressing
-/// on it.
-fn handover_pendulum(start: MassState, handover_s: f64, gravity: f64) -> Result<(f64, f64, f64)> {
-    let [x0, z] = start.pos;
-    let support = gravity + start.acc[1];
-    if !(z > 0.0 && support > 0.0 && handover_s > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
-        return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {handover_s} s)")));
+/// A hand-over from `start`: the COP moves from the start's own, `x − z ẍ/(g + z̈)`, onto a
+/// foot by minimum jerk over `duration` while the pendulum runs on at the start's height.
+struct Handover {
+    start: MassState,
+    cop0: f64,
+    w2: f64,
+    duration: f64,
+}
+
+impl Handover {
+    /// An error unless the mass is above the ground and pressing on it.
+    fn new(start: MassState, duration: f64, gravity: f64) -> Result<Handover> {
+        let [x0, z] = start.pos;
+        let support = gravity + start.acc[1];
+        if !(z > 0.0 && support > 0.0 && duration > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
+            return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {duration} s)")));
+        }
+        Ok(Handover { start, cop0: x0 - z * start.acc[0] / support, w2: gravity / z, duration })
     }
-    Ok((x0, x0 - z * start.acc[0] / support, gravity / z))
+
+    /// `(x, ẋ)` at the end of the hand-over onto a foot at `foot`.
+    fn end(&self, foot: f64) -> [f64; 2] {
+        let (p0, t) = (self.cop0, self.duration);
+        let path = pendulum_rk4(self.w2, self.start.pos[0], self.start.vel[0], t, 400, |s| p0 + (foot - p0) * min_jerk(s / t).0);
+        *path.last().expect("integrated")
+    }
 }
 
 /// The COP `p_f` at which a linear inverted pendulum at the start's height comes to rest
@@ -144,11 +160,10 @@ fn handover_pendulum(start: MassState, handover_s: f64, gravity: f64) -> Result<
 /// `handover_s`: the capture point at the end of that hand-over. `ξ(T)` is affine in
 /// `p_f`, so two RK4 integrations give it.
 pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Result<f64> {
-    let (x0, p0, w2) = handover_pendulum(start, handover_s, gravity)?;
+    let h = Handover::new(start, handover_s, gravity)?;
     let xi_end = |pf: f64| {
-        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (pf - p0) * min_jerk(t / handover_s).0);
-        let [x, v] = *path.last().expect("integrated");
-        capture_point(x, v, w2.sqrt())
+        let [x, v] = h.end(pf);
+        capture_point(x, v, h.w2.sqrt())
     };
     let (a, slope) = (xi_end(0.0), xi_end(1.0) - xi_end(0.0));
     // ξ(T) = a + slope p_f = p_f; the slope is negative (a COP further ahead holds ξ back).
@@ -172,12 +187,11 @@ pub fn fpe_step(state: MassState, mass: f64, inertia: f64, gravity: f64) -> Resu
 /// `c = x(T; c) + X_FPE(ẋ(T; c))`, found by iteration (`x(T)` and `ẋ(T)` depend on `c`
 /// only through the hand-over, weakly).
 pub fn fpe_after_handover(start: MassState, handover_s: f64, mass: f64, inertia: f64, gravity: f64) -> Result<Option<f64>> {
-    let (x0, p0, w2) = handover_pendulum(start, handover_s, gravity)?;
+    let h = Handover::new(start, handover_s, gravity)?;
     let z = start.pos[1];
     let Some(mut c) = fpe_step(start, mass, inertia, gravity)? else { return Ok(None) };
     for _ in 0..50 {
-        let path = pendulum_rk4(w2, x0, start.vel[0], handover_s, 400, |t| p0 + (c - p0) * min_jerk(t / handover_s).0);
-        let [x, v] = *path.last().expect("integrated");
+        let [x, v] = h.end(c);
         let Some(next) = fpe_step(MassState { pos: [x, z], vel: [v, 0.0], acc: [0.0; 2] }, mass, inertia, gravity)? else { return Ok(None) };
         if (next - c).abs() < 1e-9 {
             return Ok(Some(next));

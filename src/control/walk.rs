@@ -843,9 +843,9 @@ fn place_torso(d: &Dynamics, map: &ModelMap, start: &mut StartPose, com: [f64; 2
 }
 
 /// The start of a walk at gait time `plan.t0`: the HAT COM at the SLIP mass with its
-/// velocity, torso upright and still; a stance foot flat on its foot point, at rest, its
-/// pads at their static compression; a swinging leg on the path from its last foot point
-/// to its next one, with that path's joint rates. Returns the pose, the joint rates and
+/// velocity, the torso still at its set point; a stance foot flat on its foot point, at
+/// rest, its pads at their static compression; a swinging leg on the path from its last
+/// foot point to its next one, with that path's joint rates. Returns the pose, the joint rates and
 /// the swing under way.
 fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64) -> Result<WalkingStart> {
     let (gait, t0) = (&plan.gait, plan.t0);
@@ -853,7 +853,6 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     let geo = plan.geometry;
     let mut start = StartPose::default();
     let mut q = place_torso(d, map, &mut start, g.com, plan.theta0())?;
-    let hip = |c: [f64; 2]| plan.hip(c);
     let mut rates = vec![("base_x".to_string(), g.vel[0]), ("base_z".to_string(), g.vel[1])];
     // One foot carries the weight in single stance: about √2 the two-foot compression
     // (a sphere cap's volume grows as the depth squared).
@@ -865,7 +864,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                 let ankle = [foot - plan.spec.foot_point, geo.ankle_height - stance_depth];
                 let at = |dt: f64| {
                     let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
-                    flat_leg(plan.legs, flat_angle, plan.theta0(), hip(c), ankle)
+                    flat_leg(plan.legs, flat_angle, plan.theta0(), plan.hip(c), ankle)
                         .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
                 };
                 let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
@@ -940,8 +939,8 @@ impl Starting {
 
 /// The pose of a start from standing: both feet flat on their SLIP foot points of the
 /// first double stance (`g`, the SLIP at the trailing leg's lift-off; pads at the two-foot
-/// static compression), the HAT COM at rest at `(x0, height)`, torso upright. Returns the
-/// pose and the two feet's centres (trailing, leading).
+/// static compression), the HAT COM at rest at `(x0, height)`, the torso at its set
+/// point. Returns the pose and the two feet's centres (trailing, leading).
 fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &ModelMap, flat_angle: f64, x0: f64, height: f64) -> Result<(StartPose, [f64; 2])> {
     let geo = plan.geometry;
     let trail = plan.gait.first;
