@@ -177,7 +177,13 @@
 //!     the SLIP's lift-off point: at the lift-off the reference hip is 0.924 m from that
 //!     ankle, and the leg is 0.884 m long; 0.889 m at 1.0 m/s, 0.876 m at 0.6 m/s);
 //!     the free foot of the one-pin model then turns on until the ankle meets its −0.87 rad
-//!     limit, where the control model no longer matches the body. On Rapier's rigid contact
+//!     limit, where the control model no longer matches the body (the second step, traced:
+//!     the stance foot rocks on its heel pad alone for the first 240 ms of the 380 ms single
+//!     stance, its ankle at the 0.52 rad dorsiflexion limit for 140 ms of them, is flat for
+//!     30 ms, then on its forefoot pad alone; over the last 110 ms the ankle turns from 0.28
+//!     to −0.87 rad while the knee folds from 0.96 to 1.21 rad with the HAT on its
+//!     reference; in the double stances the trailing knee is asked 400–800 N m and the COM
+//!     sags by up to 26 mm). On Rapier's rigid contact
 //!     the same gait sags alike (23.6 mm), so it is the legs', not the pads'. GRF, 30 ms
 //!     smoothing: humps of 1.45–1.91 W at 14–30 % and 1.32–1.42 W at 75 % of stance, a
 //!     0.36–0.44 W valley (humans at this speed: about 1.1–1.2 W and 0.7 W). 12 of 33
@@ -193,7 +199,17 @@
 //!     gait fell within 1–4 steps, the COM running 15 mm ahead of the SLIP by the
 //!     touchdown); in single stance on one pin, the stance ankle's acceleration commanded
 //!     off its plantarflexion limit (a 0.1–0.3 rad guard) in place of the HAT's x (1.2 m/s
-//!     fell after 2–16 steps or drifted to 29 mm; 1.0 m/s fell at a 0.2 rad guard); a
+//!     fell after 2–16 steps or drifted to 29 mm; 1.0 m/s fell at a 0.2 rad guard); the same
+//!     foot's rotation as a soft task traded against the HAT's x (least squares over the
+//!     one-parameter family of solutions that meet every other row, weights 0.03–1
+//!     (m/s²)/(rad/s²), foot PD 0–400 /s²: the stance knee no longer folds, but the COM runs
+//!     12 mm ahead and 1.2 m/s fell within 1–3 steps); both feet rolling in double stance,
+//!     the leading one to flat and the trailing one heel-up as far as its leg needs to
+//!     reach the reference hip with the knee flexed 0.2–1.0 rad (their two rows in place of
+//!     the vertical and the moment share; on two pins the vertical loads follow from the
+//!     motion, so the SLIP's hand-over is lost: 1.2 m/s fell after 3 steps, the default
+//!     gait walked 20 steps but 43–135 mm from the SLIP, and at 0.5 ms steps only with a
+//!     0.7 rad knee); a
 //!     lift-off forced 20–80 ms after the SLIP releases a still-loaded trailing leg (the
 //!     default gait at 0.5 ms steps then walked at 40 ms, 24.6 mm from the SLIP, and fell
 //!     at 20 and 80 ms; nothing changed at 1 ms); a forward torso lean ([`GaitSpec::torso_lean`], 0.05–0.2 rad), which
