@@ -29,6 +29,15 @@ fn one_step_writes_json_grf_csv_and_recording() {
     assert_eq!(json["fell"], false);
     assert_eq!(json["peak_joint_torque_nm"].as_object().unwrap().len(), 6);
     let weight = json["body_weight_n"].as_f64().unwrap();
+    // Torque statistics per joint kind, beside the human walking peaks they are compared with.
+    let torques = json["joint_torques"].as_object().unwrap();
+    assert_eq!(torques.keys().collect::<Vec<_>>(), ["ankle", "hip", "knee"]);
+    for (kind, t) in torques {
+        let (median, p95, max) = (t["median_nm"].as_f64().unwrap(), t["p95_nm"].as_f64().unwrap(), t["max_nm"].as_f64().unwrap());
+        assert!(median <= p95 && p95 <= max && max > 0.0, "{kind}: {t}");
+        assert!((t["p95_nm_per_kg"].as_f64().unwrap() * weight / 9.81 - p95).abs() < 1e-9, "{kind}: {t}");
+        assert!(t["human_walking_peak_nm_per_kg"].as_f64().unwrap() > 0.0);
+    }
     // Pad compression stays inside the physical pads of Sec. 4.4: a 22.8 mm thick heel
     // pad and a 13.2 mm metatarsal pad.
     let pads = json["max_pad_compression_m"].as_object().unwrap();

@@ -184,16 +184,51 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     // Vertical momentum over whole steps: the mean ground force is the body weight.
     let (t_from, t_to) = (2.0 * period, 19.0 * period);
     let (mut fz, mut n) = (0.0, 0usize);
+    let mut commanded: [Vec<f64>; 3] = Default::default();
     let s = walk::run_with(&o, |_, x| {
         if x.t >= t_from && x.t < t_to {
             fz += x.loads[0] + x.loads[1];
             n += 1;
+        }
+        for leg in x.tau {
+            for (j, tau) in leg.into_iter().enumerate() {
+                commanded[j].push(tau.abs());
+            }
         }
     })
     .unwrap();
     assert_walked_twenty_steps_on_the_pads(&s);
     let mean = fz / n as f64;
     assert!((mean / s.body_weight_n - 1.0).abs() < 0.01, "mean vertical GRF {mean} N, weight {} N", s.body_weight_n);
+    assert_torque_statistics_match(&s, commanded);
+}
+
+/// The summary's torque statistics against the commanded torques of every sample, sorted
+/// here: nearest-rank quantiles (the summary's are to its 1 N m bins, never below), the
+/// largest, per kg of body mass; the commands over the limit are those the world cut.
+fn assert_torque_statistics_match(s: &walk::WalkSummary, mut commanded: [Vec<f64>; 3]) {
+    let body_mass = s.body_weight_n / 9.81;
+    let limits = [240.0, 240.0, 200.0]; // sagittal11's effort limits: hip, knee, ankle
+    for (j, kind) in ["hip", "knee", "ankle"].into_iter().enumerate() {
+        let t = &s.joint_torques[kind];
+        let v = &mut commanded[j];
+        v.sort_by(f64::total_cmp);
+        assert_eq!(t.control_steps as usize, v.len(), "{kind}");
+        for (p, got) in [(0.5, t.median_nm), (0.95, t.p95_nm)] {
+            let rank = (p * v.len() as f64).ceil() as usize;
+            let want = v[rank - 1];
+            assert!(got >= want && got < want + 1.0, "{kind} {p}-quantile {got} N m, sorted {want} N m");
+        }
+        assert_eq!(t.max_nm, *v.last().unwrap(), "{kind}");
+        assert!((t.p95_nm_per_kg - t.p95_nm / body_mass).abs() < 1e-9 * t.p95_nm.max(1.0), "{kind}");
+        let over = v.iter().filter(|&&x| x > limits[j]).count() as f64 / v.len() as f64;
+        assert!((t.over_limit_fraction - over).abs() < 1e-12, "{kind}: {} against {over}", t.over_limit_fraction);
+    }
+    // Bounded: 95 % of the commands within the effort limits (measured at the default gait:
+    // 95th percentiles 117, 163 and 106 N m, 1.5, 2.0 and 1.3 N m/kg).
+    for (kind, limit) in ["hip", "knee", "ankle"].into_iter().zip(limits) {
+        assert!(s.joint_torques[kind].p95_nm < limit, "{kind}: {:?}", s.joint_torques[kind]);
+    }
 }
 
 #[test]

@@ -16,6 +16,8 @@
 //! - [`start`] and [`stop`]: gait initiation (a pendulum reference from rest into the
 //!   walk) and termination (the capture-point loop that stops a walk in one double stance).
 //! - [`phase`]: the gait phase state machine with blended leg loads.
+//! - [`torques`]: commanded joint torque statistics of a run (quantiles, share over the
+//!   effort limits, per kg beside human walking peaks).
 //! - [`walk`]: the runner: spawns `urdf/sagittal11.urdf` in a planar Rapier
 //!   world on a half-space and steps it at 1 kHz.
 //!
@@ -69,6 +71,7 @@ pub mod phase;
 pub mod start;
 pub mod stop;
 pub mod swing;
+pub mod torques;
 pub mod walk;
 
 use thiserror::Error;

@@ -91,12 +91,15 @@
 //!     −0.87 rad plantarflexion limit through a double stance that does not end (with
 //!     `ky = 100` it walked at both); over the 77 gaits around 0.8 m/s below, every one
 //!     walks at 0.5 and at 0.25 ms (`ky = 100`: 55 and 52).
-//!   - Torques (commanded, over every control step of the 20 steps): medians 26 (hip), 50
-//!     (knee), 28 (ankle) N m, 95th percentiles 116, 163, 106 N m (1.5, 2.0, 1.3 N m/kg;
-//!     human walking peaks near 1, 1 and 1.5 N m/kg); a hip command exceeds its 240 N m
-//!     limit in 1.1 % of the control steps (up to 820 N m, saturated by the world; 4.4 %
-//!     and 1212 N m without the damping), the knee and ankle in 0.9 and 1.0 %, mostly at
-//!     phase changes.
+//!   - Torques (`joint_torques` of the summary, [`super::torques`]: the commands of both
+//!     legs over every control step of the 20 steps): medians 26 (hip), 51 (knee), 29
+//!     (ankle) N m, 95th percentiles 117, 163, 106 N m (1.46, 2.04, 1.32 N m/kg; human
+//!     walking peaks near 1, 1 and 1.5 N m/kg); 1.1 % of the hip commands exceed the
+//!     240 N m limit (up to 820 N m, saturated by the world; 4.4 % and 1212 N m without
+//!     the damping), 0.5 % of the knee and of the ankle commands (a knee or an ankle in 0.9
+//!     and 1.0 % of the control steps), mostly at phase changes. On Rapier's rigid contact
+//!     the 95th percentiles are 135, 145 and 104 N m; a walk that starts from standing and
+//!     stops after 6 steps, 88, 119 and 92 N m.
 //!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.17–1.46
 //!     W at 26–33 % of stance and 1.18–1.19 W at 69 %, a 0.77 W valley at 51–53 %); the
 //!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
@@ -161,7 +164,8 @@
 //!     on past 60, each through a double stance, COM within 5.9 mm (RMS 2.3 mm), torso
 //!     within 0.011 rad, pads 18.6/8.8 mm (`tests/control_gait.rs`); but a commanded knee
 //!     exceeds its limit in 9.0 % of the control steps (mostly the trailing knee in double
-//!     stance; hip and ankle 0.9 %). 12 of 18 settings around it (22.5/25/27.5 kN/m ×
+//!     stance; hip and ankle 0.9 %; 4.5 % of the knee commands, 95th percentiles 178/237/88
+//!     N m, 2.2/3.0/1.1 N m/kg). 12 of 18 settings around it (22.5/25/27.5 kN/m ×
 //!     0.375/0.4/0.425 rad × 85/90/95 mm) walk 20 steps (5 with `ky = 100`), 10 of them
 //!     within 1 cm.
 //!   - **1.2 m/s** walks on a soft SLIP whose foot point is near the forefoot pad (rest
@@ -171,8 +175,8 @@
 //!     26.4 mm of the SLIP (RMS 6.8 mm; with `ky = 100` 38.9 and 24.4 mm at foot point
 //!     120 mm), against the 1 cm (`tests/control_gait.rs`). The COM sags in each
 //!     double stance while a knee command is over its 240 N m limit: a knee in 20 % of the
-//!     control steps, the hip in 8 % (medians 70/37/9 N m, 95th percentiles 259/362/108 N m,
-//!     up to 1206 N m). The gait is crouched (stance knee 0.8–1.4 rad) and the stance foot
+//!     control steps, the hip in 8 % (10.2 and 6.7 % of the knee and hip commands; medians
+//!     71/38/9 N m, 95th percentiles 260/362/108 N m, 3.3/4.5/1.4 N m/kg, up to 1206 N m). The gait is crouched (stance knee 0.8–1.4 rad) and the stance foot
 //!     rolls onto its forefoot pad early in single stance (a flat trailing foot cannot reach
 //!     the SLIP's lift-off point: at the lift-off the reference hip is 0.924 m from that
 //!     ankle, and the leg is 0.884 m long; 0.889 m at 1.0 m/s, 0.876 m at 0.6 m/s);
@@ -302,6 +306,7 @@ use super::gait::{GaitSample, GaitSpec, SlipGait};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
 use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
+use super::torques::{HUMAN_WALKING_PEAK_NM_PER_KG, JOINT_KINDS, TorqueStats, TorqueTally};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
 use crate::model::{LoadOptions, Model, StartPose, load_file};
@@ -490,6 +495,10 @@ pub struct WalkSummary {
     pub rms_com_tracking_error_m: f64,
     pub max_torso_error_rad: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
+    /// The commanded torques of each joint kind (`hip`, `knee`, `ankle`, both legs) over
+    /// every control step, against the effort limits and human walking
+    /// ([`super::torques`]).
+    pub joint_torques: BTreeMap<String, TorqueStats>,
     /// Largest |commanded − applied| torque (saturation), N m.
     pub max_saturation_nm: f64,
     pub realtime_factor: f64,
@@ -1037,6 +1046,8 @@ pub struct Walker {
     /// Control steps taken.
     step: usize,
     summary: WalkSummary,
+    /// Commanded torques of the hips, knees and ankles.
+    torques: [TorqueTally; 3],
     sq: f64,
     nsq: usize,
     fz_sum: f64,
@@ -1107,6 +1118,7 @@ impl Walker {
             rms_com_tracking_error_m: 0.0,
             max_torso_error_rad: 0.0,
             peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
+            joint_torques: BTreeMap::new(),
             max_saturation_nm: 0.0,
             realtime_factor: 0.0,
             body_weight_n: weight,
@@ -1136,6 +1148,7 @@ impl Walker {
             last_cop: [None, None],
             step: 0,
             summary,
+            torques: Default::default(),
             sq: 0.0,
             nsq: 0,
             fz_sum: 0.0,
@@ -1167,7 +1180,7 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, stop_step, starting, step, summary: s, sq, nsq, fz_sum, fz_n } = self;
+        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, stop_step, starting, step, summary: s, torques, sq, nsq, fz_sum, fz_n } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -1440,6 +1453,7 @@ impl Walker {
             for j in 0..3 {
                 let name = &map.actuated[3 * k + j];
                 let applied = world.apply_joint_torque(name, tau[k][j])?;
+                torques[j].add(tau[k][j], applied);
                 s.max_saturation_nm = s.max_saturation_nm.max((applied - tau[k][j]).abs());
                 let peak = s.peak_joint_torque_nm.get_mut(name).expect("joint");
                 *peak = peak.max(applied.abs());
@@ -1489,6 +1503,8 @@ impl Walker {
         s.simulated_s = self.step as f64 * self.options.dt;
         s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
         s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
+        let body_mass = s.body_weight_n / crate::sim::GRAVITY;
+        s.joint_torques = (0..3).map(|j| (JOINT_KINDS[j].to_string(), self.torques[j].stats(body_mass, HUMAN_WALKING_PEAK_NM_PER_KG[j]))).collect();
         s
     }
 }

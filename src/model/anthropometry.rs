@@ -3,7 +3,7 @@
 //! of Table B.1, and de Leva's (1996) adjusted Zatsiorsky–Seluyanov tables (male).
 //!
 //! Everything here is plain data plus the scaling rules; the URDF writer is in
-//! [`generate`](super::generate).
+//! [`generate`](mod@super::generate).
 
 /// One segment row: mass fraction of body mass, COM position as a fraction of the
 /// segment length from the proximal joint, radii of gyration about the COM as

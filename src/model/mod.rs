@@ -1,6 +1,6 @@
 //! URDF models: the immutable kinematic tree ([`tree`]), the URDF loader ([`urdf`]),
 //! foot-pad declarations ([`pads`]), the planar check and start pose ([`planar`]), and
-//! the anthropometric model generator ([`anthropometry`], [`generate`]).
+//! the anthropometric model generator ([`anthropometry`], [`generate`](mod@generate)).
 
 pub mod anthropometry;
 pub mod error;

@@ -1,0 +1,150 @@
+//! Joint torque statistics over a run: how the commanded torques of each kind of joint
+//! (hip, knee, ankle; both legs together) compare with the joints' effort limits and with
+//! human walking, which is what the "bounded joint torques of human magnitude"
+//! asks to be checked. Kept as a histogram (1 N m bins), so a run of any length costs
+//! the same memory.
+
+use serde::Serialize;
+
+/// Width of a histogram bin (N m).
+const BIN_NM: f64 = 1.0;
+/// Bins kept; larger torques share the last one (their quantiles then read the maximum).
+const BINS: usize = 4000;
+
+/// Approximate peak joint moments of human walking at natural cadence, magnitudes in
+/// N m per kg of body mass (Winter 1991, the thesis's ref. 109; the thesis compares
+/// with the same data in Figs. 5.6 and 5.10): hip, knee, ankle.
+pub const HUMAN_WALKING_PEAK_NM_PER_KG: [f64; 3] = [1.0, 1.0, 1.5];
+
+/// Names of the three joint kinds, in the order of a leg's `[hip, knee, ankle]`.
+pub const JOINT_KINDS: [&str; 3] = ["hip", "knee", "ankle"];
+
+/// The commanded torque magnitudes of one joint kind, as they come.
+#[derive(Clone, Debug)]
+pub struct TorqueTally {
+    bins: Vec<u32>,
+    count: u64,
+    over_limit: u64,
+    max: f64,
+}
+
+impl Default for TorqueTally {
+    fn default() -> Self {
+        TorqueTally { bins: vec![0; BINS], count: 0, over_limit: 0, max: 0.0 }
+    }
+}
+
+impl TorqueTally {
+    /// Adds one commanded torque `tau` (N m) and what the joint applied of it, `applied`
+    /// (less where the command was over the effort limit).
+    pub fn add(&mut self, tau: f64, applied: f64) {
+        let m = tau.abs();
+        if !m.is_finite() {
+            return;
+        }
+        self.bins[((m / BIN_NM) as usize).min(BINS - 1)] += 1;
+        self.count += 1;
+        self.over_limit += (applied.abs() < m) as u64;
+        self.max = self.max.max(m);
+    }
+
+    /// How many torques were added.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// The `p`-quantile of |τ| (nearest rank, `0 < p ≤ 1`) to the bin: the upper edge of the
+    /// bin holding the ⌈p n⌉-th smallest value or the maximum if smaller, so at most
+    /// one bin (1 N m) above that value and never below it (the maximum when the value lies
+    /// past the last bin). 0 before any torque is added.
+    pub fn quantile(&self, p: f64) -> f64 {
+        if self.count == 0 {
+            return 0.0;
+        }
+        let rank = ((p.clamp(0.0, 1.0) * self.count as f64).ceil() as u64).max(1);
+        let mut seen = 0;
+        for (i, &n) in self.bins.iter().enumerate() {
+            seen += n as u64;
+            if seen >= rank {
+                return if i == BINS - 1 { self.max } else { ((i + 1) as f64 * BIN_NM).min(self.max) };
+            }
+        }
+        self.max
+    }
+
+    /// The statistics, per kg of `body_mass` too, beside the human peak `human_peak`
+    /// (N m/kg).
+    pub fn stats(&self, body_mass: f64, human_peak: f64) -> TorqueStats {
+        let per_kg = |x: f64| if body_mass > 0.0 { x / body_mass } else { f64::NAN };
+        let (median, p95) = (self.quantile(0.5), self.quantile(0.95));
+        TorqueStats {
+            control_steps: self.count,
+            median_nm: median,
+            p95_nm: p95,
+            max_nm: self.max,
+            over_limit_fraction: if self.count > 0 { self.over_limit as f64 / self.count as f64 } else { 0.0 },
+            median_nm_per_kg: per_kg(median),
+            p95_nm_per_kg: per_kg(p95),
+            max_nm_per_kg: per_kg(self.max),
+            human_walking_peak_nm_per_kg: human_peak,
+        }
+    }
+}
+
+/// Commanded torque magnitudes of one joint kind over a run (both legs, every control
+/// step): quantiles to 1 N m, the largest, and how often the command exceeded the
+/// joint's effort limit (the world then applied the limit).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TorqueStats {
+    /// Torques counted (control steps × legs).
+    pub control_steps: u64,
+    pub median_nm: f64,
+    /// 95th percentile.
+    pub p95_nm: f64,
+    pub max_nm: f64,
+    /// Share of the commands over the effort limit.
+    pub over_limit_fraction: f64,
+    pub median_nm_per_kg: f64,
+    pub p95_nm_per_kg: f64,
+    pub max_nm_per_kg: f64,
+    /// [`HUMAN_WALKING_PEAK_NM_PER_KG`] for this joint kind, for comparison.
+    pub human_walking_peak_nm_per_kg: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The histogram's quantiles against a sort of the same values (nearest rank): never
+    /// below, under one bin above; past the last bin, the maximum.
+    #[test]
+    fn quantiles_match_a_sort_to_the_bin() {
+        let mut tally = TorqueTally::default();
+        let mut values = Vec::new();
+        let mut seed = 12345u64;
+        for _ in 0..10_000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let tau = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 700.0;
+            tally.add(tau, tau.clamp(-240.0, 240.0));
+            values.push(tau.abs());
+        }
+        values.sort_by(f64::total_cmp);
+        for p in [0.01, 0.5, 0.95, 1.0] {
+            let want = values[(p * values.len() as f64).ceil() as usize - 1];
+            let got = tally.quantile(p);
+            assert!(got >= want && got < want + BIN_NM, "{p}: {got} against {want}");
+        }
+        let over = values.iter().filter(|&&x| x > 240.0).count() as f64 / values.len() as f64;
+        let stats = tally.stats(80.0, 1.0);
+        assert!((stats.over_limit_fraction - over).abs() < 1e-12 && over > 0.2);
+        assert_eq!(stats.max_nm, values[values.len() - 1]);
+        assert_eq!(stats.p95_nm_per_kg, stats.p95_nm / 80.0);
+
+        let mut huge = TorqueTally::default();
+        for tau in [5000.0, 6000.0, 7000.0] {
+            huge.add(tau, 240.0);
+        }
+        assert_eq!(huge.quantile(0.5), 7000.0);
+        assert_eq!(TorqueTally::default().quantile(0.5), 0.0);
+    }
+}
