@@ -213,7 +213,9 @@
 //!     the vertical and the moment share; on two pins the vertical loads follow from the
 //!     motion, so the SLIP's hand-over is lost: 1.2 m/s fell after 3 steps, the default
 //!     gait walked 20 steps but 43–135 mm from the SLIP, and at 0.5 ms steps only with a
-//!     0.7 rad knee); a
+//!     0.7 rad knee); the trailing foot, when it is the one foot rolled, turned to that heel
+//!     rise (knee 0.3–0.9 rad) instead of flat (no change: 1.2 m/s 26.4–26.5 mm from the
+//!     SLIP, and at 0.5 ms steps the default gait still falls after 3 steps); a
 //!     lift-off forced 20–80 ms after the SLIP releases a still-loaded trailing leg (the
 //!     default gait at 0.5 ms steps then walked at 40 ms, 24.6 mm from the SLIP, and fell
 //!     at 20 and 80 ms; nothing changed at 1 ms); a forward torso lean ([`GaitSpec::torso_lean`], 0.05–0.2 rad), which
