@@ -149,6 +149,20 @@ fn an_unreachable_walking_start_is_refused_clearly() {
     let bad = GaitSpec { stiffness: -1.0, ..GaitSpec::default() };
     let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect("a negative stiffness").to_string();
     assert!(e.contains("stiffness") && e.contains("-1"), "{e}");
+    for (bad, name) in [(GaitSpec { landing_toe_down: 0.7, ..GaitSpec::default() }, "landing_toe_down"), (GaitSpec { torso_lean: f64::NAN, ..GaitSpec::default() }, "torso_lean")] {
+        let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect(name).to_string();
+        assert!(e.contains(name), "{e}");
+    }
+}
+
+#[test]
+fn at_half_millisecond_steps_the_default_gait_walks_landing_forefoot_first() {
+    // Landing flat, the default gait falls after 3 steps at 0.5 ms (and 0.25 ms) steps, its
+    // trailing ankle held at its −0.87 rad limit; a 0.03 rad toe-down landing walks 20
+    // steps at 1, 0.5 and 0.25 ms. Measured: COM within 3.1 mm at each.
+    let spec = GaitSpec { landing_toe_down: 0.03, ..GaitSpec::default() };
+    let o = WalkOptions { dt: 0.0005, ..WalkOptions::walk(spec, 20).unwrap() };
+    assert_walked_twenty_steps_on_the_pads(&walk::run(&o).unwrap());
 }
 
 /// The issue's targets for a 20-step walk: no fall, each step through a double stance,
@@ -249,7 +263,7 @@ fn walks_twenty_steps_at_1_2_m_per_s_on_the_volumetric_pads_but_not_within_1_cm(
     // 20 steps and on past 60, COM within 26.4 mm (RMS 6.8 mm) — the issue asks for 1 cm:
     // the COM sags while a knee command exceeds its 240 N m limit (in 20 % of the control
     // steps, mostly the trailing knee in double stance), see `control::walk`.
-    let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11, torso_lean: 0.0 };
+    let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11, ..GaitSpec::default() };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
     assert_walked_twenty_steps_within(&s, 0.03);
     let g = s.slip_gait.unwrap();

@@ -62,6 +62,10 @@ pub struct WalkArgs {
     /// Forward lean of the torso held while walking (rad), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().torso_lean, allow_hyphen_values = true)]
     pub torso_lean: f64,
+    /// Toe-down pitch of the swing foot at each landing, from flat (rad; negative: heel
+    /// first), for `--steps` 2 or more.
+    #[arg(long, default_value_t = GaitSpec::default().landing_toe_down, allow_hyphen_values = true)]
+    pub landing_toe_down: f64,
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -116,6 +120,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                 leg_angle: a.slip_leg_angle,
                 foot_point: a.slip_foot_point,
                 torso_lean: a.torso_lean,
+                landing_toe_down: a.landing_toe_down,
             };
             // The gait's period comes from the model's HAT mass: the model first.
             let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };

@@ -132,6 +132,10 @@ pub struct GaitSpec {
     /// `θ₀ = −torso_lean`, Eq. 5.49): it carries the hips back under the HAT COM, toward the
     /// trailing foot.
     pub torso_lean: f64,
+    /// Toe-down pitch of the swing foot at its landing, from flat (rad; negative lands heel
+    /// first). Flat suits the gaits tested at 1 ms steps; at sub-millisecond steps the
+    /// default gait needs a forefoot-first landing (0.01–0.05 rad, see `control::walk`).
+    pub landing_toe_down: f64,
 }
 
 impl Default for GaitSpec {
@@ -145,7 +149,7 @@ impl Default for GaitSpec {
     /// With the contact-mode damping of `Gains::walking` most neighbouring settings at 0.6
     /// and 0.8 m/s walk too (see `control::walk`).
     fn default() -> Self {
-        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095, torso_lean: 0.0 }
+        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095, torso_lean: 0.0, landing_toe_down: 0.0 }
     }
 }
 

@@ -90,7 +90,12 @@
 //!     0.5 and 0.25 ms steps this gait falls after 3 steps, its trailing ankle held at its
 //!     −0.87 rad plantarflexion limit through a double stance that does not end (with
 //!     `ky = 100` it walked at both); over the 77 gaits around 0.8 m/s below, every one
-//!     walks at 0.5 and at 0.25 ms (`ky = 100`: 55 and 52).
+//!     walks at 0.5 and at 0.25 ms (`ky = 100`: 55 and 52). Landing the swing foot
+//!     forefoot first, 0.01–0.05 rad toe-down ([`GaitSpec::landing_toe_down`],
+//!     `--landing-toe-down`), it walks 20 steps at 1, 0.5 and 0.25 ms (0.03 rad: within
+//!     3.1 mm at each, `tests/control_gait.rs`). Flat stays the default: with 0.03 rad, 76
+//!     of the 81 gaits around 0.8 m/s walk (74 flat) and 23 of 72 from 0.6 to 1.2 m/s (23
+//!     flat), but none of the 36 at 1.2 m/s below (12 flat).
 //!   - Torques (`joint_torques` of the summary, [`super::torques`]: the commands of both
 //!     legs over every control step of the 20 steps): medians 26 (hip), 51 (knee), 29
 //!     (ankle) N m, 95th percentiles 117, 163, 106 N m (1.46, 2.04, 1.32 N m/kg; human
@@ -910,7 +915,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                     t_lo - t0,
                     t_td - t_lo,
                     [x_lo - fp, geo.ankle_height - geo.depth, flat_angle],
-                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, flat_angle],
+                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, flat_angle - plan.spec.landing_toe_down],
                     SWING_CLEARANCE,
                 );
                 swing = Some((k, fs));
@@ -1007,6 +1012,12 @@ fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
     };
     for (name, value) in [("speed", spec.speed), ("rest_length", spec.rest_length), ("stiffness", spec.stiffness), ("leg_angle", spec.leg_angle)] {
         if !(value.is_finite() && value > 0.0) {
+            return Err(ControlError::BadOption { name: format!("walk {name}"), value });
+        }
+    }
+    // Angles that keep the foot a foot: a landing or a lean past 0.5 rad is not a gait.
+    for (name, value, limit) in [("foot_point", spec.foot_point, f64::INFINITY), ("torso_lean", spec.torso_lean, 0.5), ("landing_toe_down", spec.landing_toe_down, 0.5)] {
+        if !(value.is_finite() && value.abs() < limit) {
             return Err(ControlError::BadOption { name: format!("walk {name}"), value });
         }
     }
@@ -1332,7 +1343,7 @@ impl Walker {
                             *stop_step = Some(StopStep { fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]), capture_ahead_of_com_m: capture - g.com[0] });
                             land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
                         }
-                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle];
+                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle - p.spec.landing_toe_down];
                         p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
                     }
                     Scenario::Stand => {}
