@@ -48,11 +48,6 @@ impl TorqueTally {
         self.max = self.max.max(m);
     }
 
-    /// How many torques were added.
-    pub fn count(&self) -> u64 {
-        self.count
-    }
-
     /// The `p`-quantile of |τ| (nearest rank, `0 < p ≤ 1`) to the bin: the upper edge of the
     /// bin holding the ⌈p n⌉-th smallest value or the maximum if smaller, so at most
     /// one bin (1 N m) above that value and never below it (the maximum when the value lies
