@@ -182,8 +182,9 @@
 //!     double stance while a knee command is over its 240 N m limit: a knee in 20 % of the
 //!     control steps, the hip in 8 % (10.2 and 6.7 % of the knee and hip commands; medians
 //!     71/38/9 N m, 95th percentiles 260/362/108 N m, 3.3/4.5/1.4 N m/kg, up to 1206 N m).
-//!     The gait is crouched (stance knee 0.8–1.4 rad) and the stance foot rolls onto its forefoot pad early in single stance (a flat trailing foot cannot reach
-//!     the SLIP's lift-off point: at the lift-off the reference hip is 0.924 m from that
+//!     The gait is crouched (stance knee 0.8–1.4 rad) and the stance foot rolls onto its
+//!     forefoot pad early in single stance (a flat trailing foot cannot reach the SLIP's
+//!     lift-off point: at the lift-off the reference hip is 0.924 m from that
 //!     ankle, and the leg is 0.884 m long; 0.889 m at 1.0 m/s, 0.876 m at 0.6 m/s);
 //!     the free foot of the one-pin model then turns on until the ankle meets its −0.87 rad
 //!     limit, where the control model no longer matches the body (the second step, traced:
