@@ -762,6 +762,12 @@ impl GaitPlan {
         -self.spec.torso_lean
     }
 
+    /// The swing foot's angle at its landing (counter-clockwise, rad): flat, pitched
+    /// [`GaitSpec::landing_toe_down`] toe-down.
+    fn landing_angle(&self, flat_angle: f64) -> f64 {
+        flat_angle - self.spec.landing_toe_down
+    }
+
     /// The hip joint with the HAT COM at `com` and the torso at [`GaitPlan::theta0`].
     fn hip(&self, com: [f64; 2]) -> [f64; 2] {
         let ([x, z], (s, c)) = (self.geometry.hip_offset, self.theta0().sin_cos());
@@ -916,7 +922,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                     t_lo - t0,
                     t_td - t_lo,
                     [x_lo - fp, geo.ankle_height - geo.depth, flat_angle],
-                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, flat_angle - plan.spec.landing_toe_down],
+                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, plan.landing_angle(flat_angle)],
                     SWING_CLEARANCE,
                 );
                 swing = Some((k, fs));
@@ -1344,7 +1350,7 @@ impl Walker {
                             *stop_step = Some(StopStep { fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]), capture_ahead_of_com_m: capture - g.com[0] });
                             land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
                         }
-                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, *flat_angle - p.spec.landing_toe_down];
+                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, p.landing_angle(*flat_angle)];
                         p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
                     }
                     Scenario::Stand => {}
