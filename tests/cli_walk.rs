@@ -110,6 +110,23 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
 }
 
 #[test]
+fn dt_sets_the_control_and_physics_step() {
+    // At 0.5 ms steps the default gait walks landing forefoot first (flat, it falls there).
+    let out = gaitlab().args(["walk", "--steps", "4", "--dt", "0.0005", "--landing-toe-down", "0.03", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["steps_completed"], 4, "{json}");
+    assert_eq!(json["fell"], false);
+    // One hip command per leg and control step: twice the simulated time over the step.
+    let (simulated, hips) = (json["simulated_s"].as_f64().unwrap(), json["joint_torques"]["hip"]["control_steps"].as_f64().unwrap());
+    assert!((hips - 2.0 * simulated / 0.0005).abs() <= 2.0, "{hips} hip commands in {simulated} s");
+    for bad in ["0", "-0.001", "0.01", "NaN"] {
+        let out = gaitlab().args(["walk", "--steps", "2", &format!("--dt={bad}")]).output().unwrap();
+        assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(&format!("--dt {bad}")), "--dt {bad}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
+
+#[test]
 fn a_walk_with_stop_ends_standing_and_says_how() {
     let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--json"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

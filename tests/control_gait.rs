@@ -151,7 +151,7 @@ fn an_unreachable_walking_start_is_refused_clearly() {
     assert!(e.contains("stiffness") && e.contains("-1"), "{e}");
     for (bad, name) in [(GaitSpec { landing_toe_down: 0.7, ..GaitSpec::default() }, "landing_toe_down"), (GaitSpec { torso_lean: f64::NAN, ..GaitSpec::default() }, "torso_lean")] {
         let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect(name).to_string();
-        assert!(e.contains(name), "{e}");
+        assert!(e.contains(name) && e.contains("expected a finite angle under 0.5 rad"), "{e}");
     }
 }
 
@@ -222,7 +222,9 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
 /// largest, per kg of body mass; the commands over the limit are those the world cut.
 fn assert_torque_statistics_match(s: &walk::WalkSummary, mut commanded: [Vec<f64>; 3]) {
     let body_mass = s.body_weight_n / 9.81;
-    let limits = [240.0, 240.0, 200.0]; // sagittal11's effort limits: hip, knee, ankle
+    // The URDF's effort limits of one leg's hip, knee and ankle (both legs have the same).
+    let (model, _, map) = walk::load_model(&WalkOptions::default()).unwrap();
+    let limits = [0, 1, 2].map(|j| model.bodies.iter().find(|b| b.joint.name == map.actuated[j]).and_then(|b| b.joint.effort).expect("an actuated joint with an effort limit"));
     for (j, kind) in ["hip", "knee", "ankle"].into_iter().enumerate() {
         let t = &s.joint_torques[kind];
         let v = &mut commanded[j];

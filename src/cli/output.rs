@@ -60,10 +60,10 @@ impl OutputArgs {
     }
 }
 
-/// A progress bar over the 1 ms steps of `seconds` of simulation, hidden for short runs
+/// A progress bar over the `dt` steps of `seconds` of simulation, hidden for short runs
 /// and with `--json` (stdout is then for the summary).
-pub fn progress(seconds: f64, json: bool) -> indicatif::ProgressBar {
-    let steps = (seconds / gaitlab::sim::DEFAULT_DT).round() as u64;
+pub fn progress(seconds: f64, dt: f64, json: bool) -> indicatif::ProgressBar {
+    let steps = (seconds / dt).round() as u64;
     let bar = if json || seconds < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
     bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
     bar

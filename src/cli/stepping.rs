@@ -96,7 +96,7 @@ pub fn push(a: &PushArgs) -> anyhow::Result<()> {
     };
     let rec = a.output.recorder("gaitlab push")?;
     let mut error = None;
-    let bar = super::output::progress(a.settle + a.seconds, a.output.json);
+    let bar = super::output::progress(a.settle + a.seconds, gaitlab::sim::DEFAULT_DT, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         push::run_with(&opts, |w, h, t, s| {
@@ -115,7 +115,7 @@ pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
     let opts = StandOptions { model: a.model.clone(), seconds: a.seconds, ..StandOptions::default() };
     let rec = a.output.recorder("gaitlab stand")?;
     let mut error = None;
-    let bar = super::output::progress(a.seconds, a.output.json);
+    let bar = super::output::progress(a.seconds, gaitlab::sim::DEFAULT_DT, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         stand::run_with(&opts, |w, h, t, s| {

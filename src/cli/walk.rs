@@ -36,8 +36,8 @@ pub struct WalkArgs {
     /// Where `--stop` puts the stopping step's foot: at the foot placement estimator
     /// (thesis Eqs. 6.1–6.9, evaluated for the load hand-over; the capture point where it
     /// has no root) or at the linear inverted pendulum's capture point after the hand-over.
-    #[arg(long, value_enum, default_value_t = StopAt::Fpe, requires = "stop")]
-    pub stop_at: StopAt,
+    #[arg(long, value_enum, default_value_t = StopPlacement::Fpe, requires = "stop")]
+    pub stop_at: StopPlacement,
     /// Begin the walk from quiet standing in the SLIP's double-stance stance (the body
     /// gathered into the walk by the pendulum over the feet) instead of already moving;
     /// for `--steps` 2 or more.
@@ -66,6 +66,11 @@ pub struct WalkArgs {
     /// first), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().landing_toe_down, allow_hyphen_values = true)]
     pub landing_toe_down: f64,
+    /// Control and physics step (s): the controller and the world both run at this step.
+    /// At 0.5 and 0.25 ms the default gait needs `--landing-toe-down 0.03` (see
+    /// `control::walk`).
+    #[arg(long, default_value_t = WalkOptions::default().dt)]
+    pub dt: f64,
     /// Simulated time (s; default 4 for a step, 2 for standing).
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -90,12 +95,6 @@ pub struct WalkArgs {
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StopAt {
-    Fpe,
-    CapturePoint,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FootContact {
     Volumetric,
     HuntCrossley,
@@ -104,6 +103,10 @@ pub enum FootContact {
 
 /// Bodies and pads are recorded every this many steps; tracking and forces every step.
 const SNAPSHOT_EVERY: usize = 10;
+
+/// The longest `--dt` taken (s): the pads' contact stiffness needs steps of a few
+/// milliseconds at most, and the controller's gains (20 rad/s) are sampled at it.
+const MAX_DT_S: f64 = 0.005;
 
 pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let mut opts = match a.steps {
@@ -132,10 +135,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         anyhow::bail!("--stop and --from-standing shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
     }
     if let Some(ws) = opts.stop.as_mut() {
-        ws.params.placement = match a.stop_at {
-            StopAt::Fpe => StopPlacement::Fpe,
-            StopAt::CapturePoint => StopPlacement::CapturePoint,
-        };
+        ws.params.placement = a.stop_at;
     }
     match a.contact {
         FootContact::Volumetric => {}
@@ -145,6 +145,10 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(model) = &a.model {
         opts.urdf = model.clone();
     }
+    if !(a.dt.is_finite() && a.dt > 0.0 && a.dt <= MAX_DT_S) {
+        anyhow::bail!("--dt {}: must be a step above 0 and at most {MAX_DT_S} s", a.dt);
+    }
+    opts.dt = a.dt;
     if let Some(seconds) = a.seconds {
         if !(seconds.is_finite() && seconds > 0.0) {
             anyhow::bail!("--seconds {seconds}: must be a positive number of seconds");
@@ -169,7 +173,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     };
     let (mut time, mut loads) = (Vec::new(), [Vec::new(), Vec::new()]);
     let rec = a.output.recorder("gaitlab walk")?;
-    let bar = super::output::progress(opts.duration_s, a.output.json);
+    let bar = super::output::progress(opts.duration_s, opts.dt, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;
     let summary = walk::run_with(&opts, |world, sample| {

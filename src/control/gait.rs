@@ -9,6 +9,8 @@
 //! take all three), which model legs are in stance and where their foot points are, and
 //! each leg's vertical force, the planned double-stance shares. Pure data, no engine.
 
+use std::sync::Mutex;
+
 use crate::reduced::ReducedError;
 use crate::reduced::limit_cycle::{self, CycleTarget, LimitCycle};
 use crate::reduced::slip::{SlipEvent, SlipParams, SlipTrajectory};
@@ -26,6 +28,12 @@ pub struct SlipGait {
     pub first: usize,
 }
 
+/// The gaits last searched in this process, by parameters and speed: a search integrates
+/// the SLIP many times (0.1–0.2 s), and a walk asks for its gait up to three times (its
+/// duration, its start's plan and the runner).
+static FOUND: Mutex<Vec<((SlipParams, u64), SlipGait)>> = Mutex::new(Vec::new());
+const FOUND_KEPT: usize = 8;
+
 /// The reference at one instant, in model legs and world coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaitSample {
@@ -41,13 +49,33 @@ pub struct GaitSample {
 impl SlipGait {
     /// The walking limit cycle of `params` at `speed` (m/s), laid onto the ground.
     pub fn new(params: &SlipParams, speed: f64, first: usize, x0: f64) -> Result<SlipGait, ReducedError> {
+        let key = (*params, speed.to_bits());
+        let found = FOUND.lock().ok().and_then(|f| f.iter().find(|(k, _)| *k == key).map(|(_, g)| g.clone()));
+        let gait = match found {
+            Some(g) => g,
+            None => {
+                let g = SlipGait::search(params, speed)?;
+                if let Ok(mut f) = FOUND.lock() {
+                    if f.len() == FOUND_KEPT {
+                        f.remove(0);
+                    }
+                    f.push((key, g.clone()));
+                }
+                g
+            }
+        };
+        Ok(SlipGait { x0, first, ..gait })
+    }
+
+    /// [`SlipGait::new`] at `first` 0 and `x0` 0, searched anew.
+    fn search(params: &SlipParams, speed: f64) -> Result<SlipGait, ReducedError> {
         let cycle = limit_cycle::find_limit_cycle(params, CycleTarget::Speed(speed))?;
         let step = limit_cycle::step_map(params, cycle.z)?.trajectory;
         let at = |e: SlipEvent| step.event_times(e).first().copied();
         let (Some(touchdown_s), Some(liftoff_s)) = (at(SlipEvent::Touchdown(1)), at(SlipEvent::LiftOff(0))) else {
             return Err(ReducedError::NotWalking { events: format!("{:?}", step.events) });
         };
-        Ok(SlipGait { cycle, step, touchdown_s, liftoff_s, x0, first })
+        Ok(SlipGait { cycle, step, touchdown_s, liftoff_s, x0: 0.0, first: 0 })
     }
 
     pub fn period(&self) -> f64 {
@@ -162,5 +190,35 @@ impl GaitSpec {
         p.stiffness = self.stiffness;
         p.placement = crate::reduced::slip::LegPlacement::RelativeToStance { phi: self.leg_angle };
         p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gait_found_before_is_the_search_laid_where_asked() {
+        let spec = GaitSpec::default();
+        let p = spec.slip(54.24);
+        let fresh = SlipGait::search(&p, spec.speed).unwrap();
+        let _ = SlipGait::new(&p, spec.speed, 0, 0.0).unwrap();
+        let reused = SlipGait::new(&p, spec.speed, 1, 0.5).unwrap();
+        assert_eq!((reused.first, reused.x0), (1, 0.5));
+        for i in 0..50 {
+            let t = 2.0 * fresh.period() * i as f64 / 50.0;
+            let (a, b) = (fresh.sample(t), reused.sample(t));
+            assert!((b.com[0] - a.com[0] - 0.5).abs() < 1e-12 && b.com[1] == a.com[1], "t {t}");
+            assert_eq!((b.vel, b.acc), (a.vel, a.acc), "t {t}");
+            // The legs swap: model leg 1 plays SLIP leg 0.
+            assert_eq!(b.load, [a.load[1], a.load[0]], "t {t}");
+            for (got, want) in b.foot.into_iter().zip([a.foot[1], a.foot[0]]) {
+                assert_eq!(got.is_some(), want.is_some(), "t {t}");
+                assert!(got.zip(want).is_none_or(|(g, w)| (g - w - 0.5).abs() < 1e-12), "t {t}: {got:?} {want:?}");
+            }
+        }
+        // Another speed is another search.
+        let faster = SlipGait::new(&p, 0.7, 0, 0.0).unwrap();
+        assert!((faster.length() / faster.period() - 0.7).abs() < 1e-6);
     }
 }

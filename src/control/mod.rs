@@ -89,8 +89,9 @@ pub enum ControlError {
     Reference(#[from] crate::reduced::ReducedError),
     #[error("control model is singular: {0}")]
     Singular(String),
-    #[error("bad option {name} = {value}")]
-    BadOption { name: String, value: f64 },
+    /// An option out of its range: `expected` says what the range is.
+    #[error("bad option {name} = {value}: expected {expected}")]
+    BadOption { name: String, value: f64, expected: &'static str },
 }
 
 pub type Result<T> = std::result::Result<T, ControlError>;

@@ -83,7 +83,7 @@ impl GaitStart {
         let p = params;
         for (name, value) in [("start shift_s", p.shift_s), ("start handover_s", p.handover_s), ("gravity", p.gravity)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::BadOption { name: name.into(), value });
+                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite value above 0" });
             }
         }
         let [xt, z] = end.pos;

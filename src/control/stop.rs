@@ -40,8 +40,8 @@ use super::{ControlError, Result};
 use crate::balance::fpe::solve_planar_fpe;
 use crate::balance::{FpeOptions, PlanarState};
 
-/// Where the stopping step puts its foot's centre.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+/// Where the stopping step puts its foot's centre (also `gaitlab walk --stop-at`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum StopPlacement {
     /// At the foot placement estimator (Eqs. 6.1–6.9) of the SLIP mass, evaluated for the
@@ -81,7 +81,7 @@ impl StopParams {
     fn validated(self) -> Result<Self> {
         for (name, value) in [("stop handover_s", self.handover_s), ("stop settle_s", self.settle_s), ("stop shift_s", self.shift_s), ("stop gain", self.gain), ("gravity", self.gravity)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::BadOption { name: name.into(), value });
+                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite value above 0" });
             }
         }
         Ok(self)

@@ -1019,13 +1019,14 @@ fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
     };
     for (name, value) in [("speed", spec.speed), ("rest_length", spec.rest_length), ("stiffness", spec.stiffness), ("leg_angle", spec.leg_angle)] {
         if !(value.is_finite() && value > 0.0) {
-            return Err(ControlError::BadOption { name: format!("walk {name}"), value });
+            return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected: "a finite value above 0" });
         }
     }
     // Angles that keep the foot a foot: a landing or a lean past 0.5 rad is not a gait.
-    for (name, value, limit) in [("foot_point", spec.foot_point, f64::INFINITY), ("torso_lean", spec.torso_lean, 0.5), ("landing_toe_down", spec.landing_toe_down, 0.5)] {
+    let angle = "a finite angle under 0.5 rad in magnitude";
+    for (name, value, limit, expected) in [("foot_point", spec.foot_point, f64::INFINITY, "a finite distance"), ("torso_lean", spec.torso_lean, 0.5, angle), ("landing_toe_down", spec.landing_toe_down, 0.5, angle)] {
         if !(value.is_finite() && value.abs() < limit) {
-            return Err(ControlError::BadOption { name: format!("walk {name}"), value });
+            return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected });
         }
     }
     Ok(SlipGait::new(&spec.slip(map.hat_mass), spec.speed, 0, 0.0)?)
@@ -1078,8 +1079,10 @@ impl Walker {
     /// Loads the model, stands it on a half-space in a new world, and sets the controller
     /// up for `o.scenario`.
     pub fn new(o: &WalkOptions) -> Result<(Walker, World)> {
-        if !(o.dt > 0.0 && o.duration_s > 0.0) {
-            return Err(ControlError::BadOption { name: "dt/duration".into(), value: o.dt.min(o.duration_s) });
+        for (name, value) in [("dt", o.dt), ("duration_s", o.duration_s)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite time above 0 s" });
+            }
         }
         let (model, d, map) = load_model(o)?;
         let flat_angle = flat_foot_angle(&model, &d)?;

@@ -34,6 +34,7 @@ use nalgebra::{DMatrix, DVector, Point3, UnitQuaternion, Vector3};
 use super::stance::{StanceCommand, StanceController};
 use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result};
+use crate::control::swing::min_jerk;
 use crate::dynamics::Kinematics;
 use crate::sim::dim3::World;
 
@@ -388,9 +389,8 @@ impl Stepper {
         // descending further if the swing runs late.
         let period = p.swing_time;
         let s = (elapsed / period).clamp(0.0, 1.0);
-        let sm = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-        let dsm = 30.0 * s * s * (1.0 - s) * (1.0 - s) / period;
-        let ddsm = (60.0 * s - 180.0 * s * s + 120.0 * s * s * s) / (period * period);
+        let (sm, dsm, ddsm) = min_jerk(s);
+        let (dsm, ddsm) = (dsm / period, ddsm / (period * period));
         let off = self.foot_rotation[foot] * self.foot_center[foot];
         let goal = Vector3::new(target[0] - off.x, target[1] - off.y, self.foot_height - p.touchdown_depth);
         let late = ((elapsed - period) / period).max(0.0);
