@@ -198,7 +198,10 @@
 //!     smoothing: humps of 1.45–1.91 W at 14–30 % and 1.32–1.42 W at 75 % of stance, a
 //!     0.36–0.44 W valley (humans at this speed: about 1.1–1.2 W and 0.7 W). 12 of 33
 //!     settings around it (rest length 1.26/1.27 m × 18/20/21 kN/m × 0.5/0.52 rad × 110/120/
-//!     130 mm) walk 20 steps, all 25–38 mm from the SLIP. Stiffer SLIPs give a 0.31 s step
+//!     130 mm) walk 20 steps, all 25–38 mm from the SLIP; of 288 at 1.15 and 1.2 m/s
+//!     (rest length 1.25/1.26/1.27 m × 18/20/22/25 kN/m × 0.45/0.5/0.55 rad × 100–130 mm)
+//!     14 do, none nearer than 21.4 mm (1.15 m/s, 1.27 m, 18 kN/m, 0.5 rad, 120 mm), all
+//!     at 0.5 rad and 18–20 kN/m. Stiffer SLIPs give a 0.31 s step
 //!     (194 steps/min) whose 0.2 s swing needs 1000+ N m at the hip (best: 7 steps); foot
 //!     points of 60–90 mm land the leading leg near full extension on its forefoot (best:
 //!     12 steps, the double-stance model near-singular, 10⁴ N m asked for). Tried and not
@@ -231,6 +234,32 @@
 //!     0.012 rad of its lean, `tests/control_gait.rs`). Tilting the swing foot toe-down
 //!     at mid-swing (0.2–0.4 rad) let more of the stiffer gaits start (30 of 54 against
 //!     11) but none walk further.
+//!     Why the single-stance foot leaves flat: the COP the flat-foot control model needs
+//!     (both pads pinned, solved at every single-stance step of the walk as if the foot
+//!     were flat) lies 0.044–0.158 m ahead of the ankle (5th–95th percentile) at 0.6 m/s,
+//!     at most 3.3 cm past the pads (95th percentile), but −0.14 to 0.24 m at 1.2 m/s,
+//!     6 cm past them on average and 13.6 cm at the 95th percentile: 6–13 cm ahead of the
+//!     forefoot pad late in single stance and 5–15 cm behind the heel pad early in it (the
+//!     pad centres are 0.015 m behind and 0.133 m ahead of the ankle). A swing leg of about
+//!     11 kg accelerated at the 1.2 m/s swing's 15–20 m/s² needs 150–200 N more horizontal
+//!     ground force than the SLIP's, which at the HAT COM's height and 800 N of load moves
+//!     the COP by about 0.2 m. Tried after that and not kept: the stance foot on its
+//!     forefoot pin with the knee held (a PD on its angle, 25–1600 /s²) in place of the
+//!     HAT's height, the thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in toe-off):
+//!     1.2 m/s fell within 1–3 steps and the default gait after 5; the one-pin foot's
+//!     rotation as a soft task traded against the torso angle (as against the HAT's x
+//!     above): holding the foot needs a torso angular acceleration 0.4 times the foot's,
+//!     60–500 rad/s², and 400–5000 N m, and 1.2 m/s fell within 1–2 steps; a periodic
+//!     correction of the COM's x reference learned from step to step (the bounded
+//!     solution of the linear inverted pendulum `x − ẍ/ω₀² = c` over one step period, ω₀
+//!     3–4 /s, c the excess COP above, gains 0.1–0.5, smoothed over 30–60 ms, without its
+//!     mean): corrections of 1.3–6 mm made 1.2 m/s fall within 3–5 steps and 1.0 m/s
+//!     within 5–7, and the excess did not shrink; tracking the whole-body COM instead of
+//!     the HAT's (its x and z rows the whole-body COM's, the SLIP's rest length its height,
+//!     1.02–1.04 m, the swing's hip reference the measured HAT's offset and rate from the
+//!     SLIP): the first step within 6 mm, then the COM ran 17 mm ahead in the next single
+//!     stance on one pin, and of 108 settings (0.6 and 0.8 m/s, 25–45 kN/m, 0.3–0.4 rad,
+//!     foot point 60/95 mm) none walked more than 7 steps.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
