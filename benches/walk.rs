@@ -3,10 +3,10 @@
 //! Rapier, walking six steps on the SLIP (`WalkOptions::walk` at the default
 //! `GaitSpec`: single stances with a computed-torque swing, touchdowns, double stances).
 //!
-//! * `walk/six_steps` — `walk::run` of the walk (3.8 s, model load and limit-cycle
-//!   search included).
+//! * `walk/six_steps` — `walk::run` of the walk (3.8 s, model load included; the limit
+//!   cycle is searched once per process and then reused, `control::gait`).
 //! * `walk/setup` — baseline: the same run cut to one control step (model load, dynamics,
-//!   limit cycle, world), subtracted so that the summary reports the stepping alone.
+//!   gait, world), subtracted so that the summary reports the stepping alone.
 //!
 //! The summary prints steps per second, the split of a step between `Walker::control` and
 //! `World::advance` (Rapier) timed in one loop, and one `walk-summary-json:` line;
