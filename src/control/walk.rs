@@ -237,15 +237,17 @@
 //!     Why the single-stance foot leaves flat: the COP the flat-foot control model needs
 //!     (both pads pinned, solved at every single-stance step of the walk as if the foot
 //!     were flat) lies 0.044–0.158 m ahead of the ankle (5th–95th percentile) at 0.6 m/s,
-//!     at most 3.3 cm past the pads (95th percentile), but −0.14 to 0.24 m at 1.2 m/s,
+//!     3.3 cm past the pads at the 95th percentile, but −0.14 to 0.24 m at 1.2 m/s,
 //!     6 cm past them on average and 13.6 cm at the 95th percentile: 6–13 cm ahead of the
 //!     forefoot pad late in single stance and 5–15 cm behind the heel pad early in it (the
-//!     pad centres are 0.015 m behind and 0.133 m ahead of the ankle). A swing leg of about
-//!     11 kg accelerated at the 1.2 m/s swing's 15–20 m/s² needs 150–200 N more horizontal
-//!     ground force than the SLIP's, which at the HAT COM's height and 800 N of load moves
-//!     the COP by about 0.2 m. Tried after that and not kept: the stance foot on its
-//!     forefoot pin with the knee held (a PD on its angle, 25–1600 /s²) in place of the
-//!     HAT's height, the thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in toe-off):
+//!     pad centres are 0.015 m behind and 0.133 m ahead of the ankle). A rough estimate of
+//!     why (not measured): the 12.9 kg swing leg's COM, about 0.4 of the way from hip to
+//!     ankle, accelerates at about 15 m/s² when a minimum-jerk ankle path covers 1.24 m in
+//!     the 0.43 s swing, so the ground must give about 200 N of horizontal force the SLIP
+//!     does not; at the HAT COM's height under 800 N of load that moves the COP by about
+//!     0.25 m (at 0.6 m/s the same estimate gives 0.43 of that). Tried after that and not
+//!     kept: the stance foot on its forefoot pin with the knee held (a PD on its angle,
+//!     25–1600 /s²) in place of the HAT's height, the thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in toe-off):
 //!     1.2 m/s fell within 1–3 steps and the default gait after 5; the one-pin foot's
 //!     rotation as a soft task traded against the torso angle (as against the HAT's x
 //!     above): holding the foot needs a torso angular acceleration 0.4 times the foot's,
