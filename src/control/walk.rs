@@ -247,8 +247,8 @@
 //!     does not; at the HAT COM's height under 800 N of load that moves the COP by about
 //!     0.25 m (at 0.6 m/s the same estimate gives 0.43 of that). Tried after that and not
 //!     kept: the stance foot on its forefoot pin with the knee held (a PD on its angle,
-//!     25–1600 /s²) in place of the HAT's height, the thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in toe-off):
-//!     1.2 m/s fell within 1–3 steps and the default gait after 5; the one-pin foot's
+//!     25–1600 /s²) in place of the HAT's height, the thesis's own UtS mapping (Sec.
+//!     5.4.3 drops Eq. 5.41 in toe-off): 1.2 m/s fell within 1–3 steps and the default gait after 5; the one-pin foot's
 //!     rotation as a soft task traded against the torso angle (as against the HAT's x
 //!     above): holding the foot needs a torso angular acceleration 0.4 times the foot's,
 //!     60–500 rad/s², and 400–5000 N m, and 1.2 m/s fell within 1–2 steps; a periodic
