@@ -240,28 +240,28 @@
 //!     past the pads at the 95th percentile, but −0.14 to 0.24 m at 1.2 m/s, 6 cm past them
 //!     on average and 13.6 cm at the 95th percentile: 6–13 cm ahead of the forefoot pad late
 //!     in single stance and 5–15 cm behind the heel pad early in it (the pad centres are
-//!     0.015 m behind and 0.133 m ahead of the ankle). A rough estimate of why (not
-//!     measured): the 12.9 kg swing leg's COM, about 0.4 of the way from hip to ankle,
-//!     accelerates at about 15 m/s² when a minimum-jerk ankle path covers 1.24 m in the 0.43
-//!     s swing, so the ground must give about 200 N of horizontal force the SLIP does not; at
-//!     the HAT COM's height under 800 N of load that moves the COP by about 0.25 m (at 0.6
-//!     m/s the same estimate gives 0.43 of that). Tried after that and not kept: the stance
-//!     foot on its forefoot pin with the knee held (a PD on its angle, 25–1600 /s²) in place
-//!     of the HAT's height, the thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in
-//!     toe-off): 1.2 m/s fell within 1–3 steps and the default gait after 5; the one-pin
-//!     foot's rotation as a soft task traded against the torso angle (as against the HAT's x
-//!     above): holding the foot needs a torso angular acceleration 0.4 times the foot's,
-//!     60–500 rad/s², and 400–5000 N m, and 1.2 m/s fell within 1–2 steps; a periodic
-//!     correction of the COM's x reference learned from step to step (the bounded solution of
-//!     the linear inverted pendulum `x − ẍ/ω₀² = c` over one step period, ω₀ 3–4 /s, c the
-//!     excess COP above, gains 0.1–0.5, smoothed over 30–60 ms, without its mean):
-//!     corrections of 1.3–6 mm made 1.2 m/s fall within 3–5 steps and 1.0 m/s within 5–7, and
-//!     the excess did not shrink; tracking the whole-body COM instead of the HAT's (its x and
-//!     z rows the whole-body COM's, the SLIP's rest length its height, 1.02–1.04 m, the
-//!     swing's hip reference the measured HAT's offset and rate from the SLIP): the first
-//!     step within 6 mm, then the COM ran 17 mm ahead in the next single stance on one pin,
-//!     and of 108 settings (0.6 and 0.8 m/s, 25–45 kN/m, 0.3–0.4 rad, foot point 60/95 mm)
-//!     none walked more than 7 steps.
+//!     0.015 m behind and 0.133 m ahead of the ankle). The swing leg's inertia does it: the
+//!     horizontal force the 12.9 kg swing leg puts on the hip in single stance (from the
+//!     control model's solution, its hip force with no ground force) spans −263 to 145 N
+//!     (5th–95th percentile) at 1.2 m/s against −86 to 66 N at 0.6 m/s; the stance foot's
+//!     horizontal ground force, −174 to 259 N against −107 to 56 N. The SLIP has no such
+//!     force; 200 N at the hip, about 0.9 m up, under about 700 N of load moves the COP by
+//!     roughly 0.25 m. Tried after that and not kept: the stance foot on its forefoot pin
+//!     with the knee held (a PD on its angle, 25–1600 /s²) in place of the HAT's height, the
+//!     thesis's own UtS mapping (Sec. 5.4.3 drops Eq. 5.41 in toe-off): 1.2 m/s fell within
+//!     1–3 steps and the default gait after 5; the one-pin foot's rotation as a soft task
+//!     traded against the torso angle (as against the HAT's x above): holding the foot needs
+//!     a torso angular acceleration 0.4 times the foot's, 60–500 rad/s², and 400–5000 N m,
+//!     and 1.2 m/s fell within 1–2 steps; a periodic correction of the COM's x reference
+//!     learned from step to step (the bounded solution of the linear inverted pendulum `x −
+//!     ẍ/ω₀² = c` over one step period, ω₀ 3–4 /s, c the excess COP above, gains 0.1–0.5,
+//!     smoothed over 30–60 ms, without its mean): corrections of 1.3–6 mm made 1.2 m/s fall
+//!     within 3–5 steps and 1.0 m/s within 5–7, and the excess did not shrink; tracking the
+//!     whole-body COM instead of the HAT's (its x and z rows the whole-body COM's, the SLIP's
+//!     rest length its height, 1.02–1.04 m, the swing's hip reference the measured HAT's
+//!     offset and rate from the SLIP): the first step within 6 mm, then the COM ran 17 mm
+//!     ahead in the next single stance on one pin, and of 108 settings (0.6 and 0.8 m/s,
+//!     25–45 kN/m, 0.3–0.4 rad, foot point 60/95 mm) none walked more than 7 steps.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
