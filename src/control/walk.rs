@@ -256,12 +256,13 @@
 //!     learned from step to step (the bounded solution of the linear inverted pendulum `x −
 //!     ẍ/ω₀² = c` over one step period, ω₀ 3–4 /s, c the excess COP above, gains 0.1–0.5,
 //!     smoothed over 30–60 ms, without its mean): corrections of 1.3–6 mm made 1.2 m/s fall
-//!     within 3–5 steps and 1.0 m/s within 5–7, and the excess did not shrink; tracking the
-//!     whole-body COM instead of the HAT's (its x and z rows the whole-body COM's, the SLIP's
-//!     rest length its height, 1.02–1.04 m, the swing's hip reference the measured HAT's
-//!     offset and rate from the SLIP): the first step within 6 mm, then the COM ran 17 mm
-//!     ahead in the next single stance on one pin, and of 108 settings (0.6 and 0.8 m/s,
-//!     25–45 kN/m, 0.3–0.4 rad, foot point 60/95 mm) none walked more than 7 steps.
+//!     within 3–5 steps and 1.0 m/s within 5–7 (without the correction's acceleration term
+//!     1.0 m/s walked 20 steps, but 108 mm from the SLIP), and the excess did not shrink;
+//!     tracking the whole-body COM instead of the HAT's (its x and z rows the whole-body
+//!     COM's, the SLIP's rest length its height, 1.02–1.04 m, the swing's hip reference the
+//!     measured HAT's offset and rate from the SLIP): the first step within 6 mm, then the
+//!     COM ran 17 mm ahead in the next single stance on one pin, and of 108 settings (0.6 and
+//!     0.8 m/s, 25–45 kN/m, 0.3–0.4 rad, foot point 60/95 mm) none walked more than 7 steps.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
