@@ -96,6 +96,15 @@ pub enum ControlError {
 
 pub type Result<T> = std::result::Result<T, ControlError>;
 
+/// [`ControlError::BadOption`] for the first of `options` (name, value) that is not finite
+/// and above zero; `expected` says so in the option's terms.
+fn require_positive(options: &[(&str, f64)], expected: &'static str) -> Result<()> {
+    match options.iter().find(|(_, value)| !(value.is_finite() && *value > 0.0)) {
+        Some(&(name, value)) => Err(ControlError::BadOption { name: name.into(), value, expected }),
+        None => Ok(()),
+    }
+}
+
 /// PD gains of the torso error terms (Eqs. 5.47–5.49) and of the swing
 /// feedback (Eq. 5.77). `k*` in s⁻², `d*` in s⁻¹: the error terms ν are
 /// accelerations (Eqs. 5.44–5.46 add them to accelerations).

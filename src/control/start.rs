@@ -81,11 +81,7 @@ impl GaitStart {
     /// COP on the trailing foot at `trail_cop` while the body gathers speed.
     pub fn plan(end: MassState, trail_cop: f64, params: StartParams) -> Result<GaitStart> {
         let p = params;
-        for (name, value) in [("start shift_s", p.shift_s), ("start handover_s", p.handover_s), ("gravity", p.gravity)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite value above 0" });
-            }
-        }
+        super::require_positive(&[("start shift_s", p.shift_s), ("start handover_s", p.handover_s), ("gravity", p.gravity)], "a finite value above 0")?;
         let [xt, z] = end.pos;
         let support = p.gravity + end.acc[1];
         if !(z > 0.0 && support > 0.0 && end.vel[0] > 0.0 && trail_cop.is_finite()) {

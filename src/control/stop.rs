@@ -79,11 +79,8 @@ impl Default for StopParams {
 
 impl StopParams {
     fn validated(self) -> Result<Self> {
-        for (name, value) in [("stop handover_s", self.handover_s), ("stop settle_s", self.settle_s), ("stop shift_s", self.shift_s), ("stop gain", self.gain), ("gravity", self.gravity)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite value above 0" });
-            }
-        }
+        let options = [("stop handover_s", self.handover_s), ("stop settle_s", self.settle_s), ("stop shift_s", self.shift_s), ("stop gain", self.gain), ("gravity", self.gravity)];
+        super::require_positive(&options, "a finite value above 0")?;
         Ok(self)
     }
 

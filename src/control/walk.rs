@@ -1049,11 +1049,8 @@ fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
     let Scenario::Walk(spec) = *scenario else {
         return Err(ControlError::Model("not a walking scenario".into()));
     };
-    for (name, value) in [("speed", spec.speed), ("rest_length", spec.rest_length), ("stiffness", spec.stiffness), ("leg_angle", spec.leg_angle)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected: "a finite value above 0" });
-        }
-    }
+    let sizes = [("walk speed", spec.speed), ("walk rest_length", spec.rest_length), ("walk stiffness", spec.stiffness), ("walk leg_angle", spec.leg_angle)];
+    super::require_positive(&sizes, "a finite value above 0")?;
     // Angles that keep the foot a foot: a landing or a lean past 0.5 rad is not a gait.
     let angle = "a finite angle under 0.5 rad in magnitude";
     for (name, value, limit, expected) in [("foot_point", spec.foot_point, f64::INFINITY, "a finite distance"), ("torso_lean", spec.torso_lean, 0.5, angle), ("landing_toe_down", spec.landing_toe_down, 0.5, angle)] {
@@ -1111,11 +1108,7 @@ impl Walker {
     /// Loads the model, stands it on a half-space in a new world, and sets the controller
     /// up for `o.scenario`.
     pub fn new(o: &WalkOptions) -> Result<(Walker, World)> {
-        for (name, value) in [("dt", o.dt), ("duration_s", o.duration_s)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ControlError::BadOption { name: name.into(), value, expected: "a finite time above 0 s" });
-            }
-        }
+        super::require_positive(&[("dt", o.dt), ("duration_s", o.duration_s)], "a finite time above 0 s")?;
         let (model, d, map) = load_model(o)?;
         let flat_angle = flat_foot_angle(&model, &d)?;
         let mut start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
