@@ -127,6 +127,31 @@ fn dt_sets_the_control_and_physics_step() {
 }
 
 #[test]
+fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
+    let args = ["walk", "--steps", "4", "--from-standing", "--speed", "0.8", "--slip-leg-angle", "0.35", "--start-speed", "0.6", "--start-on-default-slip", "--change-steps", "2", "--json"];
+    let out = gaitlab().args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((json["steps_completed"].as_u64(), json["fell"].as_bool()), (Some(4), Some(false)), "{json}");
+    let gait = &json["slip_gait"];
+    assert!((gait["step_length_m"].as_f64().unwrap() / gait["step_period_s"].as_f64().unwrap() - 0.8).abs() < 1e-6, "{gait}");
+    for (flag, value) in [("--start-speed", "-0.5"), ("--start-speed", "NaN"), ("--change-steps", "0")] {
+        let mut bad: Vec<&str> = args[..8].to_vec();
+        if flag == "--change-steps" {
+            bad.extend(["--start-speed", "0.6"]);
+        }
+        bad.extend([flag, value]);
+        let out = gaitlab().args(&bad).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(&format!("{flag} {value}")), "{flag} {value}: {err}");
+    }
+    // A change whose steps have no walking SLIP cycle names the step and its gait.
+    let out = gaitlab().args(["walk", "--steps", "4", "--speed", "0.9", "--slip-stiffness", "27500", "--slip-leg-angle", "0.375", "--start-speed", "0.6", "--start-on-default-slip", "--change-steps", "1"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("step 1") && err.contains("0.9 m/s"), "{err}");
+}
+
+#[test]
 fn a_walk_with_stop_ends_standing_and_says_how() {
     let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--json"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

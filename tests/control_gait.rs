@@ -68,7 +68,7 @@ fn legs_alternate_and_touch_down_and_lift_off_with_unloaded_springs() {
         assert!(on.foot[k].is_some() && off.foot[k].is_none(), "lift-off of leg {k} at {lo}");
         assert!(on.load[k].abs() < 0.1, "lift-off load {}", on.load[k]);
         // Stance lasts one step plus one double stance.
-        assert!((lo - td - (g.period() + g.liftoff_s - g.touchdown_s)).abs() < 1e-9);
+        assert!((lo - td - (g.period() + g.base.liftoff_s - g.base.touchdown_s)).abs() < 1e-9);
         last_touchdown = Some((k, td, x));
         t = td;
     }
@@ -330,4 +330,21 @@ fn on_rigid_contact_the_controller_walks_twenty_steps_at_1_2_m_per_s() {
     assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
     let g = walk::walk_gait(&o).unwrap();
     assert!((g.length() / g.period() - 1.2).abs() < 1e-6);
+}
+
+#[test]
+fn a_walk_from_standing_changes_to_1_0_m_per_s_and_walks_20_steps_within_1_cm() {
+    // The 1.0 m/s gait of `control::walk` (25 kN/m, 0.4 rad, foot point 90 mm), begun from
+    // standing on the default 0.6 m/s gait and changed over 5 steps, each on its own limit
+    // cycle. Measured: 20 steps, COM within 9.3 mm, torso within 0.014 rad.
+    let to = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
+    let change = walk::GaitChange { from: GaitSpec::default(), steps: 5 };
+    let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking(to, 20).unwrap().starting_from_standing().unwrap();
+    let s = walk::run(&o).unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert!(s.steps_completed >= 20 && s.double_stance_phases > s.steps_completed, "{} steps, {} double stances", s.steps_completed, s.double_stance_phases);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.max_torso_error_rad < 0.03, "torso error {} rad", s.max_torso_error_rad);
+    let gait = s.slip_gait.unwrap();
+    assert!((gait.step_length_m / gait.step_period_s - 1.0).abs() < 1e-6, "{gait:?}");
 }

@@ -5,7 +5,8 @@
 use gaitlab::balance::{FpeOptions, PlanarState};
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams, StopPlacement};
-use gaitlab::control::walk::{self, WalkOptions};
+use gaitlab::control::phase::Phase;
+use gaitlab::control::walk::{self, GaitChange, WalkOptions};
 
 const G: f64 = 9.81;
 
@@ -166,7 +167,7 @@ fn stops_and_stands(placement: StopPlacement) {
 fn lift_off_state() -> (MassState, f64) {
     let spec = GaitSpec::default();
     let g = gaitlab::control::gait::SlipGait::new(&spec.slip(54.24), spec.speed, 0, 0.0).unwrap();
-    let e = g.sample(g.liftoff_s - 1e-9);
+    let e = g.sample(g.base.liftoff_s - 1e-9);
     (MassState { pos: e.com, vel: e.vel, acc: e.acc }, e.foot[0].unwrap())
 }
 
@@ -233,4 +234,36 @@ fn a_0_75_m_per_s_walk_starts_from_standing_with_the_cop_further_back_and_stops(
     let fast = GaitSpec { speed: 0.8, leg_angle: 0.375, foot_point: 0.0875, ..GaitSpec::default() };
     let e = WalkOptions::walk(fast, 4).unwrap().starting_from_standing().err().expect("no start at 0.8 m/s").to_string();
     assert!(e.contains("cannot reach the SLIP's lift-off state") && e.contains("-0.080"), "{e}");
+}
+
+#[test]
+fn a_walk_started_from_standing_speeds_up_to_0_8_m_per_s_and_stops() {
+    // 0.8 m/s is out of reach from rest (above); begun on the default 0.6 m/s gait and
+    // changed to it over two steps (0.7 m/s at 0.325 rad, then 0.8 m/s at 0.35 rad) it is
+    // reached. Measured: COM within 14.3 mm, standing after 6, 10 and 14 steps.
+    let to = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
+    let change = GaitChange { from: GaitSpec::default(), steps: 2 };
+    let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking_and_stopping(to, 10).unwrap().starting_from_standing().unwrap();
+    // Touchdowns: the phase turning from single to double stance, with the HAT COM there.
+    let (mut touchdowns, mut single) = (Vec::new(), false);
+    let s = walk::run_with(&o, |_, x| {
+        let now = matches!(x.phase, Phase::Single { .. });
+        if single && !now {
+            touchdowns.push((x.t, x.com[0]));
+        }
+        single = now;
+    })
+    .unwrap();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    assert_eq!(s.steps_completed, 10);
+    assert!(s.max_com_tracking_error_m < 0.02, "COM error {} m", s.max_com_tracking_error_m);
+    assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
+    assert_eq!(touchdowns.len(), 10, "{touchdowns:?}");
+    // Once changed it walks at 0.8 m/s: the mean HAT speed over touchdowns 4 to 9 (five of
+    // the 0.8 m/s gait's steps, the model within 2 cm of it at either end).
+    let ((ta, xa), (tb, xb)) = (touchdowns[3], touchdowns[8]);
+    let speed = (xb - xa) / (tb - ta);
+    assert!((speed - 0.8).abs() < 0.02, "{speed} m/s over touchdowns 4 to 9");
+    let gait = s.slip_gait.unwrap();
+    assert!((gait.step_length_m / gait.step_period_s - 0.8).abs() < 1e-6, "{gait:?}");
 }

@@ -13,7 +13,7 @@ use anyhow::Context;
 use clap::Args;
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::StopPlacement;
-use gaitlab::control::walk::{self, Scenario, WalkOptions};
+use gaitlab::control::walk::{self, GaitChange, Scenario, WalkOptions};
 use gaitlab::experiments::reference_grf;
 
 use super::output::OutputArgs;
@@ -46,6 +46,18 @@ pub struct WalkArgs {
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().speed)]
     pub speed: f64,
+    /// Begin the walk (and a start from standing) at this speed (m/s) and change to
+    /// `--speed` over `--change-steps` steps, each on its own SLIP limit cycle; for
+    /// `--steps` 2 or more.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start_speed: Option<f64>,
+    /// With `--start-speed`: begin on the default gait's SLIP (rest length, stiffness, leg
+    /// angle, foot point) instead of the walk's, changing those to the walk's too.
+    #[arg(long, requires = "start_speed")]
+    pub start_on_default_slip: bool,
+    /// Steps over which `--start-speed` changes to `--speed`.
+    #[arg(long, default_value_t = 4, requires = "start_speed")]
+    pub change_steps: usize,
     /// SLIP leg rest length, HAT COM to ground (m), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().rest_length)]
     pub slip_rest_length: f64,
@@ -125,14 +137,23 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                 torso_lean: a.torso_lean,
                 landing_toe_down: a.landing_toe_down,
             };
+            let gait_change = match a.start_speed {
+                None => None,
+                Some(v) if !(v.is_finite() && v > 0.0) => anyhow::bail!("--start-speed {v}: must be a positive speed in m/s"),
+                Some(_) if a.change_steps == 0 => anyhow::bail!("--change-steps 0: a change of speed takes one step or more"),
+                Some(speed) => {
+                    let slip = if a.start_on_default_slip { GaitSpec { torso_lean: spec.torso_lean, landing_toe_down: spec.landing_toe_down, ..GaitSpec::default() } } else { spec };
+                    Some(GaitChange { from: GaitSpec { speed, ..slip }, steps: a.change_steps })
+                }
+            };
             // The gait's period comes from the model's HAT mass: the model first.
-            let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), ..WalkOptions::default() };
+            let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), gait_change, ..WalkOptions::default() };
             let o = if a.stop { model.walking_and_stopping(spec, n)? } else { model.walking(spec, n)? };
             if a.from_standing { o.starting_from_standing()? } else { o }
         }
     };
-    if (a.stop || a.from_standing) && a.steps < 2 {
-        anyhow::bail!("--stop and --from-standing shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
+    if (a.stop || a.from_standing || a.start_speed.is_some()) && a.steps < 2 {
+        anyhow::bail!("--stop, --from-standing and --start-speed shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
     }
     if let Some(ws) = opts.stop.as_mut() {
         ws.params.placement = a.stop_at;

@@ -8,6 +8,15 @@
 //! comes out of it: the reference COM with its velocity and acceleration (Eqs. 5.44–5.45
 //! take all three), which model legs are in stance and where their foot points are, and
 //! each leg's vertical force, the planned double-stance shares. Pure data, no engine.
+//!
+//! A change of gait ([`SlipGait::then`]) walks each later step on its own cycle. Every
+//! step begins on the section (the mass over its stance foot), so the position along the
+//! ground joins up; the cycles' section heights, velocities and accelerations differ, and
+//! each step that begins on a new cycle carries the difference from the step before and
+//! lets it go over the step (a quintic: zero, with its rate and acceleration, at the
+//! step's end), so the reference stays twice differentiable. The SLIP is conservative, so
+//! no SLIP motion joins two cycles of different energy; the joined reference is the
+//! nearest to one.
 
 use std::sync::Mutex;
 
@@ -15,24 +24,44 @@ use crate::reduced::ReducedError;
 use crate::reduced::limit_cycle::{self, CycleTarget, LimitCycle};
 use crate::reduced::slip::{SlipEvent, SlipParams, SlipTrajectory};
 
+/// One step of a walking limit cycle: mid-stance on SLIP leg 0 to mid-stance on leg 1.
+#[derive(Clone, Debug)]
+pub struct CycleStep {
+    pub cycle: LimitCycle,
+    trajectory: SlipTrajectory,
+    /// Touchdown of the swing leg and lift-off of the stance leg within the step (s).
+    pub touchdown_s: f64,
+    pub liftoff_s: f64,
+}
+
+/// What a step that begins on a new cycle carries from the step before: the previous
+/// cycle's state at its step's end less this cycle's at its start (x, z), as position,
+/// velocity and acceleration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Carried {
+    pos: [f64; 2],
+    vel: [f64; 2],
+    acc: [f64; 2],
+}
+
 /// The SLIP gait on the ground: SLIP leg 0 of step 0 is model leg `first`, its foot at
 /// world x `x0`.
 #[derive(Clone, Debug)]
 pub struct SlipGait {
-    pub cycle: LimitCycle,
-    step: SlipTrajectory,
-    /// Touchdown of the swing leg and lift-off of the stance leg within a step (s).
-    pub touchdown_s: f64,
-    pub liftoff_s: f64,
+    /// The cycle of step 0 and of every step before it.
+    pub base: CycleStep,
+    /// The cycles of steps 1, 2, … with what each carries over, the last one walked on
+    /// after them; empty for a periodic gait.
+    later: Vec<(CycleStep, Carried)>,
     pub x0: f64,
     pub first: usize,
 }
 
-/// The gaits last searched in this process, by parameters and speed: a search integrates
+/// The cycles last searched in this process, by parameters and speed: a search integrates
 /// the SLIP many times (0.1–0.2 s), and a walk asks for its gait up to three times (its
 /// duration, its start's plan and the runner).
-static FOUND: Mutex<Vec<((SlipParams, u64), SlipGait)>> = Mutex::new(Vec::new());
-const FOUND_KEPT: usize = 8;
+static FOUND: Mutex<Vec<((SlipParams, u64), CycleStep)>> = Mutex::new(Vec::new());
+const FOUND_KEPT: usize = 16;
 
 /// The reference at one instant, in model legs and world coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,36 +75,36 @@ pub struct GaitSample {
     pub load: [f64; 2],
 }
 
-impl SlipGait {
-    /// The walking limit cycle of `params` at `speed` (m/s), laid onto the ground.
-    pub fn new(params: &SlipParams, speed: f64, first: usize, x0: f64) -> Result<SlipGait, ReducedError> {
+impl CycleStep {
+    /// The walking limit cycle of `params` at `speed` (m/s), from this process's last
+    /// searches if it is among them, else searched from the section point `near` if given.
+    fn of(params: &SlipParams, speed: f64, near: Option<[f64; 3]>) -> Result<CycleStep, ReducedError> {
         let key = (*params, speed.to_bits());
-        let found = FOUND.lock().ok().and_then(|f| f.iter().find(|(k, _)| *k == key).map(|(_, g)| g.clone()));
-        let gait = match found {
-            Some(g) => g,
-            None => {
-                let g = SlipGait::search(params, speed)?;
-                if let Ok(mut f) = FOUND.lock() {
-                    if f.len() == FOUND_KEPT {
-                        f.remove(0);
-                    }
-                    f.push((key, g.clone()));
-                }
-                g
+        if let Some(c) = FOUND.lock().ok().and_then(|f| f.iter().find(|(k, _)| *k == key).map(|(_, c)| c.clone())) {
+            return Ok(c);
+        }
+        let c = CycleStep::search(params, speed, near)?;
+        if let Ok(mut f) = FOUND.lock() {
+            if f.len() == FOUND_KEPT {
+                f.remove(0);
             }
-        };
-        Ok(SlipGait { x0, first, ..gait })
+            f.push((key, c.clone()));
+        }
+        Ok(c)
     }
 
-    /// [`SlipGait::new`] at `first` 0 and `x0` 0, searched anew.
-    fn search(params: &SlipParams, speed: f64) -> Result<SlipGait, ReducedError> {
-        let cycle = limit_cycle::find_limit_cycle(params, CycleTarget::Speed(speed))?;
-        let step = limit_cycle::step_map(params, cycle.z)?.trajectory;
-        let at = |e: SlipEvent| step.event_times(e).first().copied();
-        let (Some(touchdown_s), Some(liftoff_s)) = (at(SlipEvent::Touchdown(1)), at(SlipEvent::LiftOff(0))) else {
-            return Err(ReducedError::NotWalking { events: format!("{:?}", step.events) });
+    fn search(params: &SlipParams, speed: f64, near: Option<[f64; 3]>) -> Result<CycleStep, ReducedError> {
+        let target = CycleTarget::Speed(speed);
+        let cycle = match near {
+            Some(z) => limit_cycle::find_limit_cycle_near(params, target, z)?,
+            None => limit_cycle::find_limit_cycle(params, target)?,
         };
-        Ok(SlipGait { cycle, step, touchdown_s, liftoff_s, x0: 0.0, first: 0 })
+        let trajectory = limit_cycle::step_map(params, cycle.z)?.trajectory;
+        let at = |e: SlipEvent| trajectory.event_times(e).first().copied();
+        let (Some(touchdown_s), Some(liftoff_s)) = (at(SlipEvent::Touchdown(1)), at(SlipEvent::LiftOff(0))) else {
+            return Err(ReducedError::NotWalking { events: format!("{:?}", trajectory.events) });
+        };
+        Ok(CycleStep { cycle, trajectory, touchdown_s, liftoff_s })
     }
 
     pub fn period(&self) -> f64 {
@@ -86,27 +115,17 @@ impl SlipGait {
         self.cycle.step_length
     }
 
-    /// Model leg playing SLIP leg `i` in step `n`.
-    fn model_leg(&self, n: i64, i: usize) -> usize {
-        (self.first as i64 + n + i as i64).rem_euclid(2) as usize
-    }
-
-    /// The reference at gait time `t` (s; step 0 starts at 0).
-    pub fn sample(&self, t: f64) -> GaitSample {
-        let (period, length) = (self.period(), self.length());
-        let n = (t / period).floor();
-        let tau = t - n * period;
+    /// The step at `tau` (s from its start), in SLIP legs, x from the stance foot.
+    fn local(&self, tau: f64) -> GaitSample {
         let mut y = [0.0; 6];
-        let rec = self.step.state_at(tau, &mut y);
-        let shift = self.x0 + n * length;
-        let p = &self.step.params;
-        let mut out = GaitSample { com: [y[0] + shift, y[1]], vel: [y[2], y[3]], acc: [0.0, -p.gravity], foot: [None; 2], load: [0.0; 2] };
+        let rec = self.trajectory.state_at(tau, &mut y);
+        let p = &self.trajectory.params;
+        let mut out = GaitSample { com: [y[0], y[1]], vel: [y[2], y[3]], acc: [0.0, -p.gravity], foot: [None; 2], load: [0.0; 2] };
         for i in 0..2 {
             if rec.contact[i] {
                 let f = p.leg_force(y[0], y[1], y[4 + i]);
-                let k = self.model_leg(n as i64, i);
-                out.foot[k] = Some(y[4 + i] + shift);
-                out.load[k] = f[1];
+                out.foot[i] = Some(y[4 + i]);
+                out.load[i] = f[1];
                 out.acc[0] += f[0] / p.mass;
                 out.acc[1] += f[1] / p.mass;
             }
@@ -114,14 +133,151 @@ impl SlipGait {
         out
     }
 
+    /// What a step on `self` carries when the step before walked on `before`.
+    fn carried_from(&self, before: &CycleStep) -> Carried {
+        let (end, start) = (before.local(before.period()), self.local(0.0));
+        let end_x = end.com[0] - before.length();
+        Carried {
+            pos: [end_x - start.com[0], end.com[1] - start.com[1]],
+            vel: [0, 1].map(|j| end.vel[j] - start.vel[j]),
+            acc: [0, 1].map(|j| end.acc[j] - start.acc[j]),
+        }
+    }
+}
+
+/// The quintic that starts at `(p, v, a)` and is at rest at zero after `period`:
+/// `(position, velocity, acceleration)` at `tau`.
+fn let_go(p: f64, v: f64, a: f64, period: f64, tau: f64) -> [f64; 3] {
+    let s = (tau / period).clamp(0.0, 1.0);
+    let (s2, s3, s4, s5) = (s * s, s * s * s, s.powi(4), s.powi(5));
+    // Hermite bases: value, slope and curvature one at s = 0, all three zero at s = 1.
+    let h = [1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5, s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5, 0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5)];
+    let dh = [-30.0 * s2 + 60.0 * s3 - 30.0 * s4, 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4, 0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4)];
+    let ddh = [-60.0 * s + 180.0 * s2 - 120.0 * s3, -36.0 * s + 96.0 * s2 - 60.0 * s3, 0.5 * (2.0 - 18.0 * s + 36.0 * s2 - 20.0 * s3)];
+    let w = [p, v * period, a * period * period];
+    let dot = |b: [f64; 3]| b[0] * w[0] + b[1] * w[1] + b[2] * w[2];
+    [dot(h), dot(dh) / period, dot(ddh) / (period * period)]
+}
+
+impl SlipGait {
+    /// The walking limit cycle of `params` at `speed` (m/s), laid onto the ground.
+    pub fn new(params: &SlipParams, speed: f64, first: usize, x0: f64) -> Result<SlipGait, ReducedError> {
+        Ok(SlipGait { base: CycleStep::of(params, speed, None)?, later: Vec::new(), x0, first })
+    }
+
+    /// This gait changed: steps 1, 2, … walk on the limit cycles of these `(params, speed)`
+    /// in turn, and the last goes on. Each cycle is searched from the one before it, so a
+    /// change in small steps follows one family of cycles.
+    pub fn then(mut self, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
+        for (params, speed) in cycles {
+            let before = self.last();
+            let c = CycleStep::of(params, *speed, Some(before.cycle.z))?;
+            let carried = c.carried_from(before);
+            self.later.push((c, carried));
+        }
+        Ok(self)
+    }
+
+    /// Step period and length of step 0's cycle (and of every step for a periodic gait).
+    pub fn period(&self) -> f64 {
+        self.base.period()
+    }
+
+    pub fn length(&self) -> f64 {
+        self.base.length()
+    }
+
+    /// The cycle the walk ends on.
+    pub fn last(&self) -> &CycleStep {
+        self.later.last().map_or(&self.base, |l| &l.0)
+    }
+
+    /// Step `n`: its start time, its stance foot's x (before the shift by `x0`), its cycle,
+    /// and what it carries over if it begins a new cycle.
+    fn step(&self, n: i64) -> (f64, f64, &CycleStep, Option<Carried>) {
+        let b = &self.base;
+        if n <= 0 || self.later.is_empty() {
+            return (n as f64 * b.period(), n as f64 * b.length(), b, None);
+        }
+        let (mut t, mut x) = (b.period(), b.length());
+        let ramp = self.later.len() as i64;
+        for (c, _) in &self.later[..(n.min(ramp) - 1) as usize] {
+            t += c.period();
+            x += c.length();
+        }
+        if n <= ramp {
+            let (c, carried) = &self.later[(n - 1) as usize];
+            return (t, x, c, Some(*carried));
+        }
+        let last = self.last();
+        t += last.period();
+        x += last.length();
+        let on = (n - ramp - 1) as f64;
+        (t + on * last.period(), x + on * last.length(), last, None)
+    }
+
+    /// The step that gait time `t` falls in.
+    pub fn step_at(&self, t: f64) -> i64 {
+        let b = &self.base;
+        if self.later.is_empty() || t < b.period() {
+            return (t / b.period()).floor() as i64;
+        }
+        let mut n = 1;
+        loop {
+            let (start, _, c, _) = self.step(n);
+            if n > self.later.len() as i64 {
+                return n + ((t - start) / c.period()).floor() as i64;
+            }
+            if t < start + c.period() {
+                return n;
+            }
+            n += 1;
+        }
+    }
+
+    /// Start time and stance foot x (on the ground) of step `n`.
+    pub fn step_start(&self, n: i64) -> (f64, f64) {
+        let (t, x, ..) = self.step(n);
+        (t, self.x0 + x)
+    }
+
+    /// Model leg playing SLIP leg `i` in step `n`.
+    fn model_leg(&self, n: i64, i: usize) -> usize {
+        (self.first as i64 + n + i as i64).rem_euclid(2) as usize
+    }
+
+    /// The reference at gait time `t` (s; step 0 starts at 0).
+    pub fn sample(&self, t: f64) -> GaitSample {
+        let n = self.step_at(t);
+        let (start, x, c, carried) = self.step(n);
+        let tau = t - start;
+        let local = c.local(tau);
+        let shift = self.x0 + x;
+        let mut out = GaitSample { com: [local.com[0] + shift, local.com[1]], vel: local.vel, acc: local.acc, foot: [None; 2], load: [0.0; 2] };
+        for i in 0..2 {
+            let k = self.model_leg(n, i);
+            out.foot[k] = local.foot[i].map(|f| f + shift);
+            out.load[k] = local.load[i];
+        }
+        if let Some(cr) = carried {
+            for j in 0..2 {
+                let [p, v, a] = let_go(cr.pos[j], cr.vel[j], cr.acc[j], c.period(), tau);
+                out.com[j] += p;
+                out.vel[j] += v;
+                out.acc[j] += a;
+            }
+        }
+        out
+    }
+
     /// The first touchdown of model leg `leg` after gait time `t`: `(time, foot x)`.
     pub fn next_touchdown(&self, t: f64, leg: usize) -> (f64, f64) {
-        let (period, length) = (self.period(), self.length());
-        let mut n = (t / period).floor() as i64 - 1;
+        let mut n = self.step_at(t) - 1;
         loop {
-            let at = n as f64 * period + self.touchdown_s;
+            let (start, _, c, _) = self.step(n);
+            let at = start + c.touchdown_s;
             if self.model_leg(n, 1) == leg && at > t {
-                return (at, self.x0 + (n + 1) as f64 * length);
+                return (at, self.step_start(n + 1).1);
             }
             n += 1;
         }
@@ -129,10 +285,10 @@ impl SlipGait {
 
     /// The first lift-off of model leg `leg` after gait time `t`.
     pub fn next_liftoff(&self, t: f64, leg: usize) -> f64 {
-        let period = self.period();
-        let mut n = (t / period).floor() as i64 - 1;
+        let mut n = self.step_at(t) - 1;
         loop {
-            let at = n as f64 * period + self.liftoff_s;
+            let (start, _, c, _) = self.step(n);
+            let at = start + c.liftoff_s;
             if self.model_leg(n, 0) == leg && at > t {
                 return at;
             }
@@ -201,7 +357,7 @@ mod tests {
     fn a_gait_found_before_is_the_search_laid_where_asked() {
         let spec = GaitSpec::default();
         let p = spec.slip(54.24);
-        let fresh = SlipGait::search(&p, spec.speed).unwrap();
+        let fresh = SlipGait { base: CycleStep::search(&p, spec.speed, None).unwrap(), later: Vec::new(), x0: 0.0, first: 0 };
         let _ = SlipGait::new(&p, spec.speed, 0, 0.0).unwrap();
         let reused = SlipGait::new(&p, spec.speed, 1, 0.5).unwrap();
         assert_eq!((reused.first, reused.x0), (1, 0.5));
@@ -220,5 +376,71 @@ mod tests {
         // Another speed is another search.
         let faster = SlipGait::new(&p, 0.7, 0, 0.0).unwrap();
         assert!((faster.length() / faster.period() - 0.7).abs() < 1e-6);
+    }
+
+    /// The default gait changed over two steps to 0.7 and then 0.8 m/s at a 0.35 rad spread.
+    fn changing() -> (SlipGait, SlipParams) {
+        let spec = GaitSpec::default();
+        let p = spec.slip(54.24);
+        let to = GaitSpec { speed: 0.8, leg_angle: 0.35, ..spec }.slip(54.24);
+        let mid = GaitSpec { speed: 0.7, leg_angle: 0.325, ..spec }.slip(54.24);
+        (SlipGait::new(&p, spec.speed, 0, 0.0).unwrap().then(&[(mid, 0.7), (to, 0.8)]).unwrap(), to)
+    }
+
+    #[test]
+    fn a_change_of_gait_is_twice_differentiable_across_its_steps() {
+        let (g, _) = changing();
+        for n in 1..5 {
+            let (t, _) = g.step_start(n);
+            let (a, b) = (g.sample(t - 1e-9), g.sample(t + 1e-9));
+            for j in 0..2 {
+                assert!((a.com[j] - b.com[j]).abs() < 1e-6, "step {n} axis {j}: {a:?} / {b:?}");
+                assert!((a.vel[j] - b.vel[j]).abs() < 1e-5, "step {n} axis {j}: {a:?} / {b:?}");
+                assert!((a.acc[j] - b.acc[j]).abs() < 1e-3, "step {n} axis {j}: {a:?} / {b:?}");
+            }
+        }
+        // Within the steps, the acceleration is the velocity's derivative and the velocity
+        // the position's (central differences), carried part included.
+        let (end, _) = g.step_start(4);
+        let h = 1e-5;
+        for i in 0..400 {
+            let t = end * i as f64 / 400.0 + 1e-3;
+            let (a, b, c) = (g.sample(t - h), g.sample(t), g.sample(t + h));
+            for j in 0..2 {
+                let dv = (c.vel[j] - a.vel[j]) / (2.0 * h);
+                assert!((dv - b.acc[j]).abs() < 0.05, "t {t} axis {j}: acc {} but dv/dt {dv}", b.acc[j]);
+                let dx = (c.com[j] - a.com[j]) / (2.0 * h);
+                assert!((dx - b.vel[j]).abs() < 1e-4, "t {t} axis {j}: vel {} but dx/dt {dx}", b.vel[j]);
+            }
+        }
+    }
+
+    #[test]
+    fn after_a_change_the_gait_is_the_last_cycle_laid_on() {
+        let (g, to) = changing();
+        let target = SlipGait::new(&to, 0.8, 0, 0.0).unwrap();
+        assert!((g.last().length() / g.last().period() - 0.8).abs() < 1e-6);
+        // Steps 0, 1 and 2 are one step each of 0.6, 0.7 and 0.8 m/s.
+        let lengths: Vec<f64> = (0..4).map(|n| g.step_start(n + 1).1 - g.step_start(n).1).collect();
+        for (l, c) in lengths.iter().zip([&g.base, &g.later[0].0, &g.later[1].0, g.last()]) {
+            assert!((l - c.length()).abs() < 1e-12);
+        }
+        assert!(lengths[0] < lengths[1] && lengths[1] < lengths[2], "{lengths:?}");
+        // From step 3 on it is the 0.8 m/s gait exactly, laid at step 3's foot with the
+        // legs of an odd step.
+        let (t3, x3) = g.step_start(3);
+        let laid = SlipGait { x0: x3, first: 1, ..target };
+        for i in 0..100 {
+            let tau = 3.0 * laid.period() * i as f64 / 100.0;
+            let (a, b) = (g.sample(t3 + tau), laid.sample(tau));
+            assert!((0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-9 && (a.vel[j] - b.vel[j]).abs() < 1e-9), "tau {tau}: {a:?} / {b:?}");
+            assert!((0..2).all(|k| (a.load[k] - b.load[k]).abs() < 1e-6), "tau {tau}: {:?} / {:?}", a.load, b.load);
+        }
+        // Touchdowns land on the next step's stance foot, at that step's cycle's time.
+        let (td, x) = g.next_touchdown(0.0, 1);
+        assert!((td - g.base.touchdown_s).abs() < 1e-12 && (x - g.step_start(1).1).abs() < 1e-12);
+        let (td, x) = g.next_touchdown(td, 0);
+        let (t1, x1) = g.step_start(1);
+        assert!((td - t1 - g.later[0].0.touchdown_s).abs() < 1e-12 && (x - g.step_start(2).1).abs() < 1e-12 && x > x1);
     }
 }

@@ -342,7 +342,7 @@ use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::phase::{Phase, PhaseMachine, Transition};
-use super::gait::{GaitSample, GaitSpec, SlipGait};
+use super::gait::{CycleStep, GaitSample, GaitSpec, SlipGait};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
 use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
@@ -416,6 +416,36 @@ pub struct WalkOptions {
     /// Begin a walk from quiet standing in the SLIP's double-stance stance instead of in
     /// motion ([`super::start`]).
     pub start_standing: Option<StartParams>,
+    /// Begin a walk on another gait and change to the walk's over some steps.
+    pub gait_change: Option<GaitChange>,
+}
+
+/// A walk's first steps on another gait: step 0 (and a start from standing) on `from`,
+/// then `steps` steps whose SLIP parameters, speed and foot point go linearly from
+/// `from`'s to the walk's, each step on its own limit cycle ([`SlipGait::then`]). The
+/// torso lean and the landing are the walk's throughout. A stop is made from the walk's
+/// gait: changing back to `from` before it stood after fewer stops (see `control::walk`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GaitChange {
+    pub from: GaitSpec,
+    pub steps: usize,
+}
+
+impl GaitChange {
+    /// The gait of step `n` of a walk on `to`.
+    fn spec(&self, to: &GaitSpec, n: i64) -> GaitSpec {
+        let w = (n as f64 / self.steps.max(1) as f64).clamp(0.0, 1.0);
+        let mix = |a: f64, b: f64| a + (b - a) * w;
+        let f = &self.from;
+        GaitSpec {
+            speed: mix(f.speed, to.speed),
+            rest_length: mix(f.rest_length, to.rest_length),
+            stiffness: mix(f.stiffness, to.stiffness),
+            leg_angle: mix(f.leg_angle, to.leg_angle),
+            foot_point: mix(f.foot_point, to.foot_point),
+            ..*to
+        }
+    }
 }
 
 /// When and how a walk stops.
@@ -443,6 +473,7 @@ impl Default for WalkOptions {
             rigid_contact: false,
             stop: None,
             start_standing: None,
+            gait_change: None,
         }
     }
 }
@@ -456,10 +487,10 @@ impl WalkOptions {
     }
 
     /// [`WalkOptions::walk`] with these options' model (the SLIP's mass, and so its step
-    /// period, is the model's HAT mass) and contact settings.
+    /// period, is the model's HAT mass), contact settings and change of gait.
     pub fn walking(self, spec: GaitSpec, steps: usize) -> Result<Self> {
         let mut o = WalkOptions { scenario: Scenario::Walk(spec), gains: Gains::walking(), ..self };
-        o.duration_s = steps as f64 * walk_gait(&o)?.period() + 0.1;
+        o.duration_s = walk_gait(&o)?.step_start(steps as i64).0 + 0.1;
         Ok(o)
     }
 
@@ -603,7 +634,7 @@ pub struct GaitInfo {
 }
 
 impl GaitInfo {
-    pub fn of(g: &SlipGait) -> GaitInfo {
+    pub fn of(g: &CycleStep) -> GaitInfo {
         let ds = g.liftoff_s - g.touchdown_s;
         GaitInfo { step_length_m: g.length(), step_period_s: g.period(), double_stance_s: ds, swing_s: g.period() - ds }
     }
@@ -763,7 +794,8 @@ pub fn flat_foot_angle(model: &Model, d: &Dynamics) -> Result<f64> {
 /// SLIP onto the legs, and the current foot swing.
 #[derive(Clone, Debug)]
 struct GaitPlan {
-    spec: GaitSpec,
+    /// The gait of step 0 and of each step of a change after it; the last goes on.
+    specs: Vec<GaitSpec>,
     gait: SlipGait,
     /// Gait time at simulated time zero.
     t0: f64,
@@ -789,15 +821,20 @@ struct FootGeometry {
 }
 
 impl GaitPlan {
+    /// The gait of step `n`.
+    fn spec(&self, n: i64) -> &GaitSpec {
+        &self.specs[(n.max(0) as usize).min(self.specs.len() - 1)]
+    }
+
     /// The torso angle the walk holds (counter-clockwise, rad).
     fn theta0(&self) -> f64 {
-        -self.spec.torso_lean
+        -self.specs[0].torso_lean
     }
 
     /// The swing foot's angle at its landing (counter-clockwise, rad): flat, pitched
     /// [`GaitSpec::landing_toe_down`] toe-down.
     fn landing_angle(&self, flat_angle: f64) -> f64 {
-        flat_angle - self.spec.landing_toe_down
+        flat_angle - self.specs[0].landing_toe_down
     }
 
     /// The hip joint with the HAT COM at `com` and the torso at [`GaitPlan::theta0`].
@@ -852,7 +889,7 @@ const START_COP_BEHIND_FOOT_POINT: [f64; 3] = [0.06, 0.07, 0.08];
 /// pendulum reference from rest to the SLIP at the trailing leg's lift-off, and the SLIP
 /// there.
 fn plan_start(gait: &SlipGait, params: StartParams) -> Result<(GaitStart, GaitSample)> {
-    let end = gait.sample(gait.liftoff_s - 1e-9);
+    let end = gait.sample(gait.base.liftoff_s - 1e-9);
     let trail = end.foot[gait.first].ok_or_else(|| ControlError::Model("start: the trailing foot is not in stance at lift-off".into()))?;
     let state = MassState { pos: end.com, vel: end.vel, acc: end.acc };
     let mut planned = Err(ControlError::Model("start: no COP to hold".into()));
@@ -932,7 +969,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     for k in 0..2 {
         let (now, rate) = match g.foot[k] {
             Some(foot) => {
-                let ankle = [foot - plan.spec.foot_point, geo.ankle_height - stance_depth];
+                let ankle = [foot - plan.spec(0).foot_point, geo.ankle_height - stance_depth];
                 let at = |dt: f64| {
                     let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
                     flat_leg(plan.legs, flat_angle, plan.theta0(), plan.hip(c), ankle)
@@ -949,7 +986,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                     t_lo = gait.next_liftoff(t_lo, k);
                 }
                 let x_lo = x_td - 2.0 * gait.length();
-                let fp = plan.spec.foot_point;
+                let fp = plan.spec(0).foot_point;
                 let fs = FootSwing::new(
                     t_lo - t0,
                     t_td - t_lo,
@@ -1021,7 +1058,7 @@ fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &Mode
     let mut centres = [0.0; 2];
     for k in 0..2 {
         let foot = g.foot[k].ok_or_else(|| ControlError::Model(format!("start: leg {k} not in stance in the first double stance")))?;
-        let ankle = [foot - plan.spec.foot_point, geo.ankle_height - geo.depth];
+        let ankle = [foot - plan.spec(0).foot_point, geo.ankle_height - geo.depth];
         let angles = flat_leg(plan.legs, flat_angle, plan.theta0(), hip, ankle)
             .ok_or_else(|| ControlError::Model(format!("start from standing: leg {k} cannot reach its foot point at x = {foot:.3} m from the hip at ({:.3}, {:.3})", hip[0], hip[1])))?;
         for j in 0..3 {
@@ -1042,13 +1079,46 @@ struct WalkingStart {
 /// The SLIP gait a [`Scenario::Walk`] follows (an error for other scenarios).
 pub fn walk_gait(o: &WalkOptions) -> Result<SlipGait> {
     let (_, _, map) = load_model(o)?;
-    gait_of(&o.scenario, &map)
+    Ok(gait_of(o, &map)?.1)
 }
 
-fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
-    let Scenario::Walk(spec) = *scenario else {
+/// The gaits of a walk's steps (step 0's first, then each of a change; the last goes on)
+/// and the walk's SLIP gait.
+fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)> {
+    let Scenario::Walk(spec) = o.scenario else {
         return Err(ControlError::Model("not a walking scenario".into()));
     };
+    let Some(change) = o.gait_change else {
+        return Ok((vec![spec], spec_gait(&spec, map)?));
+    };
+    if change.steps == 0 {
+        return Err(ControlError::BadOption { name: "walk gait_change steps".into(), value: 0.0, expected: "one step or more" });
+    }
+    let specs: Vec<GaitSpec> = (0..=change.steps as i64).map(|n| change.spec(&spec, n)).collect();
+    // One step's cycle at a time, each searched from the one before, so a missing cycle
+    // is named by its step.
+    let said = |n: usize, e: ControlError| {
+        let g = &specs[n];
+        ControlError::Model(format!(
+            "change of gait: step {n} ({} m/s, rest length {} m, {} N/m, leg angle {} rad): {e}; another --change-steps puts the steps elsewhere",
+            g.speed, g.rest_length, g.stiffness, g.leg_angle
+        ))
+    };
+    let mut gait = spec_gait(&specs[0], map).map_err(|e| said(0, e))?;
+    for (n, s) in specs.iter().enumerate().skip(1) {
+        check_spec(s)?;
+        gait = gait.then(&[(s.slip(map.hat_mass), s.speed)]).map_err(|e| said(n, e.into()))?;
+    }
+    Ok((specs, gait))
+}
+
+/// The SLIP gait of one spec, its options checked.
+fn spec_gait(spec: &GaitSpec, map: &ModelMap) -> Result<SlipGait> {
+    check_spec(spec)?;
+    Ok(SlipGait::new(&spec.slip(map.hat_mass), spec.speed, 0, 0.0)?)
+}
+
+fn check_spec(spec: &GaitSpec) -> Result<()> {
     let sizes = [("walk speed", spec.speed), ("walk rest_length", spec.rest_length), ("walk stiffness", spec.stiffness), ("walk leg_angle", spec.leg_angle)];
     super::require_positive(&sizes, "a finite value above 0")?;
     // Angles that keep the foot a foot: a landing or a lean past 0.5 rad is not a gait.
@@ -1058,7 +1128,7 @@ fn gait_of(scenario: &Scenario, map: &ModelMap) -> Result<SlipGait> {
             return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected });
         }
     }
-    Ok(SlipGait::new(&spec.slip(map.hat_mass), spec.speed, 0, 0.0)?)
+    Ok(())
 }
 
 /// Runs a scenario; see the module docs for what works.
@@ -1116,17 +1186,17 @@ impl Walker {
         let mut machine = PhaseMachine::standing();
         let mut starting = None;
         let plan = match o.scenario {
-            Scenario::Walk(spec) => {
-                let gait = gait_of(&o.scenario, &map)?;
+            Scenario::Walk(_) => {
+                let (specs, gait) = gait_of(o, &map)?;
                 // Gait time 0 is mid single stance on leg `first` (the limit cycle's section).
-                let mut plan = GaitPlan { spec, t0: 0.0, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
+                let mut plan = GaitPlan { specs, t0: 0.0, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
                 if let Some(params) = o.start_standing {
                     // From standing: the SLIP's first double stance, the body at rest over
                     // the start's x0; gait time reaches the trailing leg's lift-off as the
                     // start ends.
                     let (gs, end) = plan_start(&plan.gait, params)?;
                     let set_off = STANDING_BEFORE_START_S;
-                    plan.t0 = plan.gait.liftoff_s - (set_off + gs.duration());
+                    plan.t0 = plan.gait.base.liftoff_s - (set_off + gs.duration());
                     let (pose, centres) = standing_walk_start(&plan, &end, &d, &map, flat_angle, gs.x0, gs.height)?;
                     start = pose;
                     let lead = 1 - plan.gait.first;
@@ -1173,7 +1243,7 @@ impl Walker {
             simulated_s: 0.0,
             final_mean_vertical_force_n: 0.0,
             max_pad_compression_m: BTreeMap::new(),
-            slip_gait: plan.as_ref().map(|p| GaitInfo::of(&p.gait)),
+            slip_gait: plan.as_ref().map(|p| GaitInfo::of(p.gait.last())),
             stop: None,
             samples: Vec::new(),
         };
@@ -1363,7 +1433,7 @@ impl Walker {
                         let (t_td, foot) = p.gait.next_touchdown(tg, leg);
                         let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
-                        let mut land = foot - p.spec.foot_point;
+                        let mut land = foot - p.spec(p.gait.step_at(t_td)).foot_point;
                         if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
                             // The stopping step puts its foot's centre at the FPE (or the capture
                             // point) of the SLIP's touchdown state, each evaluated for the

@@ -157,6 +157,18 @@ pub fn find_limit_cycle(p: &SlipParams, target: CycleTarget) -> Result<LimitCycl
     finish(p, z)
 }
 
+/// [`find_limit_cycle`] begun from a section point `guess` near the cycle (a neighbouring
+/// cycle's, for a family of cycles followed by continuation); the grid search if the
+/// descent from it fails.
+pub fn find_limit_cycle_near(p: &SlipParams, target: CycleTarget, guess: [f64; 3]) -> Result<LimitCycle, ReducedError> {
+    p.validate()?;
+    let descend = || levenberg_marquardt(p, target, guess).or_else(|_| levenberg_marquardt(p, target, nelder_mead(p, target, guess)?));
+    match descend() {
+        Ok(z) => finish(p, z),
+        Err(_) => find_limit_cycle(p, target),
+    }
+}
+
 fn finish(p: &SlipParams, z: [f64; 3]) -> Result<LimitCycle, ReducedError> {
     let s1 = step_map(p, z)?;
     let s2 = step_map(p, s1.z_next)?;
@@ -201,7 +213,9 @@ fn levenberg_marquardt(p: &SlipParams, target: CycleTarget, z0: [f64; 3]) -> Res
         if norm4(&r) < 1e-11 {
             return Ok(z);
         }
-        let j = fd_jacobian(p, target, z)?;
+        // A difference step that leaves walking (the mass falls, the step changes kind)
+        // ends the descent here rather than the search.
+        let Ok(j) = fd_jacobian(p, target, z) else { break };
         let rv = DVector::from_column_slice(&r);
         let jtj = j.transpose() * &j;
         let jtr = j.transpose() * rv;
