@@ -240,7 +240,8 @@ fn a_0_75_m_per_s_walk_starts_from_standing_with_the_cop_further_back_and_stops(
 fn a_walk_started_from_standing_speeds_up_to_0_8_m_per_s_and_stops() {
     // 0.8 m/s is out of reach from rest (above); begun on the default 0.6 m/s gait and
     // changed to it over two steps (0.7 m/s at 0.325 rad, then 0.8 m/s at 0.35 rad) it is
-    // reached. Measured: COM within 14.3 mm, standing after 6, 10 and 14 steps.
+    // reached. Measured: COM within 14.7 mm, standing still a second after the stop (after
+    // 6 and 14 steps it is still settling then, at 2.7 and 1.1 cm/s).
     let to = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
     let change = GaitChange { from: GaitSpec::default(), steps: 2 };
     let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking_and_stopping(to, 10).unwrap().starting_from_standing().unwrap();

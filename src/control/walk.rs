@@ -164,6 +164,32 @@
 //!     of two more 0.7–0.75 m/s gaits, one stops standing once in three, one walks without
 //!     stopping). At 0.8 m/s there is no such reference even 8 cm back, and further back the
 //!     standing pose puts the leading foot out of reach (the plan says which).
+//!   - **Changing gait** ([`WalkOptions::gait_change`], [`GaitChange`], `gaitlab walk
+//!     --start-speed V --start-on-default-slip --change-steps N`): the walk (and a start from
+//!     standing) begins on one gait and goes to the walk's over N steps, the SLIP's speed,
+//!     stiffness, leg angle, rest length and foot point linear in the step, each step on its
+//!     own limit cycle ([`SlipGait::then`]). Measured from the default gait (`gaitlab walk
+//!     --json` over these settings):
+//!     - to 0.8 m/s at 0.35 rad (the gait a start from standing cannot reach): begun in
+//!       motion, 20 steps within 6.3–7.6 mm over 2–6 change steps (over 1, it falls after
+//!       4); from standing with a stop after 6, 10 and 14 steps, over 2–6 change steps 13
+//!       of 15 walks walk and stop without falling, within 4.7–14.7 mm, 7 of them standing
+//!       still within the second after the stop (under 1 cm/s) and the other 6 still
+//!       settling at 1.0–2.7 cm/s (`tests/control_stop.rs`: 2 change steps, 10 steps).
+//!     - to 1.0 m/s at 25 kN/m, 0.4 rad, 90 mm: from standing, 20 steps within 1 cm over 5,
+//!       9 and 10 change steps (9.3, 5.6 and 6.5 mm; `tests/control_gait.rs`: 5), falls
+//!       after 2–8 steps over 2, 3 and 7, and over 4, 6 and 8 a step's SLIP has no walking
+//!       cycle and the walk is refused, naming the step (on the straight path the cycles
+//!       stop near 0.93–1.0 m/s: at 26 kN/m and 0.42 rad they exist at 0.85–0.9 and at
+//!       1.05 m/s, none between). Stopping after 16 steps: stands over 10 change steps,
+//!       stops still moving (3 cm/s) over 9, falls in the stop over 5. Begun in motion,
+//!       over 5 and 9 steps (10.7 and 19.9 mm) it walks 20 steps, over 2, 3, 7 and 10 it
+//!       falls after 3–14: the 1.0 m/s gait itself is the fragile part.
+//!     - to the 1.2 m/s gait below: every change over 3–12 steps crosses SLIPs without a
+//!       walking cycle (0.96 m/s, 26 kN/m, 0.42 rad among them); over 4 it falls after 2.
+//!     Tried and not kept: changing back to the starting gait over the same number of
+//!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
+//!       at 1.0 m/s the COM error grew to 11–21 mm.
 //!   - **1.0 m/s** walks on softer, longer-legged SLIPs: at 25 kN/m, 0.4 rad, foot point
 //!     90 mm (a 0.49 m step every 0.49 s, 122 steps/min, near human cadence) 20 steps and
 //!     on past 60, each through a double stance, COM within 5.9 mm (RMS 2.3 mm), torso
