@@ -348,3 +348,45 @@ fn a_walk_from_standing_changes_to_1_0_m_per_s_and_walks_20_steps_within_1_cm() 
     let gait = s.slip_gait.unwrap();
     assert!((gait.step_length_m / gait.step_period_s - 1.0).abs() < 1e-6, "{gait:?}");
 }
+
+#[test]
+fn a_walk_speeds_up_and_slows_down_when_told_to() {
+    use gaitlab::control::phase::Phase;
+    // In motion on the default 0.6 m/s gait; after touchdown 4, told to walk at 0.8 m/s
+    // (0.35 rad) over 4 steps; after touchdown 12, back to 0.6 m/s over 5. Measured: COM
+    // within 6.9 mm; 0.600, 0.803 and 0.604 m/s over touchdowns 1–4, 8–12 and 16–20.
+    let fast = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
+    let o = WalkOptions::walk(GaitSpec::default(), 40).unwrap();
+    let (mut walker, mut world) = walk::Walker::new(&o).unwrap();
+    let (mut touchdowns, mut single) = (Vec::new(), false);
+    while touchdowns.len() < 20 {
+        let Some(x) = walker.control(&mut world).unwrap() else { break };
+        let now = matches!(x.phase, Phase::Single { .. });
+        if single && !now {
+            touchdowns.push((x.t, x.com[0]));
+            match touchdowns.len() {
+                4 => walker.change_gait(fast, 4).unwrap(),
+                12 => walker.change_gait(GaitSpec::default(), 5).unwrap(),
+                _ => {}
+            }
+        }
+        single = now;
+        world.advance().unwrap();
+        walker.advanced();
+    }
+    let s = walker.summary();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?} after {} touchdowns", s.stop_reason, touchdowns.len());
+    assert_eq!(touchdowns.len(), 20);
+    assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
+    let speed = |a: usize, b: usize| (touchdowns[b - 1].1 - touchdowns[a - 1].1) / (touchdowns[b - 1].0 - touchdowns[a - 1].0);
+    let (before, during, after) = (speed(1, 4), speed(8, 12), speed(16, 20));
+    assert!((before - 0.6).abs() < 0.02 && (during - 0.8).abs() < 0.02 && (after - 0.6).abs() < 0.02, "{before} / {during} / {after} m/s");
+    // Told to change over no steps, or to a SLIP without a walking cycle: refused, and the
+    // walk keeps its gait.
+    let before = walker.summary().slip_gait;
+    assert!(walker.change_gait(fast, 0).is_err());
+    let gap = GaitSpec { speed: 0.9, stiffness: 27_500.0, leg_angle: 0.375, ..GaitSpec::default() };
+    let e = walker.change_gait(gap, 1).unwrap_err().to_string();
+    assert!(e.contains("change of gait after step") && e.contains("no limit cycle"), "{e}");
+    assert_eq!(walker.summary().slip_gait, before);
+}

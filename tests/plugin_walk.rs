@@ -2,13 +2,13 @@
 //! step and stop (checked on the world's physical state and the pads' forces), four
 //! steps of walking on the SLIP, and a walk begun from standing that stops standing,
 //! sends one `WalkTelemetry` per fixed step, and steps exactly what a plain
-//! `walk::run_with` steps.
+//! `walk::run_with` steps; a `ChangeGait` message changes the walk's speed.
 #![cfg(feature = "bevy")]
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use gaitlab::control::walk::{self, WalkOptions, WalkSample};
-use gaitlab::plugin::{GaitSet, WalkTelemetry, WalkerPlugin, WalkerSim};
+use gaitlab::plugin::{ChangeGait, GaitSet, WalkTelemetry, WalkerPlugin, WalkerSim};
 
 /// Fixed steps per `app.update()`.
 const BATCH: u32 = 100;
@@ -92,4 +92,43 @@ fn starting_from_standing_walking_and_stopping_in_a_bevy_app() {
     let sim = completed(&app, 3);
     assert!(sim.summary().stop.is_some_and(|s| s.standing), "{:?}", sim.summary().stop);
     equals_plain_runner(&app, &o);
+}
+
+#[test]
+fn a_change_gait_message_changes_the_walks_speed() {
+    use gaitlab::control::gait::GaitSpec;
+    let fast = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
+    let mut o = WalkOptions::walk(GaitSpec::default(), 12).unwrap();
+    o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
+    let end = (o.duration_s / o.dt).round() as u64;
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins)
+        .add_plugins(WalkerPlugin)
+        .insert_resource(TimeUpdateStrategy::FixedTimesteps(BATCH))
+        .insert_resource(WalkerSim::new(&o).unwrap())
+        .init_resource::<Seen>()
+        .add_systems(FixedUpdate, collect.after(GaitSet::WriteBack));
+    app.update();
+    // A refused change (no steps) says why and leaves the gait; then 0.8 m/s over 4 steps.
+    while app.world().resource::<WalkerSim>().world.steps() < 2000 {
+        app.update();
+    }
+    app.world_mut().write_message(ChangeGait { to: fast, steps: 0 });
+    app.update();
+    assert!(app.world().resource::<WalkerSim>().gait_change_refused.is_some());
+    app.world_mut().write_message(ChangeGait { to: fast, steps: 4 });
+    while app.world().resource::<WalkerSim>().world.steps() < end {
+        app.update();
+    }
+    let sim = app.world().resource::<WalkerSim>();
+    assert!(sim.error.is_none() && sim.gait_change_refused.is_none(), "{:?} {:?}", sim.error, sim.gait_change_refused);
+    let s = sim.summary();
+    assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
+    let gait = s.slip_gait.unwrap();
+    assert!((gait.step_length_m / gait.step_period_s - 0.8).abs() < 1e-6, "{gait:?}");
+    // The HAT's mean speed over the last second: the new gait's.
+    let seen = &app.world().resource::<Seen>().0;
+    let (a, b) = (&seen[seen.len() - 1001], &seen[seen.len() - 1]);
+    let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
+    assert!((speed - 0.8).abs() < 0.05, "{speed} m/s over the last second");
 }

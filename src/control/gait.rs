@@ -18,7 +18,7 @@
 //! no SLIP motion joins two cycles of different energy; the joined reference is the
 //! nearest to one.
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use crate::reduced::ReducedError;
 use crate::reduced::limit_cycle::{self, CycleTarget, LimitCycle};
@@ -44,15 +44,25 @@ struct Carried {
     acc: [f64; 2],
 }
 
+/// One of steps 1, 2, … of a changed gait.
+#[derive(Clone, Debug)]
+struct Later {
+    cycle: Arc<CycleStep>,
+    /// What it carries over, if it begins a new cycle.
+    carried: Option<Carried>,
+    /// Its start time and stance foot x (before the shift by `x0`).
+    start: (f64, f64),
+}
+
 /// The SLIP gait on the ground: SLIP leg 0 of step 0 is model leg `first`, its foot at
 /// world x `x0`.
 #[derive(Clone, Debug)]
 pub struct SlipGait {
     /// The cycle of step 0 and of every step before it.
     pub base: CycleStep,
-    /// The cycles of steps 1, 2, … with what each carries over, the last one walked on
-    /// after them; empty for a periodic gait.
-    later: Vec<(CycleStep, Carried)>,
+    /// Steps 1, 2, … of a change, the last one's cycle walked on after them; empty for a
+    /// periodic gait.
+    later: Vec<Later>,
     pub x0: f64,
     pub first: usize,
 }
@@ -168,14 +178,33 @@ impl SlipGait {
     /// This gait changed: steps 1, 2, … walk on the limit cycles of these `(params, speed)`
     /// in turn, and the last goes on. Each cycle is searched from the one before it, so a
     /// change in small steps follows one family of cycles.
-    pub fn then(mut self, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
+    pub fn then(self, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
+        self.changed_after(0, cycles)
+    }
+
+    /// This gait with steps up to `n` kept and steps `n + 1`, `n + 2`, … on these cycles in
+    /// turn, as [`SlipGait::then`]: a change of gait during a walk.
+    pub fn changed_after(mut self, n: i64, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
+        let keep = n.max(0) as usize;
+        self.later.truncate(keep);
+        while self.later.len() < keep {
+            let cycle = self.later.last().map_or_else(|| Arc::new(self.base.clone()), |l| l.cycle.clone());
+            let start = self.next_start();
+            self.later.push(Later { cycle, carried: None, start });
+        }
         for (params, speed) in cycles {
             let before = self.last();
             let c = CycleStep::of(params, *speed, Some(before.cycle.z))?;
-            let carried = c.carried_from(before);
-            self.later.push((c, carried));
+            let carried = Some(c.carried_from(before));
+            let start = self.next_start();
+            self.later.push(Later { cycle: Arc::new(c), carried, start });
         }
         Ok(self)
+    }
+
+    /// Start time and stance foot x of the step after the last of `later`.
+    fn next_start(&self) -> (f64, f64) {
+        self.later.last().map_or((self.base.period(), self.base.length()), |l| (l.start.0 + l.cycle.period(), l.start.1 + l.cycle.length()))
     }
 
     /// Step period and length of step 0's cycle (and of every step for a periodic gait).
@@ -189,31 +218,23 @@ impl SlipGait {
 
     /// The cycle the walk ends on.
     pub fn last(&self) -> &CycleStep {
-        self.later.last().map_or(&self.base, |l| &l.0)
+        self.later.last().map_or(&self.base, |l| &l.cycle)
     }
 
     /// Step `n`: its start time, its stance foot's x (before the shift by `x0`), its cycle,
     /// and what it carries over if it begins a new cycle.
     fn step(&self, n: i64) -> (f64, f64, &CycleStep, Option<Carried>) {
         let b = &self.base;
-        if n <= 0 || self.later.is_empty() {
+        let Some(last) = self.later.last().filter(|_| n > 0) else {
             return (n as f64 * b.period(), n as f64 * b.length(), b, None);
+        };
+        let changed = self.later.len() as i64;
+        if n <= changed {
+            let l = &self.later[(n - 1) as usize];
+            return (l.start.0, l.start.1, &l.cycle, l.carried);
         }
-        let (mut t, mut x) = (b.period(), b.length());
-        let ramp = self.later.len() as i64;
-        for (c, _) in &self.later[..(n.min(ramp) - 1) as usize] {
-            t += c.period();
-            x += c.length();
-        }
-        if n <= ramp {
-            let (c, carried) = &self.later[(n - 1) as usize];
-            return (t, x, c, Some(*carried));
-        }
-        let last = self.last();
-        t += last.period();
-        x += last.length();
-        let on = (n - ramp - 1) as f64;
-        (t + on * last.period(), x + on * last.length(), last, None)
+        let on = (n - changed) as f64;
+        (last.start.0 + on * last.cycle.period(), last.start.1 + on * last.cycle.length(), &last.cycle, None)
     }
 
     /// The step that gait time `t` falls in.
@@ -222,17 +243,10 @@ impl SlipGait {
         if self.later.is_empty() || t < b.period() {
             return (t / b.period()).floor() as i64;
         }
-        let mut n = 1;
-        loop {
-            let (start, _, c, _) = self.step(n);
-            if n > self.later.len() as i64 {
-                return n + ((t - start) / c.period()).floor() as i64;
-            }
-            if t < start + c.period() {
-                return n;
-            }
-            n += 1;
-        }
+        // Steps 1 to i start at or before t.
+        let i = self.later.partition_point(|l| l.start.0 <= t);
+        let l = &self.later[i - 1];
+        if i < self.later.len() { i as i64 } else { i as i64 + ((t - l.start.0) / l.cycle.period()).floor() as i64 }
     }
 
     /// Start time and stance foot x (on the ground) of step `n`.
@@ -422,7 +436,7 @@ mod tests {
         assert!((g.last().length() / g.last().period() - 0.8).abs() < 1e-6);
         // Steps 0, 1 and 2 are one step each of 0.6, 0.7 and 0.8 m/s.
         let lengths: Vec<f64> = (0..4).map(|n| g.step_start(n + 1).1 - g.step_start(n).1).collect();
-        for (l, c) in lengths.iter().zip([&g.base, &g.later[0].0, &g.later[1].0, g.last()]) {
+        for (l, c) in lengths.iter().zip([&g.base, &*g.later[0].cycle, &*g.later[1].cycle, g.last()]) {
             assert!((l - c.length()).abs() < 1e-12);
         }
         assert!(lengths[0] < lengths[1] && lengths[1] < lengths[2], "{lengths:?}");
@@ -441,6 +455,34 @@ mod tests {
         assert!((td - g.base.touchdown_s).abs() < 1e-12 && (x - g.step_start(1).1).abs() < 1e-12);
         let (td, x) = g.next_touchdown(td, 0);
         let (t1, x1) = g.step_start(1);
-        assert!((td - t1 - g.later[0].0.touchdown_s).abs() < 1e-12 && (x - g.step_start(2).1).abs() < 1e-12 && x > x1);
+        assert!((td - t1 - g.later[0].cycle.touchdown_s).abs() < 1e-12 && (x - g.step_start(2).1).abs() < 1e-12 && x > x1);
+    }
+
+    #[test]
+    fn a_gait_changed_during_a_walk_keeps_the_steps_under_way() {
+        let (g, to) = changing();
+        // At step 4 (on 0.8 m/s) change back to the default gait over one step.
+        let back = GaitSpec::default().slip(54.24);
+        let h = g.clone().changed_after(4, &[(back, 0.6)]).unwrap();
+        let (t5, x5) = h.step_start(5);
+        let (g5, gx5) = g.step_start(5);
+        assert!((t5 - g5).abs() < 1e-12 && (x5 - gx5).abs() < 1e-12, "steps up to 4 keep their times and feet");
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        for i in 0..200 {
+            let t = t5 * i as f64 / 200.0;
+            let (a, b) = (g.sample(t), h.sample(t));
+            let same = (0..2).all(|j| near(a.com[j], b.com[j]) && near(a.vel[j], b.vel[j]) && near(a.acc[j], b.acc[j]) && near(a.load[j], b.load[j]));
+            let feet = a.foot.iter().zip(b.foot).all(|(p, q)| p.is_some() == q.is_some() && p.zip(q).is_none_or(|(p, q)| near(p, q)));
+            assert!(same && feet, "t {t}: {a:?} / {b:?}");
+        }
+        // Step 5 on: the 0.6 m/s cycle, joined twice differentiably at step 5's start.
+        let (a, b) = (h.sample(t5 - 1e-9), h.sample(t5 + 1e-9));
+        assert!((0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-6 && (a.vel[j] - b.vel[j]).abs() < 1e-5 && (a.acc[j] - b.acc[j]).abs() < 1e-3), "{a:?} / {b:?}");
+        assert!((h.step_start(7).1 - h.step_start(6).1 - h.base.length()).abs() < 1e-12);
+        assert!((h.last().length() / h.last().period() - 0.6).abs() < 1e-6);
+        // Changing after step 1 drops the later steps of the first change.
+        let early = g.changed_after(1, &[(to, 0.8)]).unwrap();
+        assert!((early.step_start(3).1 - early.step_start(2).1 - early.last().length()).abs() < 1e-12);
+        assert_eq!(early.later.len(), 2);
     }
 }

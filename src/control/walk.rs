@@ -187,6 +187,13 @@
 //!       falls after 3–14: the 1.0 m/s gait itself is the fragile part.
 //!     - to the 1.2 m/s gait below: every change over 3–12 steps crosses SLIPs without a
 //!       walking cycle (0.96 m/s, 26 kN/m, 0.42 rad among them); over 4 it falls after 2.
+//!     - during a walk ([`Walker::change_gait`], the plugin's `ChangeGait` message): the
+//!       steps after the one under way (and after the one a planned swing lands in) go to
+//!       the new gait. On the default gait, told to walk at 0.8 m/s (0.35 rad) after
+//!       touchdown 4 over 2–5 steps and back to 0.6 m/s after touchdown 12 over 2–5, 12 of
+//!       the 16 walks reach touchdown 20, within 6.7–13.5 mm, at 0.794–0.803 m/s between
+//!       the changes; the 4 others fall three steps into the slowing (at touchdown 15), 3
+//!       of them slowing over 4 steps (`tests/control_gait.rs`: 4 and 5 steps, 6.9 mm).
 //!     Tried and not kept: changing back to the starting gait over the same number of
 //!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
 //!       at 1.0 m/s the COM error grew to 11–21 mm.
@@ -1133,7 +1140,7 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
     let mut gait = spec_gait(&specs[0], map).map_err(|e| said(0, e))?;
     for (n, s) in specs.iter().enumerate().skip(1) {
         check_spec(s)?;
-        gait = gait.then(&[(s.slip(map.hat_mass), s.speed)]).map_err(|e| said(n, e.into()))?;
+        gait = gait.changed_after(n as i64 - 1, &[(s.slip(map.hat_mass), s.speed)]).map_err(|e| said(n, e.into()))?;
     }
     Ok((specs, gait))
 }
@@ -1314,6 +1321,37 @@ impl Walker {
     /// Whether the run has stopped (fall or controller failure): `control` then does nothing.
     pub fn stopped(&self) -> bool {
         self.summary.fell || self.summary.stop_reason.is_some()
+    }
+
+    /// Changes the walk's gait to `to` over `steps` steps, each on its own SLIP limit cycle
+    /// as in a [`GaitChange`], from the first step not yet committed: the step under way
+    /// and the one a planned swing lands in keep their timing and foot points. `to`'s torso
+    /// lean and landing are not used (the walk's are kept). Refused, the walk unchanged,
+    /// when not walking on the SLIP or already stopping, with `steps` 0, or when a step's
+    /// SLIP has no walking cycle.
+    pub fn change_gait(&mut self, to: GaitSpec, steps: usize) -> Result<()> {
+        if self.stopping.is_some() {
+            return Err(ControlError::Model("change of gait: the walk is stopping".into()));
+        }
+        let Some(plan) = self.plan.as_mut() else {
+            return Err(ControlError::Model("change of gait: not walking on the SLIP".into()));
+        };
+        if steps == 0 {
+            return Err(ControlError::BadOption { name: "walk change_gait steps".into(), value: 0.0, expected: "one step or more" });
+        }
+        check_spec(&to)?;
+        let now = self.step as f64 * self.options.dt + plan.t0;
+        let landing = plan.swing.map(|(_, f)| plan.gait.step_at(f.t_start + f.duration + plan.t0 - 1e-6));
+        let kept = plan.gait.step_at(now).max(landing.unwrap_or(0)).max(0);
+        let change = GaitChange { from: *plan.spec(kept), steps };
+        let specs: Vec<GaitSpec> = (1..=steps as i64).map(|j| change.spec(&to, j)).collect();
+        let cycles: Vec<_> = specs.iter().map(|g| (g.slip(self.map.hat_mass), g.speed)).collect();
+        plan.gait = plan.gait.clone().changed_after(kept, &cycles).map_err(|e| ControlError::Model(format!("change of gait after step {kept}: {e}")))?;
+        let last = *plan.specs.last().expect("a walk has a gait");
+        plan.specs.resize(kept as usize + 1, last);
+        plan.specs.extend(specs);
+        self.summary.slip_gait = Some(GaitInfo::of(plan.gait.last()));
+        Ok(())
     }
 
     /// One control step: contact and spring passes, sensing, the phase machine, the

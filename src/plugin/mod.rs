@@ -13,7 +13,7 @@ pub mod stepping;
 pub mod walk;
 
 pub use stepping::{HumanoidPlugin, HumanoidSim, Push, StepTelemetry};
-pub use walk::{WalkTelemetry, WalkerPlugin, WalkerSim};
+pub use walk::{ChangeGait, WalkTelemetry, WalkerPlugin, WalkerSim};
 
 use bevy::prelude::*;
 

@@ -1,7 +1,8 @@
 //! The planar walker inside a user's Bevy app (torso-tracking control, thesis Ch. 5.5).
 //!
-//! [`WalkerPlugin`] adds two systems to the [`GaitSet`] chain in `FixedUpdate`:
-//! * `Step`: one [`Walker::control`] (contact and spring passes, sensing, phase machine,
+//! [`WalkerPlugin`] adds its systems to the [`GaitSet`] chain in `FixedUpdate`:
+//! * `Step`: the [`ChangeGait`] messages sent since the last step ([`Walker::change_gait`]),
+//!   then one [`Walker::control`] (contact and spring passes, sensing, phase machine,
 //!   control model solve, joint torques) and the world's advance;
 //! * `WriteBack`: a [`WalkTelemetry`] message (the step's [`WalkSample`]) and the
 //!   `Transform`s of [`SimBody`] entities named after the model's bodies.
@@ -13,6 +14,7 @@ use bevy::prelude::*;
 
 use super::{GaitPlugin, GaitSet, SimBody, to_transform};
 use crate::control::ControlError;
+use crate::control::gait::GaitSpec;
 use crate::control::walk::{WalkOptions, WalkSample, WalkSummary, Walker};
 use crate::sim::dim2::World;
 
@@ -24,6 +26,9 @@ pub struct WalkerSim {
     pub walker: Walker,
     /// Set when a step failed (blow-up or controller error); stepping stops there.
     pub error: Option<ControlError>,
+    /// Why the last [`ChangeGait`] was refused (the walk kept its gait); cleared by one
+    /// that is taken.
+    pub gait_change_refused: Option<ControlError>,
     last: Option<WalkSample>,
 }
 
@@ -31,7 +36,7 @@ impl WalkerSim {
     /// The model of `o.urdf` standing in a new world, controlled for `o.scenario`.
     pub fn new(o: &WalkOptions) -> crate::control::Result<WalkerSim> {
         let (walker, world) = Walker::new(o)?;
-        Ok(WalkerSim { world, walker, error: None, last: None })
+        Ok(WalkerSim { world, walker, error: None, gait_change_refused: None, last: None })
     }
 
     /// The run's summary so far (`realtime_factor` is not measured here).
@@ -44,6 +49,14 @@ impl WalkerSim {
 #[derive(Message, Debug, Clone, PartialEq)]
 pub struct WalkTelemetry(pub WalkSample);
 
+/// Tells the walker to walk on the gait `to`, changing to it over `steps` steps
+/// ([`Walker::change_gait`]), e.g. a new speed; taken before the next fixed step.
+#[derive(Message, Debug, Clone, Copy, PartialEq)]
+pub struct ChangeGait {
+    pub to: GaitSpec,
+    pub steps: usize,
+}
+
 /// Walking systems for a [`WalkerSim`] resource; adds [`GaitPlugin`] (default rate) unless
 /// it is already added.
 pub struct WalkerPlugin;
@@ -53,10 +66,20 @@ impl Plugin for WalkerPlugin {
         if !app.is_plugin_added::<GaitPlugin>() {
             app.add_plugins(GaitPlugin::default());
         }
-        app.add_message::<WalkTelemetry>().add_systems(
+        app.add_message::<WalkTelemetry>().add_message::<ChangeGait>().add_systems(
             FixedUpdate,
-            (step_walker.in_set(GaitSet::Step), write_back_walker.in_set(GaitSet::WriteBack)).run_if(resource_exists::<WalkerSim>),
+            ((change_walker_gait, step_walker).chain().in_set(GaitSet::Step), write_back_walker.in_set(GaitSet::WriteBack)).run_if(resource_exists::<WalkerSim>),
         );
+    }
+}
+
+fn change_walker_gait(mut sim: ResMut<WalkerSim>, mut asked: MessageReader<ChangeGait>) {
+    for c in asked.read() {
+        let taken = sim.walker.change_gait(c.to, c.steps);
+        if let Err(e) = &taken {
+            eprintln!("gaitlab: change of gait refused: {e}");
+        }
+        sim.gait_change_refused = taken.err();
     }
 }
 
