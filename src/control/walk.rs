@@ -194,6 +194,15 @@
 //!       the 16 walks reach touchdown 20, within 6.7–13.5 mm, at 0.794–0.803 m/s between
 //!       the changes; the 4 others fall three steps into the slowing (at touchdown 15), 3
 //!       of them slowing over 4 steps (`tests/control_gait.rs`: 4 and 5 steps, 6.9 mm).
+//!     - from standing to 1.2 m/s (`examples/speed_up_to_1_2.rs`): on the default gait,
+//!       changed to the 1.0 m/s gait over 5 steps, then at touchdown 8 told to change to
+//!       the 1.2 m/s gait over 4: 30 touchdowns, at 1.2 m/s within 11.0–12.8 mm in each
+//!       step after the first (22.5 mm). Told at touchdown 7, 8, 9, 10 or 12, over 4 steps
+//!       5 of 5 walks reach touchdown 30, over 5 steps 4 and over 8 steps 3. Of the 81
+//!       1.2 m/s settings around it (rest length 1.25–1.27 m × 18–22 kN/m × 0.48–0.52 rad ×
+//!       foot point 100–120 mm) 21 walk to touchdown 40 this way, against 7 begun in motion
+//!       on them; the nearest stays within 12.8 mm of the SLIP from 3 steps after the
+//!       change on (begun in motion, 17.6 mm from the fifth step on). Not 1 cm.
 //!     Tried and not kept: changing back to the starting gait over the same number of
 //!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
 //!       at 1.0 m/s the COM error grew to 11–21 mm.
@@ -210,8 +219,9 @@
 //!     length 1.26 m, 20 kN/m, 0.5 rad, 110 mm: a 0.62 m step every 0.51 s, 117 steps/min,
 //!     84 ms of double stance): 20 steps and on past 60, each through a double stance,
 //!     torso within 0.023 rad, pads 20.2/9.7 mm (under 22.8/13.2), but the COM only within
-//!     26.4 mm of the SLIP (RMS 6.8 mm; with `ky = 100` 38.9 and 24.4 mm at foot point
-//!     120 mm), against the 1 cm (`tests/control_gait.rs`). The COM sags in each
+//!     26.4 mm of the SLIP (RMS 6.8 mm; the 26.4 mm is the second step's, after the start in
+//!     motion, and each step from the fifth on is within 9–21 mm; with `ky = 100` 38.9 and
+//!     24.4 mm at foot point 120 mm), against the 1 cm (`tests/control_gait.rs`). The COM sags in each
 //!     double stance while a knee command is over its 240 N m limit: a knee in 20 % of the
 //!     control steps, the hip in 8 % (10.2 and 6.7 % of the knee and hip commands; medians
 //!     71/38/9 N m, 95th percentiles 260/362/108 N m, 3.3/4.5/1.4 N m/kg, up to 1206 N m).
