@@ -335,10 +335,10 @@ fn on_rigid_contact_the_controller_walks_twenty_steps_at_1_2_m_per_s() {
 #[test]
 fn a_walk_from_standing_changes_to_1_0_m_per_s_and_walks_20_steps_within_1_cm() {
     // The 1.0 m/s gait of `control::walk` (25 kN/m, 0.4 rad, foot point 90 mm), begun from
-    // standing on the default 0.6 m/s gait and changed over 5 steps, each on its own limit
-    // cycle. Measured: 20 steps, COM within 9.3 mm, torso within 0.014 rad.
+    // standing on the default 0.6 m/s gait and changed over 9 steps, each on its own limit
+    // cycle. Measured: 20 steps, COM within 6.4 mm, torso within 0.011 rad.
     let to = GaitSpec { speed: 1.0, stiffness: 25_000.0, leg_angle: 0.4, foot_point: 0.09, ..GaitSpec::default() };
-    let change = walk::GaitChange { from: GaitSpec::default(), steps: 5 };
+    let change = walk::GaitChange { from: GaitSpec::default(), steps: 9 };
     let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking(to, 20).unwrap().starting_from_standing().unwrap();
     let s = walk::run(&o).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
@@ -381,12 +381,36 @@ fn a_walk_speeds_up_and_slows_down_when_told_to() {
     let speed = |a: usize, b: usize| (touchdowns[b - 1].1 - touchdowns[a - 1].1) / (touchdowns[b - 1].0 - touchdowns[a - 1].0);
     let (before, during, after) = (speed(1, 4), speed(8, 12), speed(16, 20));
     assert!((before - 0.6).abs() < 0.02 && (during - 0.8).abs() < 0.02 && (after - 0.6).abs() < 0.02, "{before} / {during} / {after} m/s");
-    // Told to change over no steps, or to a SLIP without a walking cycle: refused, and the
-    // walk keeps its gait.
-    let before = walker.summary().slip_gait;
-    assert!(walker.change_gait(fast, 0).is_err());
+}
+
+#[test]
+fn a_refused_change_of_gait_leaves_the_walk_as_it_was() {
+    // Two walkers in step; one is told, after a second, to change over 0 steps, over too
+    // many, and to a SLIP without a walking cycle (0.9 m/s, 27.5 kN/m, 0.375 rad). Each is
+    // refused, and the two walk the same to the end.
+    let o = WalkOptions::walk(GaitSpec::default(), 4).unwrap();
+    let ((mut a, mut wa), (mut b, mut wb)) = (walk::Walker::new(&o).unwrap(), walk::Walker::new(&o).unwrap());
     let gap = GaitSpec { speed: 0.9, stiffness: 27_500.0, leg_angle: 0.375, ..GaitSpec::default() };
-    let e = walker.change_gait(gap, 1).unwrap_err().to_string();
-    assert!(e.contains("change of gait after step") && e.contains("no limit cycle"), "{e}");
-    assert_eq!(walker.summary().slip_gait, before);
+    let fast = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
+    let mut steps = 0;
+    loop {
+        if steps == 1000 {
+            assert!(b.change_gait(fast, 0).is_err() && b.change_gait(fast, walk::MAX_CHANGE_STEPS + 1).is_err());
+            let e = b.change_gait(gap, 1).unwrap_err().to_string();
+            assert!(e.contains("change of gait after step") && e.contains("no limit cycle"), "{e}");
+        }
+        let (sa, sb) = (a.control(&mut wa).unwrap(), b.control(&mut wb).unwrap());
+        assert_eq!(sa, sb, "control step {steps}");
+        let Some(_) = sa else { break };
+        wa.advance().unwrap();
+        wb.advance().unwrap();
+        a.advanced();
+        b.advanced();
+        steps += 1;
+        if steps as f64 * o.dt >= o.duration_s {
+            break;
+        }
+    }
+    assert!(steps > 2000, "{steps} control steps");
+    assert_eq!(a.summary().steps_completed, 4);
 }

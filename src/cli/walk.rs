@@ -140,7 +140,9 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             let gait_change = match a.start_speed {
                 None => None,
                 Some(v) if !(v.is_finite() && v > 0.0) => anyhow::bail!("--start-speed {v}: must be a positive speed in m/s"),
-                Some(_) if a.change_steps == 0 => anyhow::bail!("--change-steps 0: a change of speed takes one step or more"),
+                Some(_) if !(1..=walk::MAX_CHANGE_STEPS).contains(&a.change_steps) => {
+                    anyhow::bail!("--change-steps {}: a change of speed takes 1 to {} steps", a.change_steps, walk::MAX_CHANGE_STEPS)
+                }
                 Some(speed) => {
                     let slip = if a.start_on_default_slip { GaitSpec { torso_lean: spec.torso_lean, landing_toe_down: spec.landing_toe_down, ..GaitSpec::default() } } else { spec };
                     Some(GaitChange { from: GaitSpec { speed, ..slip }, steps: a.change_steps })

@@ -70,7 +70,10 @@ pub struct SlipGait {
 /// The cycles last searched in this process, by parameters and speed: a search integrates
 /// the SLIP many times (0.1–0.2 s), and a walk asks for its gait up to three times (its
 /// duration, its start's plan and the runner).
-static FOUND: Mutex<Vec<((SlipParams, u64), CycleStep)>> = Mutex::new(Vec::new());
+static FOUND: Mutex<Vec<(CycleKey, CycleStep)>> = Mutex::new(Vec::new());
+/// Parameters, speed and the section point a search began from (a continuation can find
+/// another family of cycles than the grid search).
+type CycleKey = (SlipParams, u64, Option<[u64; 3]>);
 const FOUND_KEPT: usize = 16;
 
 /// The reference at one instant, in model legs and world coordinates.
@@ -89,7 +92,7 @@ impl CycleStep {
     /// The walking limit cycle of `params` at `speed` (m/s), from this process's last
     /// searches if it is among them, else searched from the section point `near` if given.
     fn of(params: &SlipParams, speed: f64, near: Option<[f64; 3]>) -> Result<CycleStep, ReducedError> {
-        let key = (*params, speed.to_bits());
+        let key = (*params, speed.to_bits(), near.map(|z| z.map(f64::to_bits)));
         if let Some(c) = FOUND.lock().ok().and_then(|f| f.iter().find(|(k, _)| *k == key).map(|(_, c)| c.clone())) {
             return Ok(c);
         }
@@ -175,14 +178,15 @@ impl SlipGait {
         Ok(SlipGait { base: CycleStep::of(params, speed, None)?, later: Vec::new(), x0, first })
     }
 
-    /// This gait changed: steps 1, 2, … walk on the limit cycles of these `(params, speed)`
-    /// in turn, and the last goes on. Each cycle is searched from the one before it, so a
-    /// change in small steps follows one family of cycles.
+    /// This gait changed (any earlier change replaced): steps 1, 2, … walk on the limit
+    /// cycles of these `(params, speed)` in turn, and the last goes on. Each cycle is
+    /// searched from the one before it (the grid search if that fails), so a change in
+    /// small steps keeps to one family of cycles where it can.
     pub fn then(self, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
         self.changed_after(0, cycles)
     }
 
-    /// This gait with steps up to `n` kept and steps `n + 1`, `n + 2`, … on these cycles in
+    /// This gait with steps up to `max(n, 0)` kept and the steps after on these cycles in
     /// turn, as [`SlipGait::then`]: a change of gait during a walk.
     pub fn changed_after(mut self, n: i64, cycles: &[(SlipParams, f64)]) -> Result<SlipGait, ReducedError> {
         let keep = n.max(0) as usize;
@@ -207,7 +211,8 @@ impl SlipGait {
         self.later.last().map_or((self.base.period(), self.base.length()), |l| (l.start.0 + l.cycle.period(), l.start.1 + l.cycle.length()))
     }
 
-    /// Step period and length of step 0's cycle (and of every step for a periodic gait).
+    /// Step period and length of step 0's cycle: of every step for a periodic gait, of the
+    /// steps before the change for a changed one ([`SlipGait::step_start`] has the rest).
     pub fn period(&self) -> f64 {
         self.base.period()
     }
@@ -240,13 +245,14 @@ impl SlipGait {
     /// The step that gait time `t` falls in.
     pub fn step_at(&self, t: f64) -> i64 {
         let b = &self.base;
-        if self.later.is_empty() || t < b.period() {
+        // NaN or before step 1 (or periodic): on the base cycle.
+        if self.later.is_empty() || !(t >= b.period()) {
             return (t / b.period()).floor() as i64;
         }
         // Steps 1 to i start at or before t.
         let i = self.later.partition_point(|l| l.start.0 <= t);
         let l = &self.later[i - 1];
-        if i < self.later.len() { i as i64 } else { i as i64 + ((t - l.start.0) / l.cycle.period()).floor() as i64 }
+        if i < self.later.len() { i as i64 } else { (i as i64).saturating_add(((t - l.start.0) / l.cycle.period()).floor() as i64) }
     }
 
     /// Start time and stance foot x (on the ground) of step `n`.
@@ -436,10 +442,14 @@ mod tests {
         assert!((g.last().length() / g.last().period() - 0.8).abs() < 1e-6);
         // Steps 0, 1 and 2 are one step each of 0.6, 0.7 and 0.8 m/s.
         let lengths: Vec<f64> = (0..4).map(|n| g.step_start(n + 1).1 - g.step_start(n).1).collect();
-        for (l, c) in lengths.iter().zip([&g.base, &*g.later[0].cycle, &*g.later[1].cycle, g.last()]) {
-            assert!((l - c.length()).abs() < 1e-12);
-        }
         assert!(lengths[0] < lengths[1] && lengths[1] < lengths[2], "{lengths:?}");
+        // Each step's mass goes one of its own cycle's step lengths (the sampled reference,
+        // carried part included, which is zero at the step's end).
+        for n in 0..4 {
+            let ((t0, _), (t1, _)) = (g.step_start(n), g.step_start(n + 1));
+            let moved = g.sample(t1 - 1e-9).com[0] - g.sample(t0).com[0];
+            assert!((moved - lengths[n as usize]).abs() < 1e-6, "step {n}: {moved} against {}", lengths[n as usize]);
+        }
         // From step 3 on it is the 0.8 m/s gait exactly, laid at step 3's foot with the
         // legs of an odd step.
         let (t3, x3) = g.step_start(3);
@@ -480,9 +490,16 @@ mod tests {
         assert!((0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-6 && (a.vel[j] - b.vel[j]).abs() < 1e-5 && (a.acc[j] - b.acc[j]).abs() < 1e-3), "{a:?} / {b:?}");
         assert!((h.step_start(7).1 - h.step_start(6).1 - h.base.length()).abs() < 1e-12);
         assert!((h.last().length() / h.last().period() - 0.6).abs() < 1e-6);
-        // Changing after step 1 drops the later steps of the first change.
+        // Changing after step 1 drops the later steps of the first change: from step 3 on
+        // (after step 2's carried part) it is the 0.8 m/s gait laid at step 3.
         let early = g.changed_after(1, &[(to, 0.8)]).unwrap();
-        assert!((early.step_start(3).1 - early.step_start(2).1 - early.last().length()).abs() < 1e-12);
-        assert_eq!(early.later.len(), 2);
+        let (t3, x3) = early.step_start(3);
+        let laid = SlipGait { x0: x3, first: 1, ..SlipGait::new(&to, 0.8, 0, 0.0).unwrap() };
+        for i in 0..50 {
+            let tau = 2.0 * laid.period() * i as f64 / 50.0;
+            let (a, b) = (early.sample(t3 + tau), laid.sample(tau));
+            assert!((0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-9 && (a.vel[j] - b.vel[j]).abs() < 1e-9), "tau {tau}: {a:?} / {b:?}");
+        }
+        assert!(early.step_at(f64::NAN) <= 0 && early.step_at(f64::INFINITY) > 3);
     }
 }

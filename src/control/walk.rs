@@ -176,15 +176,17 @@
 //!       of 15 walks walk and stop without falling, within 4.7–14.7 mm, 7 of them standing
 //!       still within the second after the stop (under 1 cm/s) and the other 6 still
 //!       settling at 1.0–2.7 cm/s (`tests/control_stop.rs`: 2 change steps, 10 steps).
-//!     - to 1.0 m/s at 25 kN/m, 0.4 rad, 90 mm: from standing, 20 steps within 1 cm over 5,
-//!       9 and 10 change steps (9.3, 5.6 and 6.5 mm; `tests/control_gait.rs`: 5), falls
-//!       after 2–8 steps over 2, 3 and 7, and over 4, 6 and 8 a step's SLIP has no walking
-//!       cycle and the walk is refused, naming the step (on the straight path the cycles
-//!       stop near 0.93–1.0 m/s: at 26 kN/m and 0.42 rad they exist at 0.85–0.9 and at
-//!       1.05 m/s, none between). Stopping after 16 steps: stands over 10 change steps,
-//!       stops still moving (3 cm/s) over 9, falls in the stop over 5. Begun in motion,
-//!       over 5 and 9 steps (10.7 and 19.9 mm) it walks 20 steps, over 2, 3, 7 and 10 it
-//!       falls after 3–14: the 1.0 m/s gait itself is the fragile part.
+//!     - to 1.0 m/s at 25 kN/m, 0.4 rad, 90 mm: from standing, 20 steps within 1 cm over 5
+//!       and 9 change steps (9.7 and 6.4 mm; `tests/control_gait.rs`: 9), over 10 within
+//!       14.8 mm; falls after 2–7 steps over 2, 3 and 7; over 4, 6 and 8 a step's SLIP has
+//!       no walking cycle and the walk is refused, naming the step (on the straight path
+//!       the cycles stop: followed by continuation in 5 mm/s steps at 26 kN/m and 0.42 rad,
+//!       they end at 0.950 m/s, their mid-stance height falling from 1.233 m at 0.885 m/s to
+//!       1.221 m, and resume at 1.010 m/s on a taller family, 1.255 m; none between).
+//!       Stopping after 16 steps: stands over 9 and 10 change steps, over 5 stops still
+//!       moving at 1.4 cm/s. Begun in motion, over 5, 9 and 10 steps it walks 20 steps (7.0,
+//!       20.9 and 12.4 mm), over 2, 3 and 7 it falls after 3–12: the 1.0 m/s gait itself is
+//!       the fragile part.
 //!     - to the 1.2 m/s gait below: every change over 3–12 steps crosses SLIPs without a
 //!       walking cycle (0.96 m/s, 26 kN/m, 0.42 rad among them); over 4 it falls after 2.
 //!     - during a walk ([`Walker::change_gait`], the plugin's `ChangeGait` message): the
@@ -196,13 +198,17 @@
 //!       of them slowing over 4 steps (`tests/control_gait.rs`: 4 and 5 steps, 6.9 mm).
 //!     - from standing to 1.2 m/s (`examples/speed_up_to_1_2.rs`): on the default gait,
 //!       changed to the 1.0 m/s gait over 5 steps, then at touchdown 8 told to change to
-//!       the 1.2 m/s gait over 4: 30 touchdowns, at 1.2 m/s within 11.0–12.8 mm in each
-//!       step after the first (22.5 mm). Told at touchdown 7, 8, 9, 10 or 12, over 4 steps
-//!       5 of 5 walks reach touchdown 30, over 5 steps 4 and over 8 steps 3. Of the 81
+//!       the 1.2 m/s gait over 4: 30 touchdowns, at 1.2 m/s within 6.8–21.7 mm per step.
+//!       Told at touchdown 7, 8, 9, 10 or 12, over 4 steps 5 of 5 walks reach touchdown 30
+//!       (within 18.8–22.0 mm after the change), over 5 steps 2 and over 8 steps 3. Of the 81
 //!       1.2 m/s settings around it (rest length 1.25–1.27 m × 18–22 kN/m × 0.48–0.52 rad ×
-//!       foot point 100–120 mm) 21 walk to touchdown 40 this way, against 7 begun in motion
-//!       on them; the nearest stays within 12.8 mm of the SLIP from 3 steps after the
-//!       change on (begun in motion, 17.6 mm from the fifth step on). Not 1 cm.
+//!       foot point 100–120 mm) 22 walk to touchdown 40 this way, against 7 begun in motion
+//!       on them; the nearest stays within 13.5 mm of the SLIP from 3 steps after the
+//!       change on (1.25 m, 20 kN/m, 0.48 rad, 120 mm; begun in motion, the nearest is
+//!       17.6 mm from the fifth step on). Not 1 cm; stiffer COM loops on this path (`kx`
+//!       100/400, `dx` 20/40, `ky` 400/900, `dy` 40/60, the 15 other combinations, measured
+//!       before a landing foot took its stance step's foot point) made it worse: 12 fell, 3
+//!       walked at 21.1–25.5 mm.
 //!     Tried and not kept: changing back to the starting gait over the same number of
 //!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
 //!       at 1.0 m/s the COM error grew to 11–21 mm.
@@ -474,6 +480,10 @@ pub struct GaitChange {
     pub steps: usize,
 }
 
+/// The most steps a change of gait is spread over (each is one limit-cycle search).
+pub const MAX_CHANGE_STEPS: usize = 100;
+const CHANGE_STEPS_EXPECTED: &str = "a whole number of steps from 1 to 100";
+
 impl GaitChange {
     /// The gait of step `n` of a walk on `to`.
     fn spec(&self, to: &GaitSpec, n: i64) -> GaitSpec {
@@ -523,8 +533,8 @@ impl Default for WalkOptions {
 
 impl WalkOptions {
     /// Walking `steps` steps on the SLIP gait `spec` ([`Scenario::Walk`]) with
-    /// [`Gains::walking`], from a start already moving: `steps` SLIP step periods and
-    /// 0.1 s.
+    /// [`Gains::walking`], from a start already moving: `steps` SLIP steps (of the change
+    /// of gait, if any) and 0.1 s.
     pub fn walk(spec: GaitSpec, steps: usize) -> Result<Self> {
         WalkOptions::default().walking(spec, steps)
     }
@@ -1034,7 +1044,7 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                     t_lo - t0,
                     t_td - t_lo,
                     [x_lo - fp, geo.ankle_height - geo.depth, flat_angle],
-                    [x_td - fp, geo.ankle_height - SWING_LANDING_DEPTH, plan.landing_angle(flat_angle)],
+                    [x_td - plan.spec(1).foot_point, geo.ankle_height - SWING_LANDING_DEPTH, plan.landing_angle(flat_angle)],
                     SWING_CLEARANCE,
                 );
                 swing = Some((k, fs));
@@ -1134,8 +1144,8 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
     let Some(change) = o.gait_change else {
         return Ok((vec![spec], spec_gait(&spec, map)?));
     };
-    if change.steps == 0 {
-        return Err(ControlError::BadOption { name: "walk gait_change steps".into(), value: 0.0, expected: "one step or more" });
+    if !(1..=MAX_CHANGE_STEPS).contains(&change.steps) {
+        return Err(ControlError::BadOption { name: "walk gait_change steps".into(), value: change.steps as f64, expected: CHANGE_STEPS_EXPECTED });
     }
     let specs: Vec<GaitSpec> = (0..=change.steps as i64).map(|n| change.spec(&spec, n)).collect();
     // One step's cycle at a time, each searched from the one before, so a missing cycle
@@ -1333,21 +1343,21 @@ impl Walker {
         self.summary.fell || self.summary.stop_reason.is_some()
     }
 
-    /// Changes the walk's gait to `to` over `steps` steps, each on its own SLIP limit cycle
+    /// Changes the walk's gait to `to` over `steps` (1 to [`MAX_CHANGE_STEPS`]) steps, each on its own SLIP limit cycle
     /// as in a [`GaitChange`], from the first step not yet committed: the step under way
     /// and the one a planned swing lands in keep their timing and foot points. `to`'s torso
     /// lean and landing are not used (the walk's are kept). Refused, the walk unchanged,
-    /// when not walking on the SLIP or already stopping, with `steps` 0, or when a step's
+    /// when not walking on the SLIP or stopping, with `steps` out of range, or when a step's
     /// SLIP has no walking cycle.
     pub fn change_gait(&mut self, to: GaitSpec, steps: usize) -> Result<()> {
-        if self.stopping.is_some() {
-            return Err(ControlError::Model("change of gait: the walk is stopping".into()));
+        if self.stopping.is_some() || self.stopped() {
+            return Err(ControlError::Model("change of gait: the walk is stopping or has stopped".into()));
         }
         let Some(plan) = self.plan.as_mut() else {
             return Err(ControlError::Model("change of gait: not walking on the SLIP".into()));
         };
-        if steps == 0 {
-            return Err(ControlError::BadOption { name: "walk change_gait steps".into(), value: 0.0, expected: "one step or more" });
+        if !(1..=MAX_CHANGE_STEPS).contains(&steps) {
+            return Err(ControlError::BadOption { name: "walk change_gait steps".into(), value: steps as f64, expected: CHANGE_STEPS_EXPECTED });
         }
         check_spec(&to)?;
         let now = self.step as f64 * self.options.dt + plan.t0;
@@ -1507,7 +1517,8 @@ impl Walker {
                         let (t_td, foot) = p.gait.next_touchdown(tg, leg);
                         let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
-                        let mut land = foot - p.spec(p.gait.step_at(t_td)).foot_point;
+                        // The landing foot is the next step's stance foot: that step's foot point.
+                        let mut land = foot - p.spec(p.gait.step_at(t_td) + 1).foot_point;
                         if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
                             // The stopping step puts its foot's centre at the FPE (or the capture
                             // point) of the SLIP's touchdown state, each evaluated for the
