@@ -1343,9 +1343,10 @@ impl Walker {
         self.summary.fell || self.summary.stop_reason.is_some()
     }
 
-    /// Changes the walk's gait to `to` over `steps` (1 to [`MAX_CHANGE_STEPS`]) steps, each on its own SLIP limit cycle
-    /// as in a [`GaitChange`], from the first step not yet committed: the step under way
-    /// and the one a planned swing lands in keep their timing and foot points. `to`'s torso
+    /// Changes the walk's gait to `to` over `steps` (1 to [`MAX_CHANGE_STEPS`]) steps, each
+    /// on its own SLIP limit cycle as in a [`GaitChange`], from the first step not yet
+    /// committed: the step under way and the one a planned swing lands in keep their
+    /// timing and foot points. `to`'s torso
     /// lean and landing are not used (the walk's are kept). Refused, the walk unchanged,
     /// when not walking on the SLIP or stopping, with `steps` out of range, or when a step's
     /// SLIP has no walking cycle.
