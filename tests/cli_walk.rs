@@ -88,6 +88,11 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     assert!((swing + gait["double_stance_s"].as_f64().unwrap() - period).abs() < 1e-9);
     assert_eq!(json["steps_completed"], 5, "{json}");
     assert_eq!(json["fell"], false);
+    // The COM error step by step: one entry per touchdown and one for the step before the
+    // first, their largest the walk's.
+    let by_step: Vec<f64> = json["max_com_tracking_error_by_step_m"].as_array().unwrap().iter().map(|e| e.as_f64().unwrap()).collect();
+    assert_eq!(by_step.len(), 6, "{by_step:?}");
+    assert_eq!(by_step.iter().fold(0.0f64, |m, e| m.max(*e)), json["max_com_tracking_error_m"].as_f64().unwrap());
     // At 1.2 m/s the walk falls, and says so.
     let out = gaitlab().args(["walk", "--steps", "20", "--speed", "1.2", "--json"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

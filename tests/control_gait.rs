@@ -264,10 +264,17 @@ fn walks_twenty_steps_at_1_2_m_per_s_on_the_volumetric_pads_but_not_within_1_cm(
     // 110 mm, near the forefoot pad: a 0.62 m step every 0.51 s, 117 steps/min). Measured:
     // 20 steps and on past 60, COM within 26.4 mm (RMS 6.8 mm) — the issue asks for 1 cm:
     // the COM sags while a knee command exceeds its 240 N m limit (in 20 % of the control
-    // steps, mostly the trailing knee in double stance), see `control::walk`.
+    // steps, mostly the trailing knee in double stance), see `control::walk`. The 26.4 mm
+    // is the second step's, after the start in motion; from the fifth step on each step is
+    // within 9–16 mm.
     let spec = GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 20_000.0, leg_angle: 0.5, foot_point: 0.11, ..GaitSpec::default() };
     let s = walk::run(&WalkOptions::walk(spec, 20).unwrap()).unwrap();
     assert_walked_twenty_steps_within(&s, 0.03);
+    let by_step = &s.max_com_tracking_error_by_step_m;
+    assert_eq!(by_step.len(), s.steps_completed + 1);
+    assert_eq!(by_step.iter().fold(0.0f64, |m, e| m.max(*e)), s.max_com_tracking_error_m);
+    assert_eq!(by_step[1], s.max_com_tracking_error_m, "{by_step:?}");
+    assert!(by_step[4..].iter().all(|&e| e > 0.005 && e < 0.02), "{by_step:?}");
     let g = s.slip_gait.unwrap();
     assert!((g.step_length_m / g.step_period_s - 1.2).abs() < 1e-6);
 }

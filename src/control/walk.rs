@@ -226,7 +226,8 @@
 //!     84 ms of double stance): 20 steps and on past 60, each through a double stance,
 //!     torso within 0.023 rad, pads 20.2/9.7 mm (under 22.8/13.2), but the COM only within
 //!     26.4 mm of the SLIP (RMS 6.8 mm; the 26.4 mm is the second step's, after the start in
-//!     motion, and each step from the fifth on is within 9–21 mm; with `ky = 100` 38.9 and
+//!     motion, and each step from the fifth on is within 9–21 mm over 40 steps,
+//!     `max_com_tracking_error_by_step_m` of the summary; with `ky = 100` 38.9 and
 //!     24.4 mm at foot point 120 mm), against the 1 cm (`tests/control_gait.rs`). The COM sags in each
 //!     double stance while a knee command is over its 240 N m limit: a knee in 20 % of the
 //!     control steps, the hip in 8 % (10.2 and 6.7 % of the knee and hip commands; medians
@@ -616,6 +617,9 @@ pub struct WalkSummary {
     pub single_stance_s: f64,
     /// HAT COM against the reference COM (the thesis tracks the torso COM).
     pub max_com_tracking_error_m: f64,
+    /// The largest COM error of each step: entry 0 from the start to the first touchdown,
+    /// entry k from touchdown k to the next; the last is the step under way.
+    pub max_com_tracking_error_by_step_m: Vec<f64>,
     pub rms_com_tracking_error_m: f64,
     pub max_torso_error_rad: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
@@ -1286,6 +1290,7 @@ impl Walker {
             double_stance_phases: 1,
             single_stance_s: 0.0,
             max_com_tracking_error_m: 0.0,
+            max_com_tracking_error_by_step_m: vec![0.0],
             rms_com_tracking_error_m: 0.0,
             max_torso_error_rad: 0.0,
             peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
@@ -1543,6 +1548,7 @@ impl Walker {
             Transition::Touchdown(lead) => {
                 s.double_stance_phases += 1;
                 s.steps_completed += 1;
+                s.max_com_tracking_error_by_step_m.push(0.0);
                 *swing_plan = None;
                 if let Some(p) = plan.as_mut() {
                     p.swing = None;
@@ -1665,6 +1671,9 @@ impl Walker {
         }
         let err = ((pos[0] - target.com[0]).powi(2) + (pos[1] - target.com[1]).powi(2)).sqrt();
         s.max_com_tracking_error_m = s.max_com_tracking_error_m.max(err);
+        if let Some(step) = s.max_com_tracking_error_by_step_m.last_mut() {
+            *step = step.max(err);
+        }
         s.max_torso_error_rad = s.max_torso_error_rad.max((pos[2] - target.theta0).abs());
         *sq += err * err;
         *nsq += 1;
