@@ -15,9 +15,21 @@ fn gait() -> SlipGait {
 #[test]
 fn reference_acceleration_is_the_derivative_of_its_velocity() {
     let g = gait();
+    differentiates(&g, 3.0 * g.period(), 300);
+    // The same across a change of gait (0.6 → 0.7 → 0.8 m/s, spread 0.3 → 0.35 rad),
+    // the part each new cycle carries over included.
+    let spec = GaitSpec::default();
+    let to = |speed: f64, leg_angle: f64| (GaitSpec { speed, leg_angle, ..spec }.slip(54.24), speed);
+    let changed = gait().then(&[to(0.7, 0.325), to(0.8, 0.35)]).unwrap();
+    differentiates(&changed, changed.step_start(4).0, 400);
+}
+
+/// Over `n` instants of `span`, the reference's acceleration is its velocity's derivative
+/// and the velocity its position's (central differences).
+fn differentiates(g: &SlipGait, span: f64, n: usize) {
     let h = 1e-5;
-    for i in 0..300 {
-        let t = 3.0 * g.period() * i as f64 / 300.0 + 1e-3;
+    for i in 0..n {
+        let t = span * i as f64 / n as f64 + 1e-3;
         let (a, b, c) = (g.sample(t - h), g.sample(t), g.sample(t + h));
         for j in 0..2 {
             let fd = (c.vel[j] - a.vel[j]) / (2.0 * h);

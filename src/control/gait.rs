@@ -419,20 +419,8 @@ mod tests {
                 assert!((a.acc[j] - b.acc[j]).abs() < 1e-3, "step {n} axis {j}: {a:?} / {b:?}");
             }
         }
-        // Within the steps, the acceleration is the velocity's derivative and the velocity
-        // the position's (central differences), carried part included.
-        let (end, _) = g.step_start(4);
-        let h = 1e-5;
-        for i in 0..400 {
-            let t = end * i as f64 / 400.0 + 1e-3;
-            let (a, b, c) = (g.sample(t - h), g.sample(t), g.sample(t + h));
-            for j in 0..2 {
-                let dv = (c.vel[j] - a.vel[j]) / (2.0 * h);
-                assert!((dv - b.acc[j]).abs() < 0.05, "t {t} axis {j}: acc {} but dv/dt {dv}", b.acc[j]);
-                let dx = (c.com[j] - a.com[j]) / (2.0 * h);
-                assert!((dx - b.vel[j]).abs() < 1e-4, "t {t} axis {j}: vel {} but dx/dt {dx}", b.vel[j]);
-            }
-        }
+        // Within the steps the derivatives agree too: `tests/control_gait.rs` checks them by
+        // central differences on this change as on the periodic gait.
     }
 
     #[test]
