@@ -37,6 +37,13 @@ fn one_step_writes_json_grf_csv_and_recording() {
         assert!(median <= p95 && p95 <= max && max > 0.0, "{kind}: {t}");
         assert!((t["p95_nm_per_kg"].as_f64().unwrap() * weight / 9.81 - p95).abs() < 1e-9, "{kind}: {t}");
         assert!(t["human_walking_peak_nm_per_kg"].as_f64().unwrap() > 0.0);
+        // The same by phase: each control step of each leg in exactly one phase. One step
+        // from standing stands, steps (single stance and swing) and stops (double stance).
+        let phases = json["joint_torques_by_phase"].as_object().unwrap();
+        assert_eq!(phases.keys().collect::<Vec<_>>(), ["double_stance_leading", "double_stance_trailing", "single_stance", "standing", "swing"]);
+        let counted: u64 = phases.values().map(|p| p[kind]["control_steps"].as_u64().unwrap()).sum();
+        assert_eq!(counted, t["control_steps"].as_u64().unwrap(), "{kind}");
+        assert_eq!(phases["swing"][kind]["control_steps"], phases["single_stance"][kind]["control_steps"]);
     }
     // Pad compression stays inside the physical pads of Sec. 4.4: a 22.8 mm thick heel
     // pad and a 13.2 mm metatarsal pad.
@@ -231,4 +238,21 @@ fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
     for ((name, v), (_, h)) in volumetric.iter().zip(&hc) {
         assert!(*v < 0.5 * h, "{name}: volumetric {v} m against Hunt–Crossley {h} m");
     }
+}
+
+#[test]
+fn without_json_the_torques_are_tabled_by_phase_beside_human_walking() {
+    // Quiet standing: one row for the whole walk and one for the only phase, standing, the
+    // same numbers; then the human peaks (Winter's 1.0, 1.0, 1.5 N m/kg).
+    let out = gaitlab().args(["walk", "--steps", "0", "--seconds", "0.5"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let row = |name: &str| -> Vec<f64> {
+        let line = text.lines().find(|l| l.trim_start().starts_with(name)).unwrap_or_else(|| panic!("no row {name}: {text}"));
+        line.trim_start()[name.len()..].split_whitespace().map(|x| x.parse().unwrap()).collect()
+    };
+    assert_eq!(row("whole walk").len(), 3);
+    assert_eq!(row("whole walk"), row("standing"));
+    assert_eq!(row("human walking peak"), [1.0, 1.0, 1.5]);
+    assert!(!text.contains("single_stance  "), "{text}");
 }

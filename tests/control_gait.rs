@@ -4,7 +4,10 @@
 use gaitlab::control::feedback;
 use gaitlab::control::gait::{GaitSpec, SlipGait};
 use gaitlab::control::swing::FootSwing;
+use gaitlab::control::phase::Phase;
+use gaitlab::control::torques::TorqueStats;
 use gaitlab::control::walk::{self, Scenario, WalkOptions};
+use std::collections::BTreeMap;
 use nalgebra::Point3;
 
 fn gait() -> SlipGait {
@@ -211,14 +214,24 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     let (t_from, t_to) = (2.0 * period, 19.0 * period);
     let (mut fz, mut n) = (0.0, 0usize);
     let mut commanded: [Vec<f64>; 3] = Default::default();
+    // The same by what each leg was doing, classified here from the sample's phase.
+    let mut by_phase: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
     let s = walk::run_with(&o, |_, x| {
         if x.t >= t_from && x.t < t_to {
             fz += x.loads[0] + x.loads[1];
             n += 1;
         }
-        for leg in x.tau {
+        for (k, leg) in x.tau.into_iter().enumerate() {
+            let phase = match x.phase {
+                Phase::Single { stance } if stance == k => "single_stance",
+                Phase::Single { .. } => "swing",
+                Phase::Double { leading: None } => "standing",
+                Phase::Double { leading: Some(l) } if l == k => "double_stance_leading",
+                Phase::Double { .. } => "double_stance_trailing",
+            };
             for (j, tau) in leg.into_iter().enumerate() {
                 commanded[j].push(tau.abs());
+                by_phase.entry(phase).or_default()[j].push(tau.abs());
             }
         }
     })
@@ -226,19 +239,40 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     assert_walked_twenty_steps_on_the_pads(&s);
     let mean = fz / n as f64;
     assert!((mean / s.body_weight_n - 1.0).abs() < 0.01, "mean vertical GRF {mean} N, weight {} N", s.body_weight_n);
-    assert_torque_statistics_match(&s, commanded);
+    assert_torque_statistics_match(&s.joint_torques, s.body_weight_n, commanded);
+    // Bounded: 95 % of the commands within the effort limits (measured at the default gait:
+    // 95th percentiles 117, 163 and 106 N m, 1.5, 2.0 and 1.3 N m/kg).
+    for (kind, limit) in ["hip", "knee", "ankle"].into_iter().zip(effort_limits()) {
+        assert!(s.joint_torques[kind].p95_nm < limit, "{kind}: {:?}", s.joint_torques[kind]);
+    }
+    // By phase: a walk begun in motion never stands, and every phase of walking is there.
+    assert_eq!(s.joint_torques_by_phase.keys().map(String::as_str).collect::<Vec<_>>(), by_phase.keys().copied().collect::<Vec<_>>());
+    assert_eq!(by_phase.keys().copied().collect::<Vec<_>>(), ["double_stance_leading", "double_stance_trailing", "single_stance", "swing"]);
+    for (phase, commanded) in by_phase {
+        assert_torque_statistics_match(&s.joint_torques_by_phase[phase], s.body_weight_n, commanded);
+    }
+    // Where the torques are: a swinging leg's ankle moves only its foot (measured: 95th
+    // percentile 2 N m, against 111 N m in single stance), and the trailing knee of a
+    // double stance carries the most (228 N m, single stance 121 N m).
+    let p95 = |phase: &str, kind: &str| s.joint_torques_by_phase[phase][kind].p95_nm;
+    assert!(p95("swing", "ankle") < 0.1 * p95("single_stance", "ankle"));
+    assert!(p95("double_stance_trailing", "knee") > p95("single_stance", "knee"));
+}
+
+/// The URDF's effort limits of one leg's hip, knee and ankle (both legs have the same).
+fn effort_limits() -> [f64; 3] {
+    let (model, _, map) = walk::load_model(&WalkOptions::default()).unwrap();
+    [0, 1, 2].map(|j| model.bodies.iter().find(|b| b.joint.name == map.actuated[j]).and_then(|b| b.joint.effort).expect("an actuated joint with an effort limit"))
 }
 
 /// The summary's torque statistics against the commanded torques of every sample, sorted
 /// here: nearest-rank quantiles (the summary's are to its 1 N m bins, never below), the
 /// largest, per kg of body mass; the commands over the limit are those the world cut.
-fn assert_torque_statistics_match(s: &walk::WalkSummary, mut commanded: [Vec<f64>; 3]) {
-    let body_mass = s.body_weight_n / 9.81;
-    // The URDF's effort limits of one leg's hip, knee and ankle (both legs have the same).
-    let (model, _, map) = walk::load_model(&WalkOptions::default()).unwrap();
-    let limits = [0, 1, 2].map(|j| model.bodies.iter().find(|b| b.joint.name == map.actuated[j]).and_then(|b| b.joint.effort).expect("an actuated joint with an effort limit"));
+fn assert_torque_statistics_match(stats: &BTreeMap<String, TorqueStats>, body_weight_n: f64, mut commanded: [Vec<f64>; 3]) {
+    let body_mass = body_weight_n / 9.81;
+    let limits = effort_limits();
     for (j, kind) in ["hip", "knee", "ankle"].into_iter().enumerate() {
-        let t = &s.joint_torques[kind];
+        let t = &stats[kind];
         let v = &mut commanded[j];
         v.sort_by(f64::total_cmp);
         assert_eq!(t.control_steps as usize, v.len(), "{kind}");
@@ -251,11 +285,6 @@ fn assert_torque_statistics_match(s: &walk::WalkSummary, mut commanded: [Vec<f64
         assert!((t.p95_nm_per_kg - t.p95_nm / body_mass).abs() < 1e-9 * t.p95_nm.max(1.0), "{kind}");
         let over = v.iter().filter(|&&x| x > limits[j]).count() as f64 / v.len() as f64;
         assert!((t.over_limit_fraction - over).abs() < 1e-12, "{kind}: {} against {over}", t.over_limit_fraction);
-    }
-    // Bounded: 95 % of the commands within the effort limits (measured at the default gait:
-    // 95th percentiles 117, 163 and 106 N m, 1.5, 2.0 and 1.3 N m/kg).
-    for (kind, limit) in ["hip", "knee", "ankle"].into_iter().zip(limits) {
-        assert!(s.joint_torques[kind].p95_nm < limit, "{kind}: {:?}", s.joint_torques[kind]);
     }
 }
 

@@ -248,7 +248,24 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             None
         }
     });
-    a.output.print(&WalkReport { summary: &summary, grf_comparison })
+    a.output.print(&WalkReport { summary: &summary, grf_comparison })?;
+    if !a.output.json {
+        print!("{}", torque_table(&summary));
+    }
+    Ok(())
+}
+
+/// The commanded torques' 95th percentiles by phase and joint kind (N m per kg, beside
+/// human walking's peaks), the lines a reader compares with the thesis's human ranges.
+fn torque_table(s: &gaitlab::control::walk::WalkSummary) -> String {
+    let kinds = gaitlab::control::torques::JOINT_KINDS;
+    let mut out = String::from("\ncommanded torque, 95th percentile (N m/kg)   hip   knee  ankle\n");
+    let rows = std::iter::once(("whole walk", &s.joint_torques)).chain(s.joint_torques_by_phase.iter().map(|(p, t)| (p.as_str(), t)));
+    for (name, t) in rows {
+        out += &format!("  {name:<42}{}\n", kinds.map(|k| t.get(k).map_or("     -".into(), |x| format!("{:6.2}", x.p95_nm_per_kg))).join(""));
+    }
+    let human = gaitlab::control::torques::HUMAN_WALKING_PEAK_NM_PER_KG.map(|x| format!("{x:6.2}")).join("");
+    out + &format!("  {:<42}{human}\n", "human walking peak")
 }
 
 /// The model's loads are smoothed over this before their stances are compared (s): the

@@ -4,7 +4,11 @@
 //! asks to be checked. Kept as a histogram (1 N m bins), so a run of any length costs
 //! the same memory.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
+
+use super::phase::Phase;
 
 /// Width of a histogram bin (N m).
 const BIN_NM: f64 = 1.0;
@@ -86,6 +90,85 @@ impl TorqueTally {
     }
 }
 
+/// What one leg is doing in a control step, for torque statistics by phase: which part
+/// of the gait a torque comes from (the human comparison is per phase of
+/// gait, and the phases differ by an order of magnitude).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LegPhase {
+    /// Both feet loaded with no step under way: quiet standing, before a start.
+    Standing,
+    /// The only loaded leg.
+    SingleStance,
+    /// The unloaded leg of a single stance.
+    Swing,
+    /// Double stance, the leg that touched down last.
+    DoubleStanceLeading,
+    /// Double stance, the leg about to lift off.
+    DoubleStanceTrailing,
+}
+
+impl LegPhase {
+    pub const ALL: [LegPhase; 5] = [LegPhase::Standing, LegPhase::SingleStance, LegPhase::Swing, LegPhase::DoubleStanceLeading, LegPhase::DoubleStanceTrailing];
+
+    /// Leg `leg`'s part in the stance phase `phase`.
+    pub fn of(phase: Phase, leg: usize) -> LegPhase {
+        match phase {
+            Phase::Single { stance } if stance == leg => LegPhase::SingleStance,
+            Phase::Single { .. } => LegPhase::Swing,
+            Phase::Double { leading: None } => LegPhase::Standing,
+            Phase::Double { leading: Some(l) } if l == leg => LegPhase::DoubleStanceLeading,
+            Phase::Double { .. } => LegPhase::DoubleStanceTrailing,
+        }
+    }
+
+    /// The summary's key.
+    pub fn name(self) -> &'static str {
+        match self {
+            LegPhase::Standing => "standing",
+            LegPhase::SingleStance => "single_stance",
+            LegPhase::Swing => "swing",
+            LegPhase::DoubleStanceLeading => "double_stance_leading",
+            LegPhase::DoubleStanceTrailing => "double_stance_trailing",
+        }
+    }
+}
+
+/// The tallies of a run: each joint kind over the whole run and in each [`LegPhase`].
+#[derive(Clone, Debug, Default)]
+pub struct RunTorques {
+    all: [TorqueTally; 3],
+    by_phase: [[TorqueTally; 3]; 5],
+}
+
+impl RunTorques {
+    /// Adds joint kind `kind`'s (0 hip, 1 knee, 2 ankle) command `tau` and the `applied`
+    /// torque of a leg in `phase`.
+    pub fn add(&mut self, phase: LegPhase, kind: usize, tau: f64, applied: f64) {
+        self.all[kind].add(tau, applied);
+        let i = LegPhase::ALL.iter().position(|&p| p == phase).expect("every phase is listed");
+        self.by_phase[i][kind].add(tau, applied);
+    }
+
+    /// Statistics by joint kind (`hip`, `knee`, `ankle`) for a body of `body_mass` kg.
+    pub fn stats(&self, body_mass: f64) -> BTreeMap<String, TorqueStats> {
+        Self::kinds(&self.all, body_mass)
+    }
+
+    /// [`RunTorques::stats`] in each phase that had any control step, by phase name.
+    pub fn stats_by_phase(&self, body_mass: f64) -> BTreeMap<String, BTreeMap<String, TorqueStats>> {
+        LegPhase::ALL
+            .iter()
+            .zip(&self.by_phase)
+            .filter(|(_, t)| t.iter().any(|k| k.count > 0))
+            .map(|(p, t)| (p.name().to_string(), Self::kinds(t, body_mass)))
+            .collect()
+    }
+
+    fn kinds(t: &[TorqueTally; 3], body_mass: f64) -> BTreeMap<String, TorqueStats> {
+        (0..3).map(|j| (JOINT_KINDS[j].to_string(), t[j].stats(body_mass, HUMAN_WALKING_PEAK_NM_PER_KG[j]))).collect()
+    }
+}
+
 /// Commanded torque magnitudes of one joint kind over a run (both legs, every control
 /// step): quantiles to 1 N m, the largest, and how often the command exceeded the
 /// joint's effort limit (the world then applied the limit).
@@ -141,5 +224,35 @@ mod tests {
         }
         assert_eq!(huge.quantile(0.5), 7000.0);
         assert_eq!(TorqueTally::default().quantile(0.5), 0.0);
+    }
+
+    /// Each leg's phase from the stance phase, and the run's tallies: every torque in the
+    /// whole-run statistics and in exactly one phase's, phases never entered left out.
+    #[test]
+    fn torques_are_counted_in_their_leg_phase() {
+        let single = Phase::Single { stance: 1 };
+        assert_eq!([0, 1].map(|k| LegPhase::of(single, k)), [LegPhase::Swing, LegPhase::SingleStance]);
+        let double = Phase::Double { leading: Some(0) };
+        assert_eq!([0, 1].map(|k| LegPhase::of(double, k)), [LegPhase::DoubleStanceLeading, LegPhase::DoubleStanceTrailing]);
+        assert_eq!(LegPhase::of(Phase::Double { leading: None }, 1), LegPhase::Standing);
+
+        let mut run = RunTorques::default();
+        for step in 0..30 {
+            let phase = if step < 20 { single } else { double };
+            for k in 0..2 {
+                run.add(LegPhase::of(phase, k), 1, (step * 10 + k) as f64, 240.0);
+            }
+        }
+        let (all, by_phase) = (run.stats(80.0), run.stats_by_phase(80.0));
+        assert_eq!(by_phase.keys().collect::<Vec<_>>(), ["double_stance_leading", "double_stance_trailing", "single_stance", "swing"]);
+        assert_eq!(all["knee"].control_steps, 60);
+        assert_eq!(by_phase.values().map(|p| p["knee"].control_steps).sum::<u64>(), 60);
+        assert_eq!(by_phase["swing"]["knee"].control_steps, 20);
+        // Leg 0 swung through steps 0–19 (0, 10, …, 190 N m) and led steps 20–29.
+        assert_eq!(by_phase["swing"]["knee"].max_nm, 190.0);
+        assert_eq!(by_phase["double_stance_trailing"]["knee"].max_nm, 291.0);
+        assert_eq!(all["knee"].max_nm, 291.0);
+        assert_eq!(by_phase["double_stance_trailing"]["knee"].over_limit_fraction, 0.6);
+        assert_eq!(all["hip"].control_steps, 0);
     }
 }

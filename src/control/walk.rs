@@ -396,7 +396,7 @@ use super::gait::{CycleStep, GaitSample, GaitSpec, SlipGait};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
 use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
-use super::torques::{HUMAN_WALKING_PEAK_NM_PER_KG, JOINT_KINDS, TorqueStats, TorqueTally};
+use super::torques::{LegPhase, RunTorques, TorqueStats};
 use super::{ControlError, Gains, Result};
 use crate::dynamics::Dynamics;
 use crate::model::{LoadOptions, Model, StartPose, load_file};
@@ -627,6 +627,10 @@ pub struct WalkSummary {
     /// every control step, against the effort limits and human walking
     /// ([`super::torques`]).
     pub joint_torques: BTreeMap<String, TorqueStats>,
+    /// The same by what the leg was doing (`single_stance`, `swing`,
+    /// `double_stance_leading`, `double_stance_trailing`, `standing`; phases the run
+    /// never entered are left out), each over both legs' control steps in that phase.
+    pub joint_torques_by_phase: BTreeMap<String, BTreeMap<String, TorqueStats>>,
     /// Largest |commanded − applied| torque (saturation), N m.
     pub max_saturation_nm: f64,
     pub realtime_factor: f64,
@@ -1224,7 +1228,7 @@ pub struct Walker {
     step: usize,
     summary: WalkSummary,
     /// Commanded torques of the hips, knees and ankles.
-    torques: [TorqueTally; 3],
+    torques: RunTorques,
     sq: f64,
     nsq: usize,
     fz_sum: f64,
@@ -1295,6 +1299,7 @@ impl Walker {
             max_torso_error_rad: 0.0,
             peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
             joint_torques: BTreeMap::new(),
+            joint_torques_by_phase: BTreeMap::new(),
             max_saturation_nm: 0.0,
             realtime_factor: 0.0,
             body_weight_n: weight,
@@ -1663,7 +1668,7 @@ impl Walker {
             for j in 0..3 {
                 let name = &map.actuated[3 * k + j];
                 let applied = world.apply_joint_torque(name, tau[k][j])?;
-                torques[j].add(tau[k][j], applied);
+                torques.add(LegPhase::of(machine.phase, k), j, tau[k][j], applied);
                 s.max_saturation_nm = s.max_saturation_nm.max((applied - tau[k][j]).abs());
                 let peak = s.peak_joint_torque_nm.get_mut(name).expect("joint");
                 *peak = peak.max(applied.abs());
@@ -1717,7 +1722,8 @@ impl Walker {
         s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
         s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
         let body_mass = s.body_weight_n / crate::sim::GRAVITY;
-        s.joint_torques = (0..3).map(|j| (JOINT_KINDS[j].to_string(), self.torques[j].stats(body_mass, HUMAN_WALKING_PEAK_NM_PER_KG[j]))).collect();
+        s.joint_torques = self.torques.stats(body_mass);
+        s.joint_torques_by_phase = self.torques.stats_by_phase(body_mass);
         s
     }
 }

@@ -23,8 +23,9 @@ pub fn log_stick_figure(rec: &Recorder, s: &Snapshot, model: &Model) -> Result<(
     super::log_skeleton_lines(rec, s.time, model, pose)
 }
 
-/// One control step's tracking, torques and foot forces; `joints` names the torques of
-/// `sample.tau` (left hip, knee, ankle, then right).
+/// One control step's tracking, torques, joint angles and foot forces; `joints` names the
+/// torques of `sample.tau` and the angles of `sample.joints` (left hip, knee, ankle, then
+/// right).
 pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]) -> Result<(), RecordError> {
     rec.set_time(sample.t);
     rec.stream.log("world/walk/com", &rerun::Points3D::new([sagittal(sample.com)]).with_radii([0.02]).with_colors([COM_COLOUR]))?;
@@ -60,6 +61,8 @@ pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]
     for (k, leg) in sample.tau.iter().enumerate() {
         for (j, tau) in leg.iter().enumerate() {
             rec.scalar(&format!("walk/torque/{}_nm", joints[3 * k + j]), *tau)?;
+            // The angles show the posture behind the torques (a crouched knee carries more).
+            rec.scalar(&format!("walk/angle/{}_rad", joints[3 * k + j]), sample.joints[k][j])?;
         }
     }
     Ok(())
