@@ -256,3 +256,19 @@ fn without_json_the_torques_are_tabled_by_phase_beside_human_walking() {
     assert_eq!(row("human walking peak"), [1.0, 1.0, 1.5]);
     assert!(!text.contains("single_stance  "), "{text}");
 }
+
+#[test]
+fn double_stance_forces_choose_the_split_and_need_a_walk() {
+    let hip = |forces: &str| {
+        let out = gaitlab().args(["walk", "--steps", "4", "--json", "--double-stance-forces", forces]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(json["steps_completed"], 4, "{json}");
+        json["joint_torques_by_phase"]["double_stance_trailing"]["hip"]["p95_nm"].as_f64().unwrap()
+    };
+    // The leaning forces pass nearer the trailing hip (see tests/control_gait.rs).
+    assert!(hip("slip-legs") < hip("parallel"));
+    let out = gaitlab().args(["walk", "--steps", "1", "--double-stance-forces", "slip-legs"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--double-stance-forces"), "{}", String::from_utf8_lossy(&out.stderr));
+}

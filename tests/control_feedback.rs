@@ -122,9 +122,21 @@ fn check(legs: [LegTask; 2], sharing: Sharing) {
         }
         assert!((w1 * sol.tau[0][0] - w0 * sol.tau[1][0]).abs() < 1e-6);
     }
-    // Ground-wrench sharing: both stance feet have their COP the same distance
-    // from their centre (the middle of the two pad bottoms).
-    if sharing == Sharing::GroundWrench && feet.len() == 2 {
+    // SLIP-leg sharing: vertical ground forces in the loads' ratio, and each foot's
+    // horizontal force beyond its slope's share of its vertical force in that ratio too.
+    if let (Sharing::SlipLegs { slope }, 2) = (sharing, feet.len()) {
+        let (w0, w1) = match (legs[0], legs[1]) {
+            (LegTask::Stance { load: a, .. }, LegTask::Stance { load: b, .. }) => (a, b),
+            _ => unreachable!(),
+        };
+        let (g0, g1) = (sol.ground[0].unwrap(), sol.ground[1].unwrap());
+        assert!((w1 * g0[1] - w0 * g1[1]).abs() < 1e-6 * (g0[1].abs() + g1[1].abs()), "{g0:?} {g1:?}");
+        let beyond = [g0[0] - slope[0] * g0[1], g1[0] - slope[1] * g1[1]];
+        assert!((w1 * beyond[0] - w0 * beyond[1]).abs() < 1e-6 * (g0[0].abs() + g1[0].abs()).max(1.0), "{g0:?} {g1:?}");
+    }
+    // Ground-wrench and SLIP-leg sharing: both stance feet have their COP the same
+    // distance from their centre (the middle of the two pad bottoms).
+    if matches!(sharing, Sharing::GroundWrench | Sharing::SlipLegs { .. }) && feet.len() == 2 {
         let centre = |k: usize| {
             let xs: Vec<f64> = ["hindfoot", "forefoot"]
                 .iter()
@@ -170,6 +182,39 @@ fn double_stance_load_sharing() {
     check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundForce);
     check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
     check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
+    // The leading foot's leg leaning back toward the mass, the trailing one forward.
+    let slope = Sharing::SlipLegs { slope: [-0.15, 0.2] };
+    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], slope);
+    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], slope);
+}
+
+/// SLIP-leg sharing against parallel forces at the same state and command: the net
+/// ground force is the body's (the same whole-body momentum rate), and each foot's force
+/// now leans at its slope where parallel forces had none of it.
+#[test]
+fn slip_leg_forces_lean_at_their_slopes_with_the_same_net_force() {
+    let (_, d, map) = walk::load_model(&WalkOptions::default()).unwrap();
+    let (q, v) = state(&d);
+    let legs = [LegTask::Stance { cop: [0.05, 0.0], load: 400.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 400.0, flat: true }];
+    let cmd = [0.0, 0.0, 0.0];
+    let parallel = feedback::solve(&d, &map, &q, &v, cmd, &legs, Sharing::GroundWrench).unwrap();
+    let slope = [-0.25, 0.25];
+    let leaning = feedback::solve(&d, &map, &q, &v, cmd, &legs, Sharing::SlipLegs { slope }).unwrap();
+    let net = |s: &feedback::Solution| [0, 1].map(|a| s.ground[0].unwrap()[a] + s.ground[1].unwrap()[a]);
+    let (n0, n1) = (net(&parallel), net(&leaning));
+    // The net force follows from the torso command and the legs' motion, which the
+    // sharing changes only through the legs' accelerations: within 1 % of the weight.
+    for a in 0..2 {
+        assert!((n0[a] - n1[a]).abs() < 0.01 * n0[1].abs(), "net {n0:?} against {n1:?}");
+    }
+    // Equal loads: parallel forces split the net force in halves; leaning ones add
+    // ∓ slope × vertical to them.
+    for k in 0..2 {
+        let (p, l) = (parallel.ground[k].unwrap(), leaning.ground[k].unwrap());
+        assert!((p[0] - 0.5 * n0[0]).abs() < 1e-6 * n0[1], "parallel foot {k}: {p:?}");
+        assert!((l[0] - (0.5 * n1[0] + slope[k] * l[1] - 0.5 * (slope[0] * leaning.ground[0].unwrap()[1] + slope[1] * leaning.ground[1].unwrap()[1]))).abs() < 1e-6 * n1[1], "leaning foot {k}: {l:?}");
+        assert!(l[0] * slope[k] > 0.0 && l[0].abs() > 0.1 * l[1], "foot {k} leans at {slope:?}: {l:?}");
+    }
 }
 
 /// Static double stance at the standing start with flat feet (each pinned at

@@ -6,7 +6,7 @@ use gaitlab::control::gait::{GaitSpec, SlipGait};
 use gaitlab::control::swing::FootSwing;
 use gaitlab::control::phase::Phase;
 use gaitlab::control::torques::TorqueStats;
-use gaitlab::control::walk::{self, Scenario, WalkOptions};
+use gaitlab::control::walk::{self, DoubleStanceForces, Scenario, WalkOptions};
 use std::collections::BTreeMap;
 use nalgebra::Point3;
 
@@ -285,6 +285,31 @@ fn assert_torque_statistics_match(stats: &BTreeMap<String, TorqueStats>, body_we
         assert!((t.p95_nm_per_kg - t.p95_nm / body_mass).abs() < 1e-9 * t.p95_nm.max(1.0), "{kind}");
         let over = v.iter().filter(|&&x| x > limits[j]).count() as f64 / v.len() as f64;
         assert!((t.over_limit_fraction - over).abs() < 1e-12, "{kind}: {} against {over}", t.over_limit_fraction);
+    }
+}
+
+#[test]
+fn slip_leg_forces_in_double_stance_bring_the_hips_to_human_torques() {
+    // The default gait with each double stance's foot forces leaning like the SLIP legs
+    // instead of parallel. Measured: hip 95th percentile 0.91 N m/kg against 1.46 (human
+    // walking's peak about 1.0), in double stance 1.51 and 1.61 against 1.89 and 1.96
+    // (leading, trailing leg), the trailing knee 2.42 against 2.85; COM within 2.7 mm.
+    let parallel = walk::run(&WalkOptions::walk(GaitSpec::default(), 20).unwrap()).unwrap();
+    let o = WalkOptions { double_stance_forces: DoubleStanceForces::SlipLegs, ..WalkOptions::walk(GaitSpec::default(), 20).unwrap() };
+    let leaning = walk::run(&o).unwrap();
+    assert_walked_twenty_steps_on_the_pads(&leaning);
+    let hip = |s: &walk::WalkSummary| s.joint_torques["hip"].p95_nm_per_kg;
+    assert!(hip(&leaning) < 1.0 && hip(&leaning) < 0.75 * hip(&parallel), "hip p95 {} against {} N m/kg", hip(&leaning), hip(&parallel));
+    for phase in ["double_stance_leading", "double_stance_trailing"] {
+        let p95 = |s: &walk::WalkSummary, kind: &str| s.joint_torques_by_phase[phase][kind].p95_nm;
+        assert!(p95(&leaning, "hip") < 0.9 * p95(&parallel, "hip"), "{phase}");
+    }
+    let knee = |s: &walk::WalkSummary| s.joint_torques_by_phase["double_stance_trailing"]["knee"].p95_nm;
+    assert!(knee(&leaning) < 0.9 * knee(&parallel));
+    // Single stance has no sharing: the same torques there to the histogram's bin.
+    for kind in ["hip", "knee", "ankle"] {
+        let p95 = |s: &walk::WalkSummary| s.joint_torques_by_phase["single_stance"][kind].p95_nm;
+        assert!((p95(&leaning) - p95(&parallel)).abs() <= 0.05 * p95(&parallel), "{kind}");
     }
 }
 

@@ -13,7 +13,7 @@ use anyhow::Context;
 use clap::Args;
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::StopPlacement;
-use gaitlab::control::walk::{self, GaitChange, Scenario, WalkOptions};
+use gaitlab::control::walk::{self, DoubleStanceForces, GaitChange, Scenario, WalkOptions};
 use gaitlab::experiments::reference_grf;
 
 use super::output::OutputArgs;
@@ -78,6 +78,12 @@ pub struct WalkArgs {
     /// first), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().landing_toe_down, allow_hyphen_values = true)]
     pub landing_toe_down: f64,
+    /// How each double stance of a walk splits the ground force between the feet:
+    /// `parallel` forces, or `slip-legs`, each foot's force leaning like its SLIP leg toward
+    /// the mass (lower hip torques from 0.6 to 1.0 m/s; the 1.2 m/s gaits fall with it);
+    /// for `--steps` 2 or more.
+    #[arg(long, value_enum, default_value_t = DoubleStanceForces::Parallel)]
+    pub double_stance_forces: DoubleStanceForces,
     /// Control and physics step (s): the controller and the world both run at this step.
     /// At 0.5 and 0.25 ms the default gait needs `--landing-toe-down 0.03` (see
     /// `control::walk`).
@@ -160,6 +166,10 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(ws) = opts.stop.as_mut() {
         ws.params.placement = a.stop_at;
     }
+    if a.double_stance_forces != DoubleStanceForces::Parallel && a.steps < 2 {
+        anyhow::bail!("--double-stance-forces shapes a walk's double stances: it needs --steps 2 or more");
+    }
+    opts.double_stance_forces = a.double_stance_forces;
     match a.contact {
         FootContact::Volumetric => {}
         FootContact::HuntCrossley => opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY),

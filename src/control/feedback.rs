@@ -208,7 +208,7 @@ pub fn commanded_torso_acceleration(g: &Gains, target: &TorsoTarget, pos: &[f64;
 }
 
 /// How double stance divides the torso load between the legs (three rows).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub enum Sharing {
     /// Eqs. 5.65–5.67: hip forces and hip torques in proportion to the loads.
     HipWrench,
@@ -226,6 +226,17 @@ pub enum Sharing {
     /// although a solution with both COPs inside the feet exists; and a foot
     /// whose load share goes to zero keeps no ground couple.
     GroundWrench,
+    /// As [`Sharing::GroundWrench`], but each foot's ground force leans like a SLIP leg
+    /// instead of parallel to the other's: the vertical forces in proportion to the
+    /// loads, and each horizontal force `slope_k` times its vertical force plus a share,
+    /// in proportion to the loads, of what the net force needs beyond that:
+    /// `w₁ (λ₀ₓ − s₀ λ₀z) − w₀ (λ₁ₓ − s₁ λ₁z) = 0`. With the SLIP legs' slopes (foot point
+    /// to mass, horizontal over vertical), a torso that follows the SLIP gets the SLIP's
+    /// own leg forces, each pointing at the mass and so passing near its hip. Parallel
+    /// forces put the trailing foot's force far behind its hip and knee: the legs then
+    /// hold opposite hip torques of about that force times the distance (see
+    /// `control::walk`, "Double-stance forces").
+    SlipLegs { slope: [f64; 2] },
 }
 
 /// Solution of the control model at one instant.
@@ -447,6 +458,9 @@ pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso
                 let &(_, col, n) = pins.iter().find(|p| p.0 == k).expect("stance");
                 for p in 0..n {
                     a[(row, col + 2 * p + r)] += w;
+                    if let (Sharing::SlipLegs { slope }, 0) = (sharing, r) {
+                        a[(row, col + 2 * p + 1)] -= w * slope[k];
+                    }
                 }
                 if sharing == Sharing::HipWrench {
                     for i in 0..nv {
@@ -466,7 +480,7 @@ pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso
                 a[(row, i)] = -jf[(4, i)];
             }
             b[row] = foot_acc + jfdv[4];
-        } else if sharing == Sharing::GroundWrench {
+        } else if matches!(sharing, Sharing::GroundWrench | Sharing::SlipLegs { .. }) {
             // Ground moments about the foot centres: M_k = Σ (x_p − c_k) λ_z − z_p λ_x.
             for (k, w) in [(0usize, w1), (1, -w0)] {
                 let &(_, col, _) = pins.iter().find(|p| p.0 == k).expect("stance");

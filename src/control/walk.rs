@@ -105,6 +105,37 @@
 //!     and 1.0 % of the control steps), mostly at phase changes. On Rapier's rigid contact
 //!     the 95th percentiles are 135, 145 and 104 N m; a walk that starts from standing and
 //!     stops after 6 steps, 88, 119 and 92 N m.
+//!     By phase (`joint_torques_by_phase`, N m/kg at the 95th percentile, hip/knee/ankle):
+//!     single stance 0.90/1.51/1.39, swing 0.69/0.23/0.03, the leading leg of a double
+//!     stance 1.89/0.88/1.32, the trailing leg 1.96/2.85/0.89. The stance knee is flexed
+//!     0.75–0.83 rad (humans: 0.1–0.35): a SLIP rest length of 1.25 m holds the HAT COM
+//!     6–9 cm below where straight legs put it (1.31 m). Longer SLIP legs lower the
+//!     single-stance knee (1.41, 1.16 N m/kg at 1.27, 1.29 m) and raise the double
+//!     stance's hips (2.35, 3.24 trailing).
+//!   - **Double-stance forces** ([`WalkOptions::double_stance_forces`],
+//!     `--double-stance-forces`). Parallel foot forces ([`Sharing::GroundWrench`], the
+//!     default) put the trailing foot's force behind its hip, the leading one's ahead of
+//!     it, and the two hips hold opposite torques (in a 1.2 m/s double stance about
+//!     +290 and −260 N m at once). Leaning each foot's force like its SLIP leg, toward
+//!     the mass ([`DoubleStanceForces::SlipLegs`], [`Sharing::SlipLegs`]), passes it near
+//!     the hip. At the default gait it brings the hip's 95th percentile to 0.91 N m/kg
+//!     (human peak about 1.0) from 1.46, the knee's to 1.73 from 2.04; in double stance
+//!     the hips to 1.51/1.61 (leading, trailing) from 1.89/1.96 and the trailing knee to
+//!     2.42 from 2.85; COM within 2.7 mm (`tests/control_gait.rs`). Over 27 gaits around
+//!     0.8 m/s (0.7/0.8/0.9 m/s × 30/35/40 kN/m × 0.3/0.35/0.4 rad), 16 walk 20 steps
+//!     with either and 15 within 1 cm with both: on those, the hip's 95th percentile is
+//!     lower in 14 (median 1.41 from 2.11 N m/kg), the knee's in 14 (2.39 from 2.58), and
+//!     the COM error median 5.0 from 5.9 mm. At 1.0 m/s (25 kN/m, 0.4 rad, 90 mm): hip
+//!     1.50 from 2.23, COM within 5.1 from 5.9 mm. Stops (0.8 m/s from standing, 2–6 change
+//!     steps, stop after 6/10/14): 11 of 15 stop without falling (12 parallel), 8 of them
+//!     standing still (8). It is not the default because no 1.2 m/s gait walks with it:
+//!     the headline gait falls after 2 steps, and of 27 settings around it (1.25–1.27
+//!     m × 18–22 kN/m × 0.48–0.52 rad, 110 mm) none walks 20 steps (2 parallel). The
+//!     trailing foot, on its forefoot pin while the landing foot rolls down on its heel
+//!     (the one foot turned under control), turns freely until its ankle meets the
+//!     −0.87 rad limit, and the forefoot then slides (horizontal force at friction,
+//!     0.5 of the load). With a 1.29 m SLIP leg at 0.6 m/s it falls the same way after 8
+//!     steps.
 //!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.17–1.46
 //!     W at 26–33 % of stance and 1.18–1.19 W at 69 %, a 0.77 W valley at 51–53 %); the
 //!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
@@ -468,6 +499,23 @@ pub struct WalkOptions {
     pub start_standing: Option<StartParams>,
     /// Begin a walk on another gait and change to the walk's over some steps.
     pub gait_change: Option<GaitChange>,
+    /// How a walk's double stances split the load between the feet.
+    pub double_stance_forces: DoubleStanceForces,
+}
+
+/// How a walk on the SLIP splits each double stance's ground force between the feet
+/// (the module docs, "Double-stance forces"). Both give each foot the SLIP leg's share of the
+/// vertical load and set the centres of pressure alike.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+pub enum DoubleStanceForces {
+    /// The feet's forces parallel ([`Sharing::GroundWrench`]): walks the widest range of
+    /// gaits tried, 1.2 m/s among them.
+    #[default]
+    Parallel,
+    /// Each foot's force leaning like its SLIP leg, toward the mass
+    /// ([`Sharing::SlipLegs`]): lower hip torques and COM errors from 0.6 to 1.0 m/s;
+    /// the 1.2 m/s gaits fall with it.
+    SlipLegs,
 }
 
 /// A walk's first steps on another gait: step 0 (and a start from standing) on `from`,
@@ -528,6 +576,7 @@ impl Default for WalkOptions {
             stop: None,
             start_standing: None,
             gait_change: None,
+            double_stance_forces: DoubleStanceForces::Parallel,
         }
     }
 }
@@ -1468,7 +1517,12 @@ impl Walker {
             target.com_vel = g.vel;
             target.com_acc = g.acc;
             share = g.load.map(|f| f.max(0.0));
-            sharing = Sharing::GroundWrench;
+            sharing = match o.double_stance_forces {
+                DoubleStanceForces::Parallel => Sharing::GroundWrench,
+                // Each SLIP leg's slope, foot point (on the ground) to mass; a leg the
+                // SLIP has in the air has no load share, so its slope does not matter.
+                DoubleStanceForces::SlipLegs => Sharing::SlipLegs { slope: g.foot.map(|f| f.map_or(0.0, |x| (g.com[0] - x) / g.com[1])) },
+            };
             if let Phase::Double { leading } = machine.phase {
                 release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
             }
@@ -1487,6 +1541,7 @@ impl Walker {
             share[st.lead] = w;
             share[1 - st.lead] = 1.0 - w;
             release = None;
+            sharing = Sharing::GroundWrench;
         }
         // Stopping: the capture-point loop sets the horizontal acceleration (its own
         // feedback, so no COM error term) and the shares, the height is held, and no leg is
@@ -1500,6 +1555,7 @@ impl Walker {
             share[*lead] = c.lead_share;
             share[1 - *lead] = 1.0 - c.lead_share;
             release = None;
+            sharing = Sharing::GroundWrench;
             capture = Some(c);
         }
         let swing_phase = swing_plan
