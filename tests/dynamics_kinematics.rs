@@ -200,6 +200,19 @@ fn one_pass_kinematics_match_the_per_call_methods_on_humanoid3d() {
     assert_eq!(rest.v(), &DVector::zeros(d.nv()));
     assert_eq!(rest.bias_forces().unwrap(), d.gravity_forces(&q).unwrap());
     assert!(matches!(k.frame_jacobian(99, &p), Err(DynamicsError::BodyOutOfRange { index: 99, .. })));
+
+    // The same configuration at another velocity: exactly a fresh pass at (q, v2).
+    let (_, v2) = random_state(&d, 24, 2.0);
+    let (moved, fresh) = (k.with_velocity(&v2).unwrap(), d.kinematics(&q, Some(&v2)).unwrap());
+    assert_eq!(moved.v(), &v2);
+    assert_eq!(moved.bias_forces().unwrap(), fresh.bias_forces().unwrap());
+    assert_eq!(moved.mass_matrix(), fresh.mass_matrix());
+    for body in 0..d.num_bodies() {
+        assert_eq!(moved.frame_velocity(body, &p).unwrap(), fresh.frame_velocity(body, &p).unwrap());
+        assert_eq!(moved.frame_jacobian_dot_times_v(body, &p).unwrap(), fresh.frame_jacobian_dot_times_v(body, &p).unwrap());
+    }
+    assert!(moved.frame_velocity(0, &p).unwrap() != k.frame_velocity(0, &p).unwrap());
+    assert!(matches!(k.with_velocity(&DVector::zeros(d.nv() + 1)), Err(DynamicsError::DimensionMismatch { .. })));
 }
 
 #[test]

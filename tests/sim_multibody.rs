@@ -611,6 +611,25 @@ in_both_dims! {
         }
     }
 
+    position_limits_stop_a_falling_pendulum {
+        // Horizontal at q = 0 between limits of ±0.4 rad: gravity swings it onto one limit,
+        // where it must stop and stay (the world arms a limit's constraint only in the
+        // steps that start past it).
+        let text = horizontal_pendulum("0 -1 0", 2.0, 0.5, 0.01, 10.0).replace(r#"type="continuous""#, r#"type="revolute""#).replace(r#"<limit effort"#, r#"<limit lower="-0.4" upper="0.4" effort"#);
+        let model = inline(&text);
+        let mut world = sim::World::new(1e-3).unwrap();
+        sim::spawn_model(&mut world, &model, &StartPose::default()).unwrap();
+        let mut extreme = 0.0f64;
+        for _ in 0..2000 {
+            world.step().unwrap();
+            extreme = extreme.max(world.joint_position_velocity("pivot").unwrap().0.abs());
+        }
+        let (q, rate) = world.joint_position_velocity("pivot").unwrap();
+        eprintln!("limited pendulum: furthest {extreme:.4} rad, at rest at {q:.4} rad ({rate:.2e} rad/s)");
+        assert!(extreme < 0.41, "passed its limit to {extreme} rad");
+        assert!((q.abs() - 0.4).abs() < 0.01 && rate.abs() < 1e-2, "not resting on its limit: {q} rad, {rate} rad/s");
+    }
+
     joint_torques_saturate_at_the_effort_limit {
         let (m, l, ic) = (2.0, 0.5, 0.01);
         let limit = 3.0;

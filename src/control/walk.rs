@@ -683,6 +683,10 @@ pub struct WalkSummary {
     /// Largest |commanded − applied| torque (saturation), N m.
     pub max_saturation_nm: f64,
     pub realtime_factor: f64,
+    /// Simulated time over the wall time of the world's steps alone (Rapier, the pads'
+    /// forces already applied): the rate the walk would reach with a controller that
+    /// cost nothing, its ceiling on this engine.
+    pub engine_realtime_factor: f64,
     pub body_weight_n: f64,
     pub simulated_s: f64,
     /// Mean total vertical pad force over the last 0.5 s, N.
@@ -1351,6 +1355,7 @@ impl Walker {
             joint_torques_by_phase: BTreeMap::new(),
             max_saturation_nm: 0.0,
             realtime_factor: 0.0,
+            engine_realtime_factor: 0.0,
             body_weight_n: weight,
             simulated_s: 0.0,
             final_mean_vertical_force_n: 0.0,
@@ -1664,8 +1669,8 @@ impl Walker {
                 // Heel or toe rocker: pinned at the COP, the foot turned to flat
                 // by a critically damped PD on its angle (ω = 20 rad/s).
                 let hf = map.legs[k].hindfoot;
-                let phi = -d.body_pose(&q, hf)?.rotation.scaled_axis().y;
-                let rate = -d.frame_velocity(&q, &v, hf, &Point3::origin())?[4];
+                let phi = -kin.body_pose(hf)?.rotation.scaled_axis().y;
+                let rate = -kin.frame_velocity(hf, &Point3::origin())?[4];
                 let x = cop[k].or(last_cop[k]).unwrap_or_else(|| foot_mid_x(d, map, model, &q, k));
                 last_cop[k] = Some(x);
                 let foot_acc = -400.0 * (phi - *flat_angle) - 40.0 * rate;
@@ -1700,7 +1705,7 @@ impl Walker {
 
         let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
         let vc = feedback::project_velocity_of(&kin, &mass, map, &v, &legs)?;
-        let solved = d.kinematics(&q, Some(&vc)).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
+        let solved = kin.with_velocity(&vc).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => {
@@ -1791,14 +1796,18 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
     let (mut walker, mut world) = Walker::new(o)?;
     let n = (o.duration_s / o.dt).round() as usize;
     let wall = Instant::now();
+    let mut engine = std::time::Duration::ZERO;
     for _ in 0..n {
         let Some(sample) = walker.control(&mut world)? else { break };
         observe(&world, &sample);
+        let t = Instant::now();
         world.advance()?;
+        engine += t.elapsed();
         walker.advanced();
     }
     let mut s = walker.summary();
     s.realtime_factor = s.simulated_s / wall.elapsed().as_secs_f64().max(1e-9);
+    s.engine_realtime_factor = s.simulated_s / engine.as_secs_f64().max(1e-9);
     Ok(s)
 }
 

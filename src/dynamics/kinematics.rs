@@ -125,7 +125,14 @@ impl Dynamics {
     }
 }
 
-impl Kinematics<'_> {
+impl<'a> Kinematics<'a> {
+    /// The same configuration at the velocity `v`: [`Dynamics::kinematics`] at `(q, v)`
+    /// with the same numbers, without redoing the poses and inertias.
+    pub fn with_velocity(&self, v: &DVector<f64>) -> Result<Kinematics<'a>> {
+        let pass = self.dynamics.repass_velocity(&self.pass, &self.q, v)?;
+        Ok(Kinematics { dynamics: self.dynamics, q: self.q.clone(), v: v.clone(), pass })
+    }
+
     /// The model these kinematics are of.
     pub fn dynamics(&self) -> &Dynamics {
         self.dynamics

@@ -255,6 +255,31 @@ impl Dynamics {
         Ok(p)
     }
 
+    /// `p` (a pass at `q`) at the velocity `v` instead: the poses, motion subspaces and
+    /// inertias kept, the velocities and bias terms redone as [`Dynamics::pass`] does them
+    /// (so with the same numbers).
+    pub(super) fn repass_velocity(&self, p: &Pass, q: &DVector<f64>, v: &DVector<f64>) -> Result<Pass> {
+        self.layout.check_v("v", v)?;
+        let n = self.bodies.len();
+        let (mut vel, mut bias) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for (i, b) in self.bodies.iter().enumerate() {
+            let slot = &self.layout.slots[i];
+            let qj = &q.as_slice()[slot.q_offset..slot.q_offset + slot.nq];
+            let vj = &v.as_slice()[slot.v_offset..slot.v_offset + slot.nv];
+            let (_, _, cj) = joint_kinematics(&b.joint, qj, Some(vj), &b.joint_name)?;
+            let parent_vel = b.parent.map_or(SVec::zeros(), |pi: usize| vel[pi]);
+            let sw = &p.s[i];
+            let mut vjw = SVec::zeros();
+            for k in 0..sw.n {
+                vjw += sw.cols[k] * vj[k];
+            }
+            let v_body = parent_vel + vjw;
+            bias.push(cross_motion(&v_body, &vjw) + motion_to_world(&p.poses[i], &cj));
+            vel.push(v_body);
+        }
+        Ok(Pass { poses: p.poses.clone(), s: p.s.clone(), vel, bias, inertia: p.inertia.clone() })
+    }
+
     /// Joint-space mass matrix `M(q)` (nv × nv) by the composite-rigid-body algorithm.
     pub fn mass_matrix(&self, q: &DVector<f64>) -> Result<DMatrix<f64>> {
         let p = self.pass(q, None)?;

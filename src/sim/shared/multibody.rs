@@ -201,11 +201,17 @@ pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Resul
             }
         }
         let generic = builder.build();
-        world
+        let limited = generic.limit_axes;
+        let handle = world
             .physics
             .multibody_joints
             .insert(parent, child, generic, true)
             .ok_or_else(|| SimError::Model(format!("joint '{}': Rapier refused it (a loop?)", joint.name)))?;
+        for axis in [JointAxis::LinX, JointAxis::AngX] {
+            if limited.contains(axis.into()) {
+                world.limited_joints.push((handle, axis));
+            }
+        }
         let motion = match joint.kind {
             JointKind::Revolute { .. } => Some(JointMotion::Revolute),
             JointKind::Prismatic { .. } => Some(JointMotion::Prismatic),

@@ -97,6 +97,8 @@ pub struct World {
     steps: u64,
     /// Stop when any body's speed exceeds this (m/s or rad/s): a blown-up run.
     pub speed_limit: f64,
+    /// Multibody joints with position limits, and the axis limited.
+    pub(crate) limited_joints: Vec<(MultibodyJointHandle, JointAxis)>,
 }
 
 impl World {
@@ -126,6 +128,7 @@ impl World {
             time: 0.0,
             steps: 0,
             speed_limit: 100.0,
+            limited_joints: Vec::new(),
         })
     }
 
@@ -431,6 +434,7 @@ impl World {
     /// The Rapier step with the pad hook, then user forces cleared and the
     /// state checked.
     pub fn advance(&mut self) -> Result<(), SimError> {
+        self.arm_crossed_limits();
         self.physics.step_with_events(&PadContactHooks, &());
         for (_, rb) in self.physics.bodies.iter_mut() {
             rb.reset_forces(false);
@@ -439,6 +443,21 @@ impl World {
         self.steps += 1;
         self.time = self.steps as f64 * self.dt();
         self.check()
+    }
+
+    /// Switches each limited joint's limit on only where the joint is past it. Rapier
+    /// builds a limit's constraint every step, one solve with the multibody's mass
+    /// matrix each, but a joint inside its limits gets zero impulse bounds, so the
+    /// constraint does nothing: leaving those out changes no number and saves the
+    /// solves (most joints are inside their limits in most steps).
+    fn arm_crossed_limits(&mut self) {
+        for &(handle, axis) in &self.limited_joints {
+            let Some((multibody, id)) = self.physics.multibody_joints.get_mut(handle) else { continue };
+            let Some(link) = multibody.link_mut(id) else { continue };
+            let joint = &mut link.joint;
+            let (x, limits) = (joint.coords()[axis as usize], joint.data.limits[axis as usize]);
+            joint.data.limit_axes.set(axis.into(), x < limits.min || x > limits.max);
+        }
     }
 
     pub fn dt(&self) -> f64 {
