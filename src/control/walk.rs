@@ -1546,6 +1546,7 @@ impl Walker {
             share[st.lead] = w;
             share[1 - st.lead] = 1.0 - w;
             release = None;
+            // The pendulum's shares, not the SLIP legs': parallel forces.
             sharing = Sharing::GroundWrench;
         }
         // Stopping: the capture-point loop sets the horizontal acceleration (its own
@@ -1560,6 +1561,7 @@ impl Walker {
             share[*lead] = c.lead_share;
             share[1 - *lead] = 1.0 - c.lead_share;
             release = None;
+            // The capture loop's shares, not the SLIP legs': parallel forces.
             sharing = Sharing::GroundWrench;
             capture = Some(c);
         }

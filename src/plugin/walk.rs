@@ -39,7 +39,7 @@ impl WalkerSim {
         Ok(WalkerSim { world, walker, error: None, gait_change_refused: None, last: None })
     }
 
-    /// The run's summary so far (`realtime_factor` is not measured here).
+    /// The run's summary so far (`realtime_factor` and `engine_realtime_factor` are not measured here).
     pub fn summary(&self) -> WalkSummary {
         self.walker.summary()
     }
