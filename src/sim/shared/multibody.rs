@@ -149,11 +149,11 @@ pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Resul
             let center = frame_in_body * pad.center;
             let rigid = world.rigid_pad_contact;
             let index = world.add_pad(&pad.name, handle, center, pad_law(pad), rigid)?;
-            // Pads query the ground themselves (rigid ones through Rapier's narrow phase):
-            // none collides with the robot.
-            let collider = if rigid { world.rigid_pads[index].collider } else { world.pads[index].collider };
-            world.physics.colliders[collider].set_collision_groups(robot_groups());
-            if !rigid {
+            // Volumetric pads query the ground themselves and pair with nothing (`add_pad`);
+            // rigid ones touch the ground through Rapier's narrow phase, not the robot.
+            if rigid {
+                world.physics.colliders[world.rigid_pads[index].collider].set_collision_groups(robot_groups());
+            } else {
                 robot.pads.push(index);
             }
         }

@@ -179,7 +179,13 @@ impl World {
             .density(0.0)
             .friction(law_friction(&law) as Real);
         if !rigid_contact {
-            builder = builder.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS).user_data(PAD_TAG | index as u128);
+            // The pad queries the ground itself (`pad_contact`): it pairs with nothing in
+            // Rapier's broad and narrow phases, which would only make manifolds for the
+            // hook to discard.
+            builder = builder
+                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
+                .user_data(PAD_TAG | index as u128)
+                .collision_groups(InteractionGroups::none());
         }
         let collider = self.physics.colliders.insert_with_parent(builder.build(), body, &mut self.physics.bodies);
         let pad = Pad { name: name.to_string(), body, collider, law };
