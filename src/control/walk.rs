@@ -125,7 +125,13 @@
 //!     0.8 m/s (0.7/0.8/0.9 m/s × 30/35/40 kN/m × 0.3/0.35/0.4 rad), 16 walk 20 steps
 //!     with either and 15 within 1 cm with both: on those, the hip's 95th percentile is
 //!     lower in 14 (median 1.41 from 2.11 N m/kg), the knee's in 14 (2.39 from 2.58), and
-//!     the COM error median 5.0 from 5.9 mm. At 1.0 m/s (25 kN/m, 0.4 rad, 90 mm): hip
+//!     the COM error median 5.0 from 5.9 mm. Of 72 gaits at 0.6 m/s (rest length 1.25–1.28
+//!     m × 30/35/40 kN/m × 0.28/0.3/0.32 rad × foot point 95/110 mm) 30 walk within 1 cm
+//!     with it (28 parallel); the one with the lowest largest ratio to the human peaks,
+//!     1.28 m, 30 kN/m, 0.3 rad, 95 mm, has 95th percentiles 0.95/1.56/1.30 N m/kg within
+//!     2.9 mm (parallel's: 1.28 m, 35 kN/m, 0.28 rad, 1.38/1.80/1.32): the knee stays
+//!     above the human 1.0, carried in the trailing leg's double stance and the crouched
+//!     single stance. At 1.0 m/s (25 kN/m, 0.4 rad, 90 mm): hip
 //!     1.50 from 2.23, COM within 5.1 from 5.9 mm. Stops (0.8 m/s from standing, 2–6 change
 //!     steps, stop after 6/10/14): 11 of 15 stop without falling (12 parallel), 8 of them
 //!     standing still (8). It is not the default because no 1.2 m/s gait walks with it:
