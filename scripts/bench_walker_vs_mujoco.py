@@ -7,9 +7,9 @@ same 1 ms step. The target is twice walker2d's step rate.
 Interleaved rounds: a MuJoCo chunk, then one `gaitlab walk --json` run, whose
 `realtime_factor` (simulated over wall time of the stepping loop, model load excluded)
 times 1000 is its step rate; the ratio is taken per round and the median reported, so a
-change of machine load hits both alike. The same runs' `engine_realtime_factor` (the
-Rapier steps alone) gives the rate a controller that cost nothing would reach: the
-ceiling this engine sets on the ratio.
+change of machine load hits both alike. The same runs' `engine_realtime_factor` (Rapier's
+steps alone, without even the pads' force passes) bounds the rate any controller can
+reach: the ceiling this engine sets on the ratio.
 
     pip install mujoco gymnasium
     python3 scripts/bench_walker_vs_mujoco.py [--rounds 8] [--steps 6]
@@ -62,7 +62,7 @@ def main() -> None:
     print(f"  MuJoCo walker2d.xml, 1 ms          {q(mj)}")
     print(f"  gaitlab sagittal11 + controller    {q(gl)}")
     print(f"  ratio gaitlab / MuJoCo             {statistics.median(ratios):.3f} ({min(ratios):.3f}-{max(ratios):.3f}); target 2")
-    # The same runs' Rapier steps alone: the rate with a controller that cost nothing.
+    # The same runs' Rapier steps alone: no controller takes the walk past this rate.
     print(f"  gaitlab's Rapier steps alone       {q(engine)}")
     print(f"  ratio Rapier alone / MuJoCo        {statistics.median(engine_ratios):.3f} ({min(engine_ratios):.3f}-{max(engine_ratios):.3f})")
 

@@ -27,7 +27,7 @@ fn one_step_writes_json_grf_csv_and_recording() {
     }
     assert_eq!(json["steps_completed"], 1);
     assert_eq!(json["fell"], false);
-    // The world's steps are part of the loop: alone they run faster than it.
+    // Measured and set: the world's steps are part of the loop, so alone they run faster.
     let (rate, engine) = (json["realtime_factor"].as_f64().unwrap(), json["engine_realtime_factor"].as_f64().unwrap());
     assert!(rate > 0.0 && engine > rate, "realtime factor {rate}, engine alone {engine}");
     assert_eq!(json["peak_joint_torque_nm"].as_object().unwrap().len(), 6);

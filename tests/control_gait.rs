@@ -214,7 +214,8 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     let (t_from, t_to) = (2.0 * period, 19.0 * period);
     let (mut fz, mut n) = (0.0, 0usize);
     let mut commanded: [Vec<f64>; 3] = Default::default();
-    // The same by what each leg was doing, classified here from the sample's phase.
+    // The same by what each leg was doing, classified here from the sample's phase (the
+    // mapping's own test is in `control::torques`; this checks the statistics kept).
     let mut by_phase: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
     let s = walk::run_with(&o, |_, x| {
         if x.t >= t_from && x.t < t_to {
@@ -306,7 +307,8 @@ fn slip_leg_forces_in_double_stance_bring_the_hips_to_human_torques() {
     }
     let knee = |s: &walk::WalkSummary| s.joint_torques_by_phase["double_stance_trailing"]["knee"].p95_nm;
     assert!(knee(&leaning) < 0.9 * knee(&parallel));
-    // Single stance has no sharing: the same torques there to the histogram's bin.
+    // Single stance has no sharing: its torques differ only through the state the double
+    // stances leave (measured: 95th percentiles within 1 %; asserted within 5 %).
     for kind in ["hip", "knee", "ankle"] {
         let p95 = |s: &walk::WalkSummary| s.joint_torques_by_phase["single_stance"][kind].p95_nm;
         assert!((p95(&leaning) - p95(&parallel)).abs() <= 0.05 * p95(&parallel), "{kind}");

@@ -202,12 +202,18 @@ fn a_start_from_rest_reaches_the_slips_lift_off_state_on_the_pendulum() {
 fn a_walk_started_from_standing_walks_and_stops_standing() {
     let o = WalkOptions::walk_and_stop(GaitSpec::default(), 6).unwrap().starting_from_standing().unwrap();
     let mut first = Vec::new();
+    let mut after_stop = 0;
     let s = walk::run_with(&o, |_, x| {
         if x.t < 0.45 {
             first.push(x.com);
         }
+        after_stop += x.capture.is_some() as u64;
     })
     .unwrap();
+    // The torques by phase count the standing before the set-off (0.5 s) and from the
+    // stop's touchdown on (the capture loop's steps) as standing, both legs each step.
+    let standing = s.joint_torques_by_phase["standing"]["knee"].control_steps;
+    assert!(standing >= 2 * (500 + after_stop) && standing < 2 * (700 + after_stop), "{standing} standing, {after_stop} stopping steps");
     // Quiet standing before setting off: the HAT COM does not move.
     let (a, b) = (first[0], *first.last().unwrap());
     assert!((a[0] - b[0]).abs() < 1e-3 && (a[1] - b[1]).abs() < 1e-3, "moved from {a:?} to {b:?} while standing");

@@ -160,14 +160,12 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             if a.from_standing { o.starting_from_standing()? } else { o }
         }
     };
-    if (a.stop || a.from_standing || a.start_speed.is_some()) && a.steps < 2 {
-        anyhow::bail!("--stop, --from-standing and --start-speed shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
+    let slip_legs = a.double_stance_forces != DoubleStanceForces::Parallel;
+    if (a.stop || a.from_standing || a.start_speed.is_some() || slip_legs) && a.steps < 2 {
+        anyhow::bail!("--stop, --from-standing, --start-speed and --double-stance-forces shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
     }
     if let Some(ws) = opts.stop.as_mut() {
         ws.params.placement = a.stop_at;
-    }
-    if a.double_stance_forces != DoubleStanceForces::Parallel && a.steps < 2 {
-        anyhow::bail!("--double-stance-forces shapes a walk's double stances: it needs --steps 2 or more");
     }
     opts.double_stance_forces = a.double_stance_forces;
     match a.contact {
@@ -269,7 +267,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
 /// human walking's peaks), the lines a reader compares with the thesis's human ranges.
 fn torque_table(s: &gaitlab::control::walk::WalkSummary) -> String {
     let kinds = gaitlab::control::torques::JOINT_KINDS;
-    let mut out = String::from("\ncommanded torque, 95th percentile (N m/kg)   hip   knee  ankle\n");
+    let mut out = format!("\n{:<44}{}\n", "commanded torque, 95th percentile (N m/kg)", kinds.map(|k| format!("{k:>6}")).join(""));
     let rows = std::iter::once(("whole walk", &s.joint_torques)).chain(s.joint_torques_by_phase.iter().map(|(p, t)| (p.as_str(), t)));
     for (name, t) in rows {
         out += &format!("  {name:<42}{}\n", kinds.map(|k| t.get(k).map_or("     -".into(), |x| format!("{:6.2}", x.p95_nm_per_kg))).join(""));

@@ -93,9 +93,12 @@ impl TorqueTally {
 /// What one leg is doing in a control step, for torque statistics by phase: which part
 /// of the gait a torque comes from (the human comparison is per phase of
 /// gait, and the phases differ by an order of magnitude).
+/// In the order of [`LegPhase::ALL`], which indexes the tallies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LegPhase {
-    /// Both feet loaded with no step under way: quiet standing, before a start.
+    /// Both feet loaded with no step under way: quiet standing (the phase machine's
+    /// double stance with no leading leg; a walk also counts its start before it sets off
+    /// and its stop from the touchdown on).
     Standing,
     /// The only loaded leg.
     SingleStance,
@@ -145,8 +148,7 @@ impl RunTorques {
     /// torque of a leg in `phase`.
     pub fn add(&mut self, phase: LegPhase, kind: usize, tau: f64, applied: f64) {
         self.all[kind].add(tau, applied);
-        let i = LegPhase::ALL.iter().position(|&p| p == phase).expect("every phase is listed");
-        self.by_phase[i][kind].add(tau, applied);
+        self.by_phase[phase as usize][kind].add(tau, applied);
     }
 
     /// Statistics by joint kind (`hip`, `knee`, `ankle`) for a body of `body_mass` kg.
@@ -235,6 +237,9 @@ mod tests {
         let double = Phase::Double { leading: Some(0) };
         assert_eq!([0, 1].map(|k| LegPhase::of(double, k)), [LegPhase::DoubleStanceLeading, LegPhase::DoubleStanceTrailing]);
         assert_eq!(LegPhase::of(Phase::Double { leading: None }, 1), LegPhase::Standing);
+        for (i, p) in LegPhase::ALL.into_iter().enumerate() {
+            assert_eq!(p as usize, i, "{p:?} indexes its tallies");
+        }
 
         let mut run = RunTorques::default();
         for step in 0..30 {

@@ -683,15 +683,16 @@ pub struct WalkSummary {
     /// ([`super::torques`]).
     pub joint_torques: BTreeMap<String, TorqueStats>,
     /// The same by what the leg was doing (`single_stance`, `swing`,
-    /// `double_stance_leading`, `double_stance_trailing`, `standing`; phases the run
-    /// never entered are left out), each over both legs' control steps in that phase.
+    /// `double_stance_leading`, `double_stance_trailing`, `standing`: quiet standing, a
+    /// start before it sets off, and a stop from its touchdown on; phases the run never
+    /// entered are left out), each over both legs' control steps in that phase.
     pub joint_torques_by_phase: BTreeMap<String, BTreeMap<String, TorqueStats>>,
     /// Largest |commanded − applied| torque (saturation), N m.
     pub max_saturation_nm: f64,
     pub realtime_factor: f64,
-    /// Simulated time over the wall time of the world's steps alone (Rapier, the pads'
-    /// forces already applied): the rate the walk would reach with a controller that
-    /// cost nothing, its ceiling on this engine.
+    /// Simulated time over the wall time of the world's `advance` alone (Rapier's step;
+    /// the pad and spring passes run in [`Walker::control`] and are not in it): no
+    /// controller, however cheap, takes the walk past this rate on this engine.
     pub engine_realtime_factor: f64,
     pub body_weight_n: f64,
     pub simulated_s: f64,
@@ -1733,11 +1734,15 @@ impl Walker {
                 }
             }
         }
+        // A walk's double stances before its start sets off and from its stop's touchdown
+        // on are standing, not steps.
+        let standing = matches!(machine.phase, Phase::Double { .. }) && (starting.as_ref().is_some_and(|st| t < st.set_off) || stopping.is_some());
         for k in 0..2 {
+            let phase = if standing { LegPhase::Standing } else { LegPhase::of(machine.phase, k) };
             for j in 0..3 {
                 let name = &map.actuated[3 * k + j];
                 let applied = world.apply_joint_torque(name, tau[k][j])?;
-                torques.add(LegPhase::of(machine.phase, k), j, tau[k][j], applied);
+                torques.add(phase, j, tau[k][j], applied);
                 s.max_saturation_nm = s.max_saturation_nm.max((applied - tau[k][j]).abs());
                 let peak = s.peak_joint_torque_nm.get_mut(name).expect("joint");
                 *peak = peak.max(applied.abs());

@@ -53,6 +53,19 @@ pub(super) struct Pass {
     pub inertia: Vec<Matrix6<f64>>,
 }
 
+/// A body's spatial velocity (its parent's plus the joint's, `S v_j`) and its bias term
+/// `V ×m (S v_j) + Ad(X) c_J`, at world pose `x` with world-frame subspace `sw`.
+fn velocity_terms(x: &Isometry3<f64>, sw: &Subspace, vj: Option<&[f64]>, cj: &SVec, parent_vel: SVec) -> (SVec, SVec) {
+    let mut vjw = SVec::zeros();
+    if let Some(vj) = vj {
+        for k in 0..sw.n {
+            vjw += sw.cols[k] * vj[k];
+        }
+    }
+    let vel = parent_vel + vjw;
+    (vel, cross_motion(&vel, &vjw) + motion_to_world(x, cj))
+}
+
 impl Dynamics {
     /// Validates the model (topology, masses, inertias, joint axes) and prepares it.
     /// Gravity defaults to `(0, 0, −9.81)` m/s².
@@ -235,14 +248,7 @@ impl Dynamics {
             for k in 0..sb.n {
                 sw.cols[k] = motion_to_world(&x, &sb.cols[k]);
             }
-            let mut vjw = SVec::zeros();
-            if let Some(vj) = vj {
-                for k in 0..sw.n {
-                    vjw += sw.cols[k] * vj[k];
-                }
-            }
-            let vel = parent_vel + vjw;
-            let bias = cross_motion(&vel, &vjw) + motion_to_world(&x, &cj);
+            let (vel, bias) = velocity_terms(&x, &sw, vj, &cj, parent_vel);
             let r = x.rotation.to_rotation_matrix();
             let ic = r.matrix() * b.inertia * r.matrix().transpose();
             let c = x * nalgebra::Point3::from(b.com);
@@ -255,9 +261,10 @@ impl Dynamics {
         Ok(p)
     }
 
-    /// `p` (a pass at `q`) at the velocity `v` instead: the poses, motion subspaces and
-    /// inertias kept, the velocities and bias terms redone as [`Dynamics::pass`] does them
-    /// (so with the same numbers).
+    /// `p` (a pass at `q`) at the velocity `v` instead: the world poses, motion subspaces
+    /// and inertias kept, the velocities and bias terms redone by the same
+    /// [`velocity_terms`] as [`Dynamics::pass`] (so with the same numbers; the joint's
+    /// own kinematics are evaluated again for its bias term).
     pub(super) fn repass_velocity(&self, p: &Pass, q: &DVector<f64>, v: &DVector<f64>) -> Result<Pass> {
         self.layout.check_v("v", v)?;
         let n = self.bodies.len();
@@ -268,14 +275,9 @@ impl Dynamics {
             let vj = &v.as_slice()[slot.v_offset..slot.v_offset + slot.nv];
             let (_, _, cj) = joint_kinematics(&b.joint, qj, Some(vj), &b.joint_name)?;
             let parent_vel = b.parent.map_or(SVec::zeros(), |pi: usize| vel[pi]);
-            let sw = &p.s[i];
-            let mut vjw = SVec::zeros();
-            for k in 0..sw.n {
-                vjw += sw.cols[k] * vj[k];
-            }
-            let v_body = parent_vel + vjw;
-            bias.push(cross_motion(&v_body, &vjw) + motion_to_world(&p.poses[i], &cj));
+            let (v_body, b_body) = velocity_terms(&p.poses[i], &p.s[i], Some(vj), &cj, parent_vel);
             vel.push(v_body);
+            bias.push(b_body);
         }
         Ok(Pass { poses: p.poses.clone(), s: p.s.clone(), vel, bias, inertia: p.inertia.clone() })
     }

@@ -465,3 +465,55 @@ fn geometry_name(g: &Geometry) -> &'static str {
         Geometry::Mesh { .. } => "mesh",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A horizontal pendulum (revolute, ±0.3 rad) on a slider (prismatic along x,
+    /// ±0.02 m): gravity swings the arm onto its limit and the reaction drives the slider
+    /// onto its own.
+    const SLIDER_PENDULUM: &str = r#"<?xml version="1.0"?>
+<robot name="slider_pendulum">
+  <link name="world"/>
+  <link name="cart"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm"><inertial><origin xyz="0.5 0 0"/><mass value="2"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="slider" type="prismatic"><parent link="world"/><child link="cart"/><origin xyz="0 0 1"/><axis xyz="1 0 0"/>
+    <limit lower="-0.02" upper="0.02" effort="100" velocity="10"/></joint>
+  <joint name="pivot" type="revolute"><parent link="cart"/><child link="arm"/><axis xyz="0 -1 0"/>
+    <limit lower="-0.3" upper="0.3" effort="100" velocity="10"/></joint>
+</robot>"#;
+
+    /// Limits armed only in the steps that start past them give the same numbers, bit for
+    /// bit, as limits always armed (Rapier's own behaviour), through crossings of a
+    /// revolute and a prismatic limit.
+    #[test]
+    fn arming_crossed_limits_only_changes_no_number() {
+        let model = crate::model::load_str(SLIDER_PENDULUM, &crate::model::LoadOptions::default()).unwrap();
+        let world = || {
+            let mut w = World::new(1e-3).unwrap();
+            spawn_model(&mut w, &model, &StartPose::default()).unwrap();
+            w
+        };
+        let (mut armed, mut always) = (world(), world());
+        assert_eq!(armed.limited_joints.len(), 2);
+        always.limited_joints.clear();
+        let (mut furthest, mut crossings) = ([0.0f64; 2], 0);
+        for _ in 0..1500 {
+            armed.step().unwrap();
+            always.step().unwrap();
+            for (j, name) in ["slider", "pivot"].into_iter().enumerate() {
+                let (a, b) = (armed.joint_position_velocity(name).unwrap(), always.joint_position_velocity(name).unwrap());
+                assert_eq!(a, b, "{name} at t = {} s", armed.time());
+                furthest[j] = furthest[j].max(a.0.abs());
+            }
+            crossings += armed.limited_joints.iter().filter(|&&(h, axis)| {
+                let (mb, id) = armed.physics.multibody_joints.get(h).unwrap();
+                mb.link(id).unwrap().joint.data.limit_axes.contains(axis.into())
+            }).count();
+        }
+        // Both limits were reached, and armed in some steps only.
+        assert!(furthest[0] > 0.019 && furthest[1] > 0.29, "furthest {furthest:?}");
+        assert!(crossings > 0 && crossings < 2 * 1500, "{crossings} armed joint-steps");
+    }
+}

@@ -21,7 +21,8 @@ impl PhysicsHooks for PadContactHooks {
     fn filter_contact_pair(&self, ctx: &PairFilterContext) -> Option<SolverFlags> {
         let is_pad = |h: ColliderHandle| ctx.colliders.get(h).is_some_and(|c| c.user_data & PAD_TAG != 0);
         if is_pad(ctx.collider1) || is_pad(ctx.collider2) {
-            // Keep the pair (so the narrow phase stays fresh) but give the solver nothing.
+            // A guard: volumetric pads pair with nothing (`add_pad`), but a pad given
+            // collision groups again must still get no rigid response.
             Some(SolverFlags::empty())
         } else {
             Some(SolverFlags::COMPUTE_RIGID_IMPULSES)
@@ -390,7 +391,7 @@ impl World {
     }
 
     /// The largest normal impulse Rapier's own solver applied to any contact of
-    /// `collider` in the last step (0 when the pad hook is doing its job).
+    /// `collider` in the last step (0 for a volumetric pad, which Rapier never touches).
     pub fn rigid_impulse(&self, collider: ColliderHandle) -> f64 {
         let mut max: f64 = 0.0;
         for pair in self.physics.narrow_phase.contact_pairs_with(collider) {
@@ -455,14 +456,20 @@ impl World {
     /// builds a limit's constraint every step, one solve with the multibody's mass
     /// matrix each, but a joint inside its limits gets zero impulse bounds, so the
     /// constraint does nothing: leaving those out changes no number and saves the
-    /// solves (most joints are inside their limits in most steps).
+    /// solves (most joints are inside their limits in most steps). That holds with one
+    /// substep, whose constraints are built from the coordinates read here, and without
+    /// a Rapier motor on the axis (a motor reads the limits); otherwise every limit
+    /// stays on.
     fn arm_crossed_limits(&mut self) {
+        let one_substep = self.physics.integration_parameters.num_solver_iterations == 1
+            && self.physics.bodies.iter().all(|(_, rb)| rb.additional_solver_iterations() == 0);
         for &(handle, axis) in &self.limited_joints {
             let Some((multibody, id)) = self.physics.multibody_joints.get_mut(handle) else { continue };
             let Some(link) = multibody.link_mut(id) else { continue };
             let joint = &mut link.joint;
             let (x, limits) = (joint.coords()[axis as usize], joint.data.limits[axis as usize]);
-            joint.data.limit_axes.set(axis.into(), x < limits.min || x > limits.max);
+            let exact = one_substep && !joint.data.motor_axes.contains(axis.into());
+            joint.data.limit_axes.set(axis.into(), !exact || x < limits.min || x > limits.max);
         }
     }
 
