@@ -9,6 +9,13 @@ fn gaitlab() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gaitlab"))
 }
 
+/// The JSON summary of a `gaitlab` run that must succeed (its stderr shown if not).
+fn walk_json<I: IntoIterator<Item = S>, S: AsRef<std::ffi::OsStr>>(args: I) -> serde_json::Value {
+    let out = gaitlab().args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn one_step_writes_json_grf_csv_and_recording() {
     let dir = std::env::temp_dir().join(format!("gaitlab-walk-{}", std::process::id()));
@@ -88,9 +95,7 @@ fn one_step_writes_json_grf_csv_and_recording() {
 #[test]
 fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     // Five steps on the default SLIP gait, with the gait it followed.
-    let out = gaitlab().args(["walk", "--steps", "5", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "5", "--json"]);
     let gait = &json["slip_gait"];
     let (length, period) = (gait["step_length_m"].as_f64().unwrap(), gait["step_period_s"].as_f64().unwrap());
     assert!((length / period - 0.6).abs() < 1e-6, "the default speed is 0.6 m/s: {gait}");
@@ -104,9 +109,7 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     assert_eq!(by_step.len(), 6, "{by_step:?}");
     assert_eq!(by_step.iter().fold(0.0f64, |m, e| m.max(*e)), json["max_com_tracking_error_m"].as_f64().unwrap());
     // At 1.2 m/s the walk falls, and says so.
-    let out = gaitlab().args(["walk", "--steps", "20", "--speed", "1.2", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "20", "--speed", "1.2", "--json"]);
     if json["fell"].as_bool().unwrap() {
         assert!(json["stop_reason"].as_str().unwrap().contains("fell at t ="), "{json}");
     }
@@ -127,9 +130,7 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
 #[test]
 fn dt_sets_the_control_and_physics_step() {
     // At 0.5 ms steps the default gait walks landing forefoot first (flat, it falls there).
-    let out = gaitlab().args(["walk", "--steps", "4", "--dt", "0.0005", "--landing-toe-down", "0.03", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "4", "--dt", "0.0005", "--landing-toe-down", "0.03", "--json"]);
     assert_eq!(json["steps_completed"], 4, "{json}");
     assert_eq!(json["fell"], false);
     // One hip command per leg and control step: twice the simulated time over the step.
@@ -144,9 +145,7 @@ fn dt_sets_the_control_and_physics_step() {
 #[test]
 fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
     let args = ["walk", "--steps", "4", "--from-standing", "--speed", "0.8", "--slip-leg-angle", "0.35", "--start-speed", "0.6", "--start-on-default-slip", "--change-steps", "2", "--json"];
-    let out = gaitlab().args(args).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(args);
     assert_eq!((json["steps_completed"].as_u64(), json["fell"].as_bool()), (Some(4), Some(false)), "{json}");
     let gait = &json["slip_gait"];
     assert!((gait["step_length_m"].as_f64().unwrap() / gait["step_period_s"].as_f64().unwrap() - 0.8).abs() < 1e-6, "{gait}");
@@ -168,9 +167,7 @@ fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
 
 #[test]
 fn a_walk_with_stop_ends_standing_and_says_how() {
-    let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "4", "--stop", "--json"]);
     let stop = &json["stop"];
     assert_eq!(stop["standing"], true, "{json}");
     assert!(stop["final_com_speed_mps"].as_f64().unwrap() < 0.01, "{stop}");
@@ -179,17 +176,13 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     // `--stop-at capture-point` puts it there instead.
     let (fpe, capture) = (stop["aimed"]["fpe_ahead_of_com_m"].as_f64().unwrap(), stop["aimed"]["capture_ahead_of_com_m"].as_f64().unwrap());
     assert!(fpe > 0.15 && fpe < capture, "{stop}");
-    let out = gaitlab().args(["walk", "--steps", "4", "--stop", "--stop-at", "capture-point", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "4", "--stop", "--stop-at", "capture-point", "--json"]);
     assert!(json["stop"]["aimed"]["fpe_ahead_of_com_m"].is_null() && json["stop"]["standing"] == true, "{json}");
     let out = gaitlab().args(["walk", "--steps", "4", "--stop-at", "fpe"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--stop"));
     // The walk's stances against the measured human half cycle.
     let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/referenceGRF.sto");
-    let out = gaitlab().args(["walk", "--steps", "6", "--json", "--reference-grf", reference]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "6", "--json", "--reference-grf", reference]);
     let c = &json["grf_comparison"];
     assert!(c["model_stances"].as_u64().unwrap() >= 4 && c["rms_difference_bw"].as_f64().unwrap() > 0.0, "{c}");
     for who in ["model", "reference"] {
@@ -206,9 +199,7 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--stop"));
     // From standing, walking, and standing again.
-    let out = gaitlab().args(["walk", "--steps", "4", "--from-standing", "--stop", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = walk_json(["walk", "--steps", "4", "--from-standing", "--stop", "--json"]);
     assert_eq!(json["stop"]["standing"], true, "{json}");
     assert_eq!(json["steps_completed"], 4);
     let out = gaitlab().args(["walk", "--steps", "0", "--from-standing"]).output().unwrap();
@@ -223,9 +214,7 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
 #[test]
 fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
     let depths = |contact: &str| {
-        let out = gaitlab().args(["walk", "--steps", "0", "--json", "--contact", contact]).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let json = walk_json(["walk", "--steps", "0", "--json", "--contact", contact]);
         assert_eq!(json["fell"], false);
         let weight = json["body_weight_n"].as_f64().unwrap();
         let pads: Vec<(String, f64)> = json["max_pad_compression_m"].as_object().unwrap().iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap())).collect();
@@ -263,9 +252,7 @@ fn without_json_the_torques_are_tabled_by_phase_beside_human_walking() {
 #[test]
 fn double_stance_forces_choose_the_split_and_need_a_walk() {
     let hip = |forces: &str| {
-        let out = gaitlab().args(["walk", "--steps", "4", "--json", "--double-stance-forces", forces]).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let json = walk_json(["walk", "--steps", "4", "--json", "--double-stance-forces", forces]);
         assert_eq!(json["steps_completed"], 4, "{json}");
         json["joint_torques_by_phase"]["double_stance_trailing"]["hip"]["p95_nm"].as_f64().unwrap()
     };
