@@ -262,3 +262,26 @@ fn double_stance_forces_choose_the_split_and_need_a_walk() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--double-stance-forces"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn gait_names_a_gait_ready_to_walk() {
+    let speed = |json: &serde_json::Value| json["slip_gait"]["step_length_m"].as_f64().unwrap() / json["slip_gait"]["step_period_s"].as_f64().unwrap();
+    // `fast` starts from standing (so it has standing torques) and is on the 1.2 m/s gait
+    // from its 13th step; the walk itself is tested in tests/control_gait.rs.
+    let json = walk_json(["walk", "--gait", "fast", "--steps", "14", "--json"]);
+    assert_eq!((json["steps_completed"].as_u64(), json["fell"].as_bool()), (Some(14), Some(false)), "{json}");
+    assert!((speed(&json) - 1.2).abs() < 1e-6, "{json}");
+    assert!(json["max_com_tracking_error_m"].as_f64().unwrap() < 0.01, "{json}");
+    assert!(json["joint_torques_by_phase"]["standing"]["hip"]["control_steps"].as_u64().unwrap() > 0, "{json}");
+    let json = walk_json(["walk", "--gait", "brisk", "--steps", "4", "--json"]);
+    assert_eq!(json["steps_completed"], 4, "{json}");
+    assert!((speed(&json) - 1.0).abs() < 1e-6, "{json}");
+    // A named gait replaces the options that shape one, and needs a walk.
+    for extra in [["--speed", "1.0"], ["--slip-stiffness", "20000"], ["--double-stance-forces", "parallel"], ["--start-speed", "0.6"]] {
+        let out = gaitlab().args(["walk", "--gait", "fast", "--steps", "4"]).args(extra).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("--gait") && err.contains(extra[0]), "{extra:?}: {err}");
+    }
+    let out = gaitlab().args(["walk", "--gait", "fast", "--steps", "1"]).output().unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--gait"), "{}", String::from_utf8_lossy(&out.stderr));
+}

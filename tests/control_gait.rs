@@ -189,9 +189,14 @@ fn assert_walked_twenty_steps_on_the_pads(s: &walk::WalkSummary) {
 
 /// [`assert_walked_twenty_steps_on_the_pads`] with the COM within `com_error` (m).
 fn assert_walked_twenty_steps_within(s: &walk::WalkSummary, com_error: f64) {
+    assert_walked_steps_within(s, 20, com_error);
+}
+
+/// [`assert_walked_twenty_steps_within`] for a walk of `steps` steps.
+fn assert_walked_steps_within(s: &walk::WalkSummary, steps: usize, com_error: f64) {
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
-    assert_eq!(s.steps_completed, 20);
-    assert_eq!(s.double_stance_phases, 21, "every step through a double stance");
+    assert_eq!(s.steps_completed, steps);
+    assert_eq!(s.double_stance_phases, steps + 1, "every step through a double stance");
     assert!(s.max_com_tracking_error_m < com_error, "COM error {} m", s.max_com_tracking_error_m);
     assert!(s.max_torso_error_rad < 0.05, "torso error {} rad", s.max_torso_error_rad);
     for (pad, depth) in &s.max_pad_compression_m {
@@ -217,7 +222,14 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     // The same by what each leg was doing, classified here from the sample's phase (the
     // mapping's own test is in `control::torques`; this checks the statistics kept).
     let mut by_phase: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
+    // Touchdowns: the phase turning from single to double stance, with the HAT COM there.
+    let (mut touchdowns, mut single) = (Vec::new(), false);
     let s = walk::run_with(&o, |_, x| {
+        let now = matches!(x.phase, Phase::Single { .. });
+        if single && !now {
+            touchdowns.push(walk::TouchdownAt { time_s: x.t, hat_com_x_m: x.com[0] });
+        }
+        single = now;
         if x.t >= t_from && x.t < t_to {
             fz += x.loads[0] + x.loads[1];
             n += 1;
@@ -238,6 +250,10 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     })
     .unwrap();
     assert_walked_twenty_steps_on_the_pads(&s);
+    assert_eq!(s.touchdowns, touchdowns);
+    let speed = (touchdowns[19].hat_com_x_m - touchdowns[9].hat_com_x_m) / (touchdowns[19].time_s - touchdowns[9].time_s);
+    assert_eq!(s.speed_between_touchdowns(10, 20), Some(speed));
+    assert!((speed - 0.6).abs() < 0.02 && s.speed_between_touchdowns(10, 21).is_none() && s.speed_between_touchdowns(0, 2).is_none(), "{speed} m/s");
     let mean = fz / n as f64;
     assert!((mean / s.body_weight_n - 1.0).abs() < 0.01, "mean vertical GRF {mean} N, weight {} N", s.body_weight_n);
     assert_torque_statistics_match(&s.joint_torques, s.body_weight_n, commanded);
@@ -345,6 +361,23 @@ fn walks_twenty_steps_at_1_2_m_per_s_on_the_volumetric_pads_but_not_within_1_cm(
     assert!(by_step[4..].iter().all(|&e| e > 0.005 && e < 0.02), "{by_step:?}");
     let g = s.slip_gait.unwrap();
     assert!((g.step_length_m / g.step_period_s - 1.2).abs() < 1e-6);
+}
+
+#[test]
+fn from_standing_it_speeds_up_to_1_2_m_per_s_and_walks_within_1_cm_of_the_slip() {
+    // The targets at its speed: `WalkOptions::fast_from_standing` stands, starts on
+    // the default gait, changes to the 1.0 m/s gait over 5 steps and, after gait step 8, to
+    // the 1.2 m/s gait (`GaitSpec::fast`) over 4, its double stances split like the SLIP
+    // legs. Measured: 40 steps, COM within 8.5 mm (RMS 2.8 mm) from standing to the end, torso
+    // within 0.015 rad, heel pads 19.9 mm and forefoot pads 9.3 mm; 1.200 m/s over touchdowns
+    // 20–40. It falls after 212 steps, and neighbouring gaits and routes fall sooner (see
+    // `control::walk`).
+    let s = walk::run(&WalkOptions::default().fast_from_standing(40).unwrap()).unwrap();
+    assert_walked_steps_within(&s, 40, 0.01);
+    let speed = s.speed_between_touchdowns(20, 40).unwrap();
+    assert!((speed - 1.2).abs() < 0.02, "{speed} m/s over touchdowns 20-40");
+    let g = s.slip_gait.unwrap();
+    assert!((g.step_length_m / g.step_period_s - 1.2).abs() < 1e-6, "{g:?}");
 }
 
 #[test]

@@ -5,7 +5,6 @@
 use gaitlab::balance::{FpeOptions, PlanarState};
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::stop::{self, CaptureStop, MassState, StopParams, StopPlacement};
-use gaitlab::control::phase::Phase;
 use gaitlab::control::walk::{self, GaitChange, WalkOptions};
 
 const G: f64 = 9.81;
@@ -251,25 +250,15 @@ fn a_walk_started_from_standing_speeds_up_to_0_8_m_per_s_and_stops() {
     let to = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
     let change = GaitChange { from: GaitSpec::default(), steps: 2 };
     let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking_and_stopping(to, 10).unwrap().starting_from_standing().unwrap();
-    // Touchdowns: the phase turning from single to double stance, with the HAT COM there.
-    let (mut touchdowns, mut single) = (Vec::new(), false);
-    let s = walk::run_with(&o, |_, x| {
-        let now = matches!(x.phase, Phase::Single { .. });
-        if single && !now {
-            touchdowns.push((x.t, x.com[0]));
-        }
-        single = now;
-    })
-    .unwrap();
+    let s = walk::run(&o).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     assert_eq!(s.steps_completed, 10);
     assert!(s.max_com_tracking_error_m < 0.02, "COM error {} m", s.max_com_tracking_error_m);
     assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
-    assert_eq!(touchdowns.len(), 10, "{touchdowns:?}");
+    assert_eq!(s.touchdowns.len(), 10, "{:?}", s.touchdowns);
     // Once changed it walks at 0.8 m/s: the mean HAT speed over touchdowns 4 to 9 (five of
     // the 0.8 m/s gait's steps, the model within 2 cm of it at either end).
-    let ((ta, xa), (tb, xb)) = (touchdowns[3], touchdowns[8]);
-    let speed = (xb - xa) / (tb - ta);
+    let speed = s.speed_between_touchdowns(4, 9).unwrap();
     assert!((speed - 0.8).abs() < 0.02, "{speed} m/s over touchdowns 4 to 9");
     let gait = s.slip_gait.unwrap();
     assert!((gait.step_length_m / gait.step_period_s - 0.8).abs() < 1e-6, "{gait:?}");

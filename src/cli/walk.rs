@@ -43,6 +43,13 @@ pub struct WalkArgs {
     /// for `--steps` 2 or more.
     #[arg(long)]
     pub from_standing: bool,
+    /// A gait ready to walk, in place of `--speed`, the `--slip-…` options and
+    /// `--double-stance-forces`: `default` (0.6 m/s), `brisk` (1.0 m/s, forces like the
+    /// SLIP legs) or `fast` (1.2 m/s, within 1 cm of the SLIP: it starts from standing and
+    /// speeds up through `brisk`, its 13th step the first at 1.2 m/s); for `--steps` 2 or
+    /// more.
+    #[arg(long, value_enum, conflicts_with_all = ["speed", "start_speed", "slip_rest_length", "slip_stiffness", "slip_leg_angle", "slip_foot_point", "torso_lean", "landing_toe_down", "double_stance_forces"])]
+    pub gait: Option<GaitPreset>,
     /// Walking speed of the SLIP reference (m/s), for `--steps` 2 or more.
     #[arg(long, default_value_t = GaitSpec::default().speed)]
     pub speed: f64,
@@ -112,6 +119,17 @@ pub struct WalkArgs {
     pub output: OutputArgs,
 }
 
+/// The gaits `--gait` names.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GaitPreset {
+    /// [`GaitSpec::default`], parallel double-stance forces.
+    Default,
+    /// [`GaitSpec::brisk`], forces leaning like the SLIP legs.
+    Brisk,
+    /// [`GaitSpec::fast`], reached from standing ([`WalkOptions::fast_from_standing`]).
+    Fast,
+}
+
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FootContact {
     Volumetric,
@@ -134,14 +152,19 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             if !(a.speed.is_finite() && a.speed > 0.0) {
                 anyhow::bail!("--speed {}: must be a positive speed in m/s", a.speed);
             }
-            let spec = GaitSpec {
-                speed: a.speed,
-                rest_length: a.slip_rest_length,
-                stiffness: a.slip_stiffness,
-                leg_angle: a.slip_leg_angle,
-                foot_point: a.slip_foot_point,
-                torso_lean: a.torso_lean,
-                landing_toe_down: a.landing_toe_down,
+            let spec = match a.gait {
+                None => GaitSpec {
+                    speed: a.speed,
+                    rest_length: a.slip_rest_length,
+                    stiffness: a.slip_stiffness,
+                    leg_angle: a.slip_leg_angle,
+                    foot_point: a.slip_foot_point,
+                    torso_lean: a.torso_lean,
+                    landing_toe_down: a.landing_toe_down,
+                },
+                Some(GaitPreset::Default) => GaitSpec::default(),
+                // The fast walk is a walk on the brisk gait that changes to the fast one.
+                Some(GaitPreset::Brisk | GaitPreset::Fast) => GaitSpec::brisk(),
             };
             let gait_change = match a.start_speed {
                 None => None,
@@ -155,19 +178,23 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                 }
             };
             // The gait's period comes from the model's HAT mass: the model first.
-            let model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), gait_change, ..WalkOptions::default() };
+            let mut model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), gait_change, ..WalkOptions::default() };
+            match a.gait {
+                Some(GaitPreset::Fast) => model = model.on_the_way_to_fast(),
+                Some(GaitPreset::Brisk) => model.double_stance_forces = DoubleStanceForces::SlipLegs,
+                _ => model.double_stance_forces = a.double_stance_forces,
+            }
             let o = if a.stop { model.walking_and_stopping(spec, n)? } else { model.walking(spec, n)? };
-            if a.from_standing { o.starting_from_standing()? } else { o }
+            if a.from_standing || a.gait == Some(GaitPreset::Fast) { o.starting_from_standing()? } else { o }
         }
     };
     let slip_legs = a.double_stance_forces != DoubleStanceForces::Parallel;
-    if (a.stop || a.from_standing || a.start_speed.is_some() || slip_legs) && a.steps < 2 {
-        anyhow::bail!("--stop, --from-standing, --start-speed and --double-stance-forces shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
+    if (a.stop || a.from_standing || a.start_speed.is_some() || slip_legs || a.gait.is_some()) && a.steps < 2 {
+        anyhow::bail!("--stop, --from-standing, --start-speed, --double-stance-forces and --gait shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
     }
     if let Some(ws) = opts.stop.as_mut() {
         ws.params.placement = a.stop_at;
     }
-    opts.double_stance_forces = a.double_stance_forces;
     match a.contact {
         FootContact::Volumetric => {}
         FootContact::HuntCrossley => opts.pads = Some(gaitlab::model::pads::PadParams::HUNT_CROSSLEY),

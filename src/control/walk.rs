@@ -505,6 +505,8 @@ pub struct WalkOptions {
     pub start_standing: Option<StartParams>,
     /// Begin a walk on another gait and change to the walk's over some steps.
     pub gait_change: Option<GaitChange>,
+    /// Later changes of gait, planned with the walk, in order of their steps.
+    pub planned_changes: Vec<PlannedChange>,
     /// How a walk's double stances split the load between the feet.
     pub double_stance_forces: DoubleStanceForces,
 }
@@ -532,6 +534,16 @@ pub enum DoubleStanceForces {
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct GaitChange {
     pub from: GaitSpec,
+    pub steps: usize,
+}
+
+/// A change of a walk's gait planned with it: after gait step `after_step`, the SLIP goes
+/// to `to` over `steps` steps, as [`Walker::change_gait`] does during a walk (the same
+/// plan as that call made while step `after_step` is under way).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PlannedChange {
+    pub after_step: i64,
+    pub to: GaitSpec,
     pub steps: usize,
 }
 
@@ -582,6 +594,7 @@ impl Default for WalkOptions {
             stop: None,
             start_standing: None,
             gait_change: None,
+            planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
         }
     }
@@ -610,6 +623,27 @@ impl WalkOptions {
         let mut o = WalkOptions { start_standing: Some(params), ..self };
         o.duration_s += STANDING_BEFORE_START_S + plan_start(&walk_gait(&o)?, params)?.0.duration();
         Ok(o)
+    }
+
+    /// The walk at 1.2 m/s ([`GaitSpec::fast`]) from quiet standing, `steps` steps in all:
+    /// it starts on the default gait, changes to [`GaitSpec::brisk`] over 5 steps, after
+    /// gait step 8 to the fast gait over 4, and splits its double stances like the SLIP legs
+    /// ([`DoubleStanceForces::SlipLegs`]). What it measures is in the module docs ("1.2 m/s
+    /// within 1 cm").
+    pub fn fast_from_standing(self, steps: usize) -> Result<Self> {
+        self.on_the_way_to_fast().walking(GaitSpec::brisk(), steps)?.starting_from_standing()
+    }
+
+    /// The gaits and double-stance forces of [`WalkOptions::fast_from_standing`], for a walk
+    /// on [`GaitSpec::brisk`] begun from standing (`walking` or `walking_and_stopping`, then
+    /// `starting_from_standing`).
+    pub fn on_the_way_to_fast(self) -> Self {
+        WalkOptions {
+            gait_change: Some(GaitChange { from: GaitSpec::default(), steps: 5 }),
+            planned_changes: vec![PlannedChange { after_step: 8, to: GaitSpec::fast(), steps: 4 }],
+            double_stance_forces: DoubleStanceForces::SlipLegs,
+            ..self
+        }
     }
 
     /// [`WalkOptions::walk`] that stops on its last touchdown and stands: `steps` step
@@ -661,6 +695,22 @@ pub struct WalkSample {
     pub capture: Option<CaptureCommand>,
 }
 
+/// A touchdown of a walk: when (s) and where the HAT COM was (world x, m).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TouchdownAt {
+    pub time_s: f64,
+    pub hat_com_x_m: f64,
+}
+
+impl WalkSummary {
+    /// The HAT COM's mean speed (m/s) from touchdown `from` to touchdown `to` (1-based,
+    /// as `steps_completed` counts them), if the walk got that far.
+    pub fn speed_between_touchdowns(&self, from: usize, to: usize) -> Option<f64> {
+        let (a, b) = (self.touchdowns.get(from.checked_sub(1)?)?, self.touchdowns.get(to.checked_sub(1)?)?);
+        (b.time_s != a.time_s).then(|| (b.hat_com_x_m - a.hat_com_x_m) / (b.time_s - a.time_s))
+    }
+}
+
 /// Summary; the issue's JSON keys plus what the tests need.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct WalkSummary {
@@ -675,6 +725,9 @@ pub struct WalkSummary {
     /// The largest COM error of each step: entry 0 from the start to the first touchdown,
     /// entry k from touchdown k to the next; the last is the step under way.
     pub max_com_tracking_error_by_step_m: Vec<f64>,
+    /// Each touchdown: its time and the HAT COM's x then, so the speed walked between any
+    /// two is plain to see.
+    pub touchdowns: Vec<TouchdownAt>,
     pub rms_com_tracking_error_m: f64,
     pub max_torso_error_rad: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
@@ -1209,13 +1262,28 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
     let Scenario::Walk(spec) = o.scenario else {
         return Err(ControlError::Model("not a walking scenario".into()));
     };
-    let Some(change) = o.gait_change else {
-        return Ok((vec![spec], spec_gait(&spec, map)?));
+    let (mut specs, mut gait) = match o.gait_change {
+        None => (vec![spec], spec_gait(&spec, map)?),
+        Some(change) => first_change(change, &spec, map)?,
     };
+    let mut after = -1;
+    for c in &o.planned_changes {
+        if c.after_step <= after {
+            return Err(ControlError::BadOption { name: "walk planned_changes after_step".into(), value: c.after_step as f64, expected: "steps from 0 on, each later than the change before" });
+        }
+        after = c.after_step;
+        (gait, specs) = changed_after(&gait, &specs, c.after_step, &c.to, c.steps, map.hat_mass)?;
+    }
+    Ok((specs, gait))
+}
+
+/// A walk's first steps on another gait ([`GaitChange`]): the gaits of its steps and the
+/// SLIP gait.
+fn first_change(change: GaitChange, spec: &GaitSpec, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)> {
     if !(1..=MAX_CHANGE_STEPS).contains(&change.steps) {
         return Err(ControlError::BadOption { name: "walk gait_change steps".into(), value: change.steps as f64, expected: CHANGE_STEPS_EXPECTED });
     }
-    let specs: Vec<GaitSpec> = (0..=change.steps as i64).map(|n| change.spec(&spec, n)).collect();
+    let specs: Vec<GaitSpec> = (0..=change.steps as i64).map(|n| change.spec(spec, n)).collect();
     // One step's cycle at a time, each searched from the one before, so a missing cycle
     // is named by its step.
     let said = |n: usize, e: ControlError| {
@@ -1231,6 +1299,25 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
         gait = gait.changed_after(n as i64 - 1, &[(s.slip(map.hat_mass), s.speed)]).map_err(|e| said(n, e.into()))?;
     }
     Ok((specs, gait))
+}
+
+/// `gait` (with its steps' gaits `specs`) changed to `to` over `steps` steps after step
+/// `kept`, from that step's gait, the steps' cycles searched together
+/// ([`SlipGait::changed_after`]): the new SLIP gait and steps' gaits.
+fn changed_after(gait: &SlipGait, specs: &[GaitSpec], kept: i64, to: &GaitSpec, steps: usize, hat_mass: f64) -> Result<(SlipGait, Vec<GaitSpec>)> {
+    if !(1..=MAX_CHANGE_STEPS).contains(&steps) {
+        return Err(ControlError::BadOption { name: "walk change of gait steps".into(), value: steps as f64, expected: CHANGE_STEPS_EXPECTED });
+    }
+    check_spec(to)?;
+    let last = *specs.last().expect("a walk has a gait");
+    let change = GaitChange { from: specs.get(kept.max(0) as usize).copied().unwrap_or(last), steps };
+    let new: Vec<GaitSpec> = (1..=steps as i64).map(|j| change.spec(to, j)).collect();
+    let cycles: Vec<_> = new.iter().map(|g| (g.slip(hat_mass), g.speed)).collect();
+    let gait = gait.clone().changed_after(kept, &cycles).map_err(|e| ControlError::Model(format!("change of gait after step {kept}: {e}")))?;
+    let mut out = specs.to_vec();
+    out.resize(kept.max(0) as usize + 1, last);
+    out.extend(new);
+    Ok((gait, out))
 }
 
 /// The SLIP gait of one spec, its options checked.
@@ -1355,6 +1442,7 @@ impl Walker {
             single_stance_s: 0.0,
             max_com_tracking_error_m: 0.0,
             max_com_tracking_error_by_step_m: vec![0.0],
+            touchdowns: Vec::new(),
             rms_com_tracking_error_m: 0.0,
             max_torso_error_rad: 0.0,
             peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
@@ -1428,20 +1516,10 @@ impl Walker {
         let Some(plan) = self.plan.as_mut() else {
             return Err(ControlError::Model("change of gait: not walking on the SLIP".into()));
         };
-        if !(1..=MAX_CHANGE_STEPS).contains(&steps) {
-            return Err(ControlError::BadOption { name: "walk change_gait steps".into(), value: steps as f64, expected: CHANGE_STEPS_EXPECTED });
-        }
-        check_spec(&to)?;
         let now = self.step as f64 * self.options.dt + plan.t0;
         let landing = plan.swing.map(|(_, f)| plan.gait.step_at(f.t_start + f.duration + plan.t0 - 1e-6));
         let kept = plan.gait.step_at(now).max(landing.unwrap_or(0)).max(0);
-        let change = GaitChange { from: *plan.spec(kept), steps };
-        let specs: Vec<GaitSpec> = (1..=steps as i64).map(|j| change.spec(&to, j)).collect();
-        let cycles: Vec<_> = specs.iter().map(|g| (g.slip(self.map.hat_mass), g.speed)).collect();
-        plan.gait = plan.gait.clone().changed_after(kept, &cycles).map_err(|e| ControlError::Model(format!("change of gait after step {kept}: {e}")))?;
-        let last = *plan.specs.last().expect("a walk has a gait");
-        plan.specs.resize(kept as usize + 1, last);
-        plan.specs.extend(specs);
+        (plan.gait, plan.specs) = changed_after(&plan.gait, &plan.specs, kept, &to, steps, self.map.hat_mass)?;
         self.summary.slip_gait = Some(GaitInfo::of(plan.gait.last()));
         Ok(())
     }
@@ -1624,6 +1702,7 @@ impl Walker {
                 s.double_stance_phases += 1;
                 s.steps_completed += 1;
                 s.max_com_tracking_error_by_step_m.push(0.0);
+                s.touchdowns.push(TouchdownAt { time_s: t, hat_com_x_m: pos[0] });
                 *swing_plan = None;
                 if let Some(p) = plan.as_mut() {
                     p.swing = None;
