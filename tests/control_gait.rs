@@ -381,6 +381,40 @@ fn from_standing_it_speeds_up_to_1_2_m_per_s_and_walks_within_1_cm_of_the_slip()
 }
 
 #[test]
+fn a_change_planned_after_a_step_is_the_change_told_while_that_step_is_under_way() {
+    // `fast_from_standing` plans its change to the 1.2 m/s gait after gait step 8; a walker
+    // on the same options without it is told at its 8th touchdown (step 8 under way). The
+    // two walk the same, sample for sample, to rounding (measured: HAT COM and torques
+    // within 5.8e-9 m and N m of each other over 14 steps).
+    let planned = WalkOptions::default().fast_from_standing(14).unwrap();
+    let told = WalkOptions { planned_changes: Vec::new(), ..planned.clone() };
+    let ((mut a, mut wa), (mut b, mut wb)) = (walk::Walker::new(&planned).unwrap(), walk::Walker::new(&told).unwrap());
+    let (mut told_at, mut worst) = (None, 0.0f64);
+    while a.summary().steps_completed < 14 {
+        let (xa, xb) = (a.control(&mut wa).unwrap().unwrap(), b.control(&mut wb).unwrap().unwrap());
+        assert_eq!((xa.t, xa.phase), (xb.t, xb.phase));
+        let d = xa.com.iter().zip(xb.com).chain(xa.tau.iter().flatten().zip(xb.tau.into_iter().flatten())).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        worst = worst.max(d);
+        if b.summary().steps_completed == 8 && told_at.is_none() {
+            b.change_gait(GaitSpec::fast(), 4).unwrap();
+            told_at = Some(xb.t);
+        }
+        for (w, walker) in [(&mut wa, &mut a), (&mut wb, &mut b)] {
+            w.advance().unwrap();
+            walker.advanced();
+        }
+    }
+    assert!(told_at.is_some());
+    assert!(worst < 1e-6, "{worst}");
+    assert_eq!(a.summary().slip_gait, b.summary().slip_gait);
+    // Changes out of order are refused.
+    let change = |after_step| walk::PlannedChange { after_step, to: GaitSpec::fast(), steps: 4 };
+    let o = WalkOptions { planned_changes: vec![change(8), change(8)], ..planned };
+    let e = walk::walk_gait(&o).unwrap_err().to_string();
+    assert!(e.contains("after_step") && e.contains('8'), "{e}");
+}
+
+#[test]
 fn walks_with_the_torso_leaned_forward() {
     // θ₀ = −0.1 rad (Eq. 5.49's set point): the torso is held there, the COM on the SLIP.
     // Measured over 20 steps: COM within 3.4 mm, torso within 0.01 rad of −0.1.

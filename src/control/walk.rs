@@ -538,8 +538,9 @@ pub struct GaitChange {
 }
 
 /// A change of a walk's gait planned with it: after gait step `after_step`, the SLIP goes
-/// to `to` over `steps` steps, as [`Walker::change_gait`] does during a walk (the same
-/// plan as that call made while step `after_step` is under way).
+/// to `to` over `steps` steps, as [`Walker::change_gait`] does during a walk (the plan
+/// that call makes while step `after_step` is under way, to the rounding of the cycle
+/// searches).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct PlannedChange {
     pub after_step: i64,
