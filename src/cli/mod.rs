@@ -39,7 +39,7 @@ pub enum Command {
     Stand(stepping::StandArgs),
     /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
     /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the
-    /// SLIP (20 steps at the default 0.6 m/s; at 1.2 m/s on a soft SLIP, 2.6 cm from it).
+    /// SLIP (20 steps at the default 0.6 m/s; `--gait fast`: 1.2 m/s from standing, within 1 cm of it).
     Walk(walk::WalkArgs),
 }
 

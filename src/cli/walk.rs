@@ -2,8 +2,9 @@
 //! (Ch. 5.5, issue 6). What runs today: quiet standing (`--steps 0`) and gait initiation,
 //! one step and stop (`--steps 1`). `--steps 2` or more follows the SLIP's walking limit
 //! cycle from a start in motion (0.6–1.0 m/s on the pads within 1 cm of the SLIP, 1.2 m/s
-//! within 3 cm; within 1 cm at 1.2 m/s on `--contact rigid`), and `--stop` ends the walk
-//! standing on both feet (see
+//! within 3 cm; within 1 cm at 1.2 m/s on `--contact rigid`), `--gait fast` reaches 1.2 m/s
+//! from standing within 1 cm on the pads, and `--stop` ends the walk standing on both feet
+//! (see
 //! `control::walk` and `control::stop` for what was measured).
 
 use std::io::Write;
@@ -25,7 +26,7 @@ pub struct WalkArgs {
     pub model: Option<PathBuf>,
     /// Steps to take: 0 stands still, 1 starts from standing, steps with the right leg and
     /// stops; 2 or more walk on the SLIP's limit cycle from a start in motion
-    /// (20 steps at the default 0.6 m/s; at 1.2 m/s on a soft SLIP, see the README).
+    /// (20 steps at the default 0.6 m/s; 1.2 m/s with `--gait fast`, see the README).
     #[arg(long, default_value_t = 1)]
     pub steps: usize,
     /// After the walk's steps, stop in the double stance of the last touchdown (the
@@ -87,8 +88,8 @@ pub struct WalkArgs {
     pub landing_toe_down: f64,
     /// How each double stance of a walk splits the ground force between the feet:
     /// `parallel` forces, or `slip-legs`, each foot's force leaning like its SLIP leg toward
-    /// the mass (lower hip torques from 0.6 to 1.0 m/s; the 1.2 m/s gaits fall with it);
-    /// for `--steps` 2 or more.
+    /// the mass (lower hip torques from 0.6 to 1.0 m/s; 1.2 m/s gaits begun in motion fall
+    /// with it, `--gait fast` uses it); for `--steps` 2 or more.
     #[arg(long, value_enum, default_value_t = DoubleStanceForces::Parallel)]
     pub double_stance_forces: DoubleStanceForces,
     /// Control and physics step (s): the controller and the world both run at this step.

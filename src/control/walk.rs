@@ -64,7 +64,9 @@
 //!   on one leg to the end (3.0 s of single stance, points sunk up to 37 mm).
 //! - [`Scenario::Walk`], walking on the SLIP ([`super::gait`]). **Walks at 0.6–0.8 m/s on
 //!   the volumetric pads (1.0 m/s on a softer SLIP), starts from standing and stops
-//!   standing; walks at 1.2 m/s on a soft SLIP but 2.6 cm from it, not within 1 cm.** The walk
+//!   standing; walks at 1.2 m/s within 1 cm of the SLIP when brought up to speed from
+//!   standing ([`WalkOptions::fast_from_standing`], `gaitlab walk --gait fast`), 2.6 cm
+//!   from it when begun in motion.** The walk
 //!   starts in motion at mid single stance (the limit cycle's section): the stance foot flat
 //!   on its foot point, the HAT COM at the SLIP mass with its velocity, the other leg
 //!   mid-swing on its path, all joint rates set (`World::set_robot_joint_rates`). The torso
@@ -134,7 +136,8 @@
 //!     single stance. At 1.0 m/s (25 kN/m, 0.4 rad, 90 mm): hip
 //!     1.50 from 2.23, COM within 5.1 from 5.9 mm. Stops (0.8 m/s from standing, 2–6 change
 //!     steps, stop after 6/10/14): 11 of 15 stop without falling (12 parallel), 8 of them
-//!     standing still (8). It is not the default because no 1.2 m/s gait walks with it:
+//!     standing still (8). It is not the default because no 1.2 m/s gait begun in motion
+//!     walks with it (from standing one does, "1.2 m/s within 1 cm" below):
 //!     the headline gait falls after 2 steps, and of 27 settings around it (1.25–1.27
 //!     m × 18–22 kN/m × 0.48–0.52 rad, 110 mm) none walks 20 steps (2 parallel). The
 //!     trailing foot, on its forefoot pin while the landing foot rolls down on its heel
@@ -235,17 +238,14 @@
 //!       of them slowing over 4 steps (`tests/control_gait.rs`: 4 and 5 steps, 6.9 mm).
 //!     - from standing to 1.2 m/s (`examples/speed_up_to_1_2.rs`): on the default gait,
 //!       changed to the 1.0 m/s gait over 5 steps, then at touchdown 8 told to change to
-//!       the 1.2 m/s gait over 4: 30 touchdowns, at 1.2 m/s within 6.8–21.7 mm per step.
-//!       Told at touchdown 7, 8, 9, 10 or 12, over 4 steps 5 of 5 walks reach touchdown 30
-//!       (within 18.8–22.0 mm after the change), over 5 steps 2 and over 8 steps 3. Of the 81
-//!       1.2 m/s settings around it (rest length 1.25–1.27 m × 18–22 kN/m × 0.48–0.52 rad ×
-//!       foot point 100–120 mm) 22 walk to touchdown 40 this way, against 7 begun in motion
-//!       on them; the nearest stays within 13.5 mm of the SLIP from 3 steps after the
-//!       change on (1.25 m, 20 kN/m, 0.48 rad, 120 mm; begun in motion, the nearest is
-//!       17.6 mm from the fifth step on). Not 1 cm; stiffer COM loops on this path (`kx`
-//!       100/400, `dx` 20/40, `ky` 400/900, `dy` 40/60, the 15 other combinations, measured
-//!       before a landing foot took its stance step's foot point) made it worse: 12 fell, 3
-//!       walked at 21.1–25.5 mm.
+//!       [`GaitSpec::fast`] over 4, double stances split like the SLIP legs: the walk of
+//!       [`WalkOptions::fast_from_standing`], told while walking (30 touchdowns within
+//!       8.5 mm). With parallel forces and the earlier 1.2 m/s gait (20 kN/m, foot point
+//!       110 mm): 30 touchdowns at 6.8–21.7 mm per step; of 81 settings around that gait
+//!       (rest length 1.25–1.27 m × 18–22 kN/m × 0.48–0.52 rad × foot point 100–120 mm) 22
+//!       walked to touchdown 40 this way, the nearest within 13.5 mm from 3 steps after the
+//!       change on; stiffer COM loops on that path (`kx` 100/400, `dx` 20/40, `ky` 400/900,
+//!       `dy` 40/60) made it worse.
 //!     Tried and not kept: changing back to the starting gait over the same number of
 //!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
 //!       at 1.0 m/s the COM error grew to 11–21 mm.
@@ -350,6 +350,39 @@
 //!     measured HAT's offset and rate from the SLIP): the first step within 6 mm, then the
 //!     COM ran 17 mm ahead in the next single stance on one pin, and of 108 settings (0.6 and
 //!     0.8 m/s, 25–45 kN/m, 0.3–0.4 rad, foot point 60/95 mm) none walked more than 7 steps.
+//!   - **1.2 m/s within 1 cm** ([`WalkOptions::fast_from_standing`], `gaitlab walk --gait
+//!     fast`, `tests/control_gait.rs`): the model stands, starts on the default gait,
+//!     changes to the 1.0 m/s gait ([`GaitSpec::brisk`]) over 5 steps and, after gait step 8,
+//!     to [`GaitSpec::fast`] over 4 ([`PlannedChange`]): rest length 1.26 m, 21 kN/m,
+//!     0.5 rad, foot point 90 mm (a 0.62 m step every 0.51 s, 117 steps/min, 77 ms of double
+//!     stance), its double stances split like the SLIP legs. Measured (`gaitlab walk --gait
+//!     fast --steps 40 --json`): 40 steps, each through a double stance, the HAT COM within
+//!     8.5 mm of its reference from standing to the end (RMS 2.8 mm; the steps at 1.2 m/s
+//!     within 4.1–7.7 mm), 1.200 m/s from touchdown 13 on (`touchdowns` of the summary),
+//!     torso within 0.015 rad, pads 19.9/9.3 mm (heel/forefoot, under 22.8/13.2). 200 steps
+//!     stay within 9.4 mm; it falls at step 212 (that touchdown 18 ms late, the torso
+//!     pitched back 0.6 rad within 0.5 s; over the steps before, the trailing ankle's angle
+//!     at touchdown wanders between −0.25 and −0.58 rad). The same walk at 0.5 ms steps:
+//!     30 steps within 8.7 mm. Torques are not human: 95th percentiles 1.69/2.88/1.23 N m/kg
+//!     (hip/knee/ankle), the trailing knee of a double stance 3.61 N m/kg and over its
+//!     240 N m limit in 21.5 % of those steps (3.5 % of all knee commands). GRF (30 ms
+//!     smoothing, 40 stances): humps of 1.47 W at 23 % and 1.37 W at 74 % of stance, a
+//!     0.51 W valley at 52 %, 0.37 W RMS from the measured human stance. On Rapier's rigid
+//!     contact the same walk goes 30 steps within 22.6 mm (RMS 2.9 mm); on Table A.2's
+//!     Hunt–Crossley points it falls after one step; `--stop` after 30 steps falls in the
+//!     stop (at the FPE and at the capture point). **Fragile**: the gait and the route were
+//!     found by scanning. Of 144 gaits around it (rest length 1.255–1.265 m × 20.5–22
+//!     kN/m × 0.49–0.51 rad × foot point 80–95 mm) on this route 3 walk 100 steps (within
+//!     8.5–9.5 mm), the rest fall after 11–89; of 16 routes to it (told at touchdown 7–10,
+//!     over 3–6 steps) 5 walk 60 steps and only this one within 1 cm; a first change over
+//!     6 steps crosses a SLIP without a walking cycle (0.93 m/s, 26.7 kN/m, 0.38 rad); begun
+//!     in motion on the default gait, every route falls at touchdown 9 or 10, on the 1.0 m/s
+//!     gait. On the same route, 1.15 m/s (rest
+//!     length 1.27 m, 20 kN/m, 0.5 rad, 80 mm) walks 100 steps within 8.5 mm, and begun in
+//!     motion 40 steps, within 2.3–7.4 mm from the fifth on (35.8 mm in the second). What
+//!     made 1.2 m/s reachable: the SLIP-leg split in double stance (with parallel forces
+//!     the route walks 30 steps 6.8–21.7 mm from the SLIP, `examples/speed_up_to_1_2.rs`
+//!     before this gait) and a foot point 90 mm ahead of the ankle instead of 110 mm.
 //!   - What the contact model changes, same walk (`gaitlab walk --steps 20 --contact
 //!     …`): on Rapier's own rigid contact at the pad spheres (`WalkOptions::rigid_contact`,
 //!     loads read back from the solver's impulses; there is no pad mode there, so the
@@ -522,7 +555,8 @@ pub enum DoubleStanceForces {
     Parallel,
     /// Each foot's force leaning like its SLIP leg, toward the mass
     /// ([`Sharing::SlipLegs`]): lower hip torques and COM errors from 0.6 to 1.0 m/s;
-    /// the 1.2 m/s gaits fall with it.
+    /// 1.2 m/s gaits begun in motion fall with it, [`WalkOptions::fast_from_standing`]
+    /// walks with it.
     SlipLegs,
 }
 
