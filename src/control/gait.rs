@@ -366,7 +366,7 @@ impl GaitSpec {
 
     /// 1.2 m/s, the thesis's walking speed (Sec. 5.3), on a soft, slightly longer SLIP leg
     /// (rest length 1.26 m, 21 kN/m, 0.5 rad spread, foot point 90 mm): a 0.62 m step every
-    /// 0.52 s. `sagittal11` reaches it from standing through [`GaitSpec::brisk`]
+    /// 0.51 s. `sagittal11` reaches it from standing through [`GaitSpec::brisk`]
     /// (`WalkOptions::fast_from_standing`, where the measurements are).
     pub fn fast() -> Self {
         GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 21_000.0, leg_angle: 0.5, foot_point: 0.09, ..GaitSpec::default() }

@@ -737,15 +737,6 @@ pub struct TouchdownAt {
     pub hat_com_x_m: f64,
 }
 
-impl WalkSummary {
-    /// The HAT COM's mean speed (m/s) from touchdown `from` to touchdown `to` (1-based,
-    /// as `steps_completed` counts them), if the walk got that far.
-    pub fn speed_between_touchdowns(&self, from: usize, to: usize) -> Option<f64> {
-        let (a, b) = (self.touchdowns.get(from.checked_sub(1)?)?, self.touchdowns.get(to.checked_sub(1)?)?);
-        (b.time_s != a.time_s).then(|| (b.hat_com_x_m - a.hat_com_x_m) / (b.time_s - a.time_s))
-    }
-}
-
 /// Summary; the JSON keys plus what the tests need.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct WalkSummary {
@@ -795,6 +786,15 @@ pub struct WalkSummary {
     pub stop: Option<StopSummary>,
     #[serde(skip)]
     pub samples: Vec<WalkSample>,
+}
+
+impl WalkSummary {
+    /// The HAT COM's mean speed (m/s) from touchdown `from` to touchdown `to` (1-based,
+    /// as `steps_completed` counts them), if the walk got that far.
+    pub fn speed_between_touchdowns(&self, from: usize, to: usize) -> Option<f64> {
+        let (a, b) = (self.touchdowns.get(from.checked_sub(1)?)?, self.touchdowns.get(to.checked_sub(1)?)?);
+        (b.time_s != a.time_s).then(|| (b.hat_com_x_m - a.hat_com_x_m) / (b.time_s - a.time_s))
+    }
 }
 
 /// A walk's stop ([`WalkOptions::walk_and_stop`]), its final values taken at the last
