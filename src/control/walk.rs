@@ -374,7 +374,12 @@
 //!     found by scanning. Of 144 gaits around it (rest length 1.255–1.265 m × 20.5–22
 //!     kN/m × 0.49–0.51 rad × foot point 80–95 mm) on this route 3 walk 100 steps (within
 //!     8.5–9.5 mm), the rest fall after 11–89; of 16 routes to it (told at touchdown 7–10,
-//!     over 3–6 steps) 5 walk 60 steps and only this one within 1 cm; a first change over
+//!     over 3–6 steps) 5 walk 60 steps and only this one within 1 cm; longer SLIP legs
+//!     walk no further and no lighter on the knees there: of 144 gaits at rest length
+//!     1.27–1.30 m (× 19–25 kN/m × 0.46–0.54 rad × foot point 70–110 mm) on this route 54
+//!     have no limit cycle to change to and none walks 40 steps; the 24 that walk 15 or
+//!     more have knee 95th percentiles of 2.54–7.72 N m/kg (the furthest, 30 steps, at
+//!     1.27 m, 19 kN/m, 0.54 rad, 90 mm: 2.98); a first change over
 //!     6 steps crosses a SLIP without a walking cycle (0.93 m/s, 26.7 kN/m, 0.38 rad); begun
 //!     in motion on the default gait, every route falls at touchdown 9 or 10, on the 1.0 m/s
 //!     gait. On the same route, 1.15 m/s (rest
