@@ -21,7 +21,9 @@ fn segments() -> Vec<Segment> {
                     0.1 * (f * 0.7).cos(),
                     0.1 + 0.05 * f,
                 ),
-                inertia: M3::from_diagonal(&V3::new(0.05 + 0.01 * f, 0.06, 0.02)),
+                // Physical (principal moments obeying the triangle inequality, which the
+                // estimator checks).
+                inertia: M3::from_diagonal(&V3::new(0.05 + 0.01 * f, 0.05 + 0.01 * f, 0.02)),
                 velocity: V3::new(0.9 + 0.01 * f, 0.05 * (f * 0.3).sin(), -0.02),
                 angular_velocity: V3::new(0.1 * (f * 0.2).cos(), 0.3, -0.05 * f.sin()),
             }

@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitlab::contact::{ContactLaw, ContactPoint, VolumetricPad, evaluate};
-use gaitlab::experiments::foot::TwoSegmentFoot;
+use gaitlab::model::foot::TwoSegmentFoot;
 use gaitlab::sim::{GroundKind, dim3};
 use nalgebra::{Point3, Vector3};
 use std::hint::black_box;

@@ -28,7 +28,7 @@ fn chain(n: usize) -> Model {
             }
         })
         .collect();
-    Model { name: format!("chain{n}"), bodies, warnings: vec![] }
+    Model { name: format!("chain{n}"), bodies, warnings: vec![], source: format!("chain{n}") }
 }
 
 fn bench(c: &mut Criterion) {

@@ -41,7 +41,7 @@ fn axis(x: f64, y: f64, z: f64) -> Unit<Vector3<f64>> {
 fn models() -> Vec<Model> {
     let rev = |x, y, z| JointKind::Revolute { axis: axis(x, y, z) };
     let pri = |x, y, z| JointKind::Prismatic { axis: axis(x, y, z) };
-    let m = |name: &str, bodies| Model { name: name.into(), bodies, warnings: vec![] };
+    let m = |name: &str, bodies| Model { name: name.into(), bodies, warnings: vec![], source: name.into() };
     vec![
         m("double_pendulum_3d", vec![
             body("a", None, rev(0.2, 1.0, 0.1), [0.0, 0.0, 1.0], [0.1, 0.0, 0.3], 1.2, [0.05, 0.02, -0.3], rot_inertia([0.03, 0.04, 0.02], [0.3, 0.2, 0.1])),

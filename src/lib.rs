@@ -13,6 +13,7 @@ pub mod control;
 pub mod dynamics;
 pub mod experiments;
 pub mod model;
+pub mod range;
 pub mod reduced;
 pub mod sim;
 pub mod stepping;

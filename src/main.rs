@@ -8,6 +8,10 @@ fn main() -> std::process::ExitCode {
     let args = cli::Cli::parse();
     match cli::run(args) {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // A reader that stopped reading (`| head`) is not an error of ours.
+        Err(e) if e.downcast_ref::<cli::StdoutError>().is_some_and(|s| s.0.kind() == std::io::ErrorKind::BrokenPipe) => {
+            std::process::ExitCode::SUCCESS
+        }
         Err(e) => {
             // The chain of causes, each once: our errors already print their source in
             // their own message, so a cause that is already in the text is skipped.

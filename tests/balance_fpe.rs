@@ -226,7 +226,10 @@ fn random_state(seed: u64) -> BodyState {
         rnd(),
         rnd(),
     );
-    let j = a * a.transpose() * 3.0 + M3::identity() * 4.0;
+    // A physical inertia: tr(S) E − S of a positive definite second moment S (it obeys the
+    // triangle inequality the estimator checks).
+    let second_moment = a * a.transpose() * 3.0 + M3::identity() * 2.0;
+    let j = M3::identity() * second_moment.trace() - second_moment;
     BodyState {
         mass: 70.0 + 10.0 * rnd(),
         com: V3::new(rnd(), rnd(), 1.0 + 0.1 * rnd()),
@@ -439,4 +442,58 @@ fn no_step_results_and_bad_input() {
         ),
         Err(BalanceError::ZeroVector { .. })
     ));
+}
+
+/// Eq. 7.48's plane spin, `(ŵᵀ J ŵ)(ω · ŵ)` with `ω = J⁻¹ H`, computed here from the state
+/// (the plane normal from Eq. 7.43 directly), and the COM-momentum form `H · ŵ`.
+fn spins_by_hand(s: &BodyState) -> (f64, f64) {
+    let k = V3::z();
+    let gp = V3::new(s.com.x, s.com.y, 0.0);
+    let hgp = s.angular_momentum_about_com + (s.com - gp).cross(&(s.com_velocity * s.mass));
+    let hh = hgp - k * hgp.dot(&k);
+    let u = hh.cross(&k).normalize();
+    let w = k.cross(&u);
+    let omega = s.inertia_about_com.try_inverse().unwrap() * s.angular_momentum_about_com;
+    (w.dot(&(s.inertia_about_com * w)) * omega.dot(&w), s.angular_momentum_about_com.dot(&w))
+}
+
+#[test]
+fn the_plane_spin_is_eq_7_48_by_default_and_the_momentum_form_on_request() {
+    use gaitlab::balance::PlaneSpin;
+    let momentum = FpeOptions { plane_spin: PlaneSpin::ComMomentum, ..FpeOptions::default() };
+    let mut differed = 0;
+    for seed in 1..20u64 {
+        let s = random_state(seed);
+        let (eq_7_48, com_momentum) = spins_by_hand(&s);
+        let a = fpe_3d(&s, &GroundPlane::z_up(), G, &FpeOptions::default()).unwrap();
+        let b = fpe_3d(&s, &GroundPlane::z_up(), G, &momentum).unwrap();
+        assert!((a.planar.spin - eq_7_48).abs() < 1e-9 * (1.0 + eq_7_48.abs()), "seed {seed}: {} vs {eq_7_48}", a.planar.spin);
+        assert!((b.planar.spin - com_momentum).abs() < 1e-9 * (1.0 + com_momentum.abs()), "seed {seed}");
+        // ε = 1 − cos and the out-of-plane fraction sin describe one angle.
+        let (cos, sin) = (1.0 - a.projection_error, a.projection_error_sin);
+        assert!((cos * cos + sin * sin - 1.0).abs() < 1e-12, "seed {seed}");
+        if (eq_7_48 - com_momentum).abs() > 1e-6 {
+            differed += 1;
+        }
+    }
+    // With random tensors the plane normal is no principal axis and the forms differ.
+    assert!(differed > 10, "{differed}");
+}
+
+#[test]
+fn both_plane_spins_agree_when_the_plane_normal_is_a_principal_axis() {
+    use gaitlab::balance::PlaneSpin;
+    // Velocity along x and spin about y: the plane normal is y, a principal axis of J.
+    let s = BodyState {
+        mass: 75.0,
+        com: V3::new(0.0, 0.0, 1.0),
+        com_velocity: V3::new(0.7, 0.0, 0.05),
+        inertia_about_com: M3::from_diagonal(&V3::new(12.0, 13.0, 3.0)),
+        angular_momentum_about_com: V3::new(0.0, 2.6, 0.0),
+    };
+    let a = fpe_3d(&s, &GroundPlane::z_up(), G, &FpeOptions::default()).unwrap();
+    let b = fpe_3d(&s, &GroundPlane::z_up(), G, &FpeOptions { plane_spin: PlaneSpin::ComMomentum, ..FpeOptions::default() }).unwrap();
+    assert!((a.w - V3::y()).norm() < 1e-12, "{}", a.w);
+    assert!((a.planar.spin - b.planar.spin).abs() < 1e-12 && (a.planar.spin - 2.6).abs() < 1e-12);
+    assert_eq!(a.step().unwrap().phi, b.step().unwrap().phi);
 }

@@ -136,9 +136,11 @@ fn dt_sets_the_control_and_physics_step() {
     // One hip command per leg and control step: twice the simulated time over the step.
     let (simulated, hips) = (json["simulated_s"].as_f64().unwrap(), json["joint_torques"]["hip"]["control_steps"].as_f64().unwrap());
     assert!((hips - 2.0 * simulated / 0.0005).abs() <= 2.0, "{hips} hip commands in {simulated} s");
-    for bad in ["0", "-0.001", "0.01", "NaN"] {
-        let out = gaitlab().args(["walk", "--steps", "2", &format!("--dt={bad}")]).output().unwrap();
-        assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(&format!("--dt {bad}")), "--dt {bad}: {}", String::from_utf8_lossy(&out.stderr));
+    // Negative numbers parse as numbers and get the range error too.
+    for bad in ["0", "-0.001", "0.01", "NaN", "1e-9"] {
+        let out = gaitlab().args(["walk", "--steps", "2", "--dt", bad]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(&format!("--dt (s) = {}", bad.parse::<f64>().unwrap())) && err.contains("0.005"), "--dt {bad}: {err}");
     }
 }
 

@@ -158,7 +158,7 @@ in_both_dims! {
     }
 
     damped_two_segment_foot_comes_to_rest_on_both_pads_carrying_its_weight {
-        let mut foot = gaitlab::experiments::foot::TwoSegmentFoot::table_b1();
+        let mut foot = gaitlab::model::foot::TwoSegmentFoot::table_b1();
         foot.heel_pad.damping = 2.0;
         foot.forefoot_pad.damping = 2.0;
         let mut world = sim::World::new(1e-3).unwrap();
@@ -183,7 +183,7 @@ in_both_dims! {
 
     blow_up_stops_and_names_the_body {
         let p = DropParams { stiffness: 1e16, height: 0.5, ..DropParams::default() };
-        let (mut world, _) = sim::drop_scene(&p).unwrap();
+        let mut world = sim::drop_scene(p.ground, p.mass, p.height, p.law().unwrap(), false).unwrap();
         let err = (0..2000).find_map(|_| world.step().err()).expect("a 1e16 N/m³ pad must blow up at 1 kHz");
         let msg = err.to_string();
         assert!(msg.contains("pad body") && msg.contains("step"), "{msg}");

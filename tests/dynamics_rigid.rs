@@ -244,7 +244,7 @@ fn bad_models_are_errors_naming_the_value() {
     let mut m = double_pendulum(&DP);
     m.bodies[0].joint.kind = JointKind::Revolute { axis: nalgebra::Unit::new_unchecked(Vector3::new(f64::NAN, 0.0, 0.0)) };
     assert!(matches!(Dynamics::new(&m), Err(DynamicsError::InvalidJoint { ref joint, .. }) if joint == "upper_joint"));
-    let m = gaitlab::model::Model { name: "empty".into(), bodies: vec![], warnings: vec![] };
+    let m = gaitlab::model::Model { name: "empty".into(), bodies: vec![], warnings: vec![], source: "empty".into() };
     assert!(matches!(Dynamics::new(&m), Err(DynamicsError::EmptyModel)));
     // A massless moving leaf makes M singular: forward dynamics reports it.
     let mut m = double_pendulum(&DP);

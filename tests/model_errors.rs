@@ -7,9 +7,13 @@ fn opts() -> LoadOptions {
 }
 
 fn err(urdf: &str) -> (ModelError, String) {
-    let e = load_str(urdf, &opts()).expect_err("must fail");
+    err_with(urdf, &opts())
+}
+
+fn err_with(urdf: &str, options: &LoadOptions) -> (ModelError, String) {
+    let e = load_str(urdf, options).expect_err("must fail");
     let msg = e.to_string();
-    assert!(msg.contains("bad.urdf") || matches!(e, ModelError::OutOfPlane { .. }), "no file name in: {msg}");
+    assert!(msg.contains("bad.urdf"), "no file name in: {msg}");
     (e, msg)
 }
 
@@ -74,21 +78,19 @@ fn bad_masses() {
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="-2"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
     assert!(matches!(e, ModelError::BadMass { ref link, mass, .. } if link == "a" && mass == -2.0), "{msg}");
     assert!(msg.contains("-2"));
-    // A massless link moving on a revolute joint with nothing massive below it.
+    // A massless link moving on a revolute joint with nothing massive below it (a finger, a
+    // sensor frame) is welded to its parent by default, with a warning ...
     let body = format!("{}<link name=\"tip\"/>{}", link("a"), joint("j", "revolute", "a", "tip"));
-    let (e, msg) = err(&robot(&body));
-    assert!(matches!(e, ModelError::MasslessMovingLink { ref link, ref joint, .. } if link == "tip" && joint == "j"), "{msg}");
-    // ... welded on request, with a warning.
-    let m = load_str(&robot(&body), &LoadOptions { weld_massless_leaves: true, ..opts() }).unwrap();
+    let m = load_str(&robot(&body), &opts()).unwrap();
     assert_eq!(m.bodies.len(), 1);
     assert!(m.warnings.iter().any(|w| w.contains("'j'") && w.contains("welded")));
+    // ... and refused when welding is switched off.
+    let (e, msg) = err_with(&robot(&body), &LoadOptions { weld_massless_leaves: false, ..opts() });
+    assert!(matches!(e, ModelError::MasslessMovingLink { ref link, ref joint, .. } if link == "tip" && joint == "j"), "{msg}");
     // A massless intermediate link is fine: its child has mass.
     let body = format!("{}<link name=\"mid\"/>{}{}{}", link("a"), link("c"), joint("j1", "revolute", "a", "mid"), joint("j2", "revolute", "mid", "c"));
     let m = load_str(&robot(&body), &opts()).unwrap();
     assert_eq!(m.bodies.len(), 3);
-    // Zero mass with non-zero inertia.
-    let (e, _) = err(&robot(r#"<link name="a"><inertial><mass value="0"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
-    assert!(matches!(e, ModelError::BadMass { .. }));
     // An entirely massless robot.
     let (e, _) = err(&robot(r#"<link name="a"/>"#));
     assert!(matches!(e, ModelError::BadMass { .. }));
@@ -123,8 +125,8 @@ fn bad_values_name_element_and_value() {
     assert!(matches!(e, ModelError::InvalidValue { .. }));
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass/></inertial></link>"#));
     assert!(matches!(e, ModelError::MissingAttribute { ref attribute, .. } if attribute == "value"), "{msg}");
-    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"1\" upper=\"-1\"/></joint>", link("a"), link("b"))));
-    assert!(matches!(e, ModelError::InvalidValue { ref element, ref attribute, .. } if element == "joint 'j' > limit" && attribute == "upper"));
+    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"inf\" upper=\"1\"/></joint>", link("a"), link("b"))));
+    assert!(matches!(e, ModelError::InvalidValue { ref element, ref attribute, .. } if element == "joint 'j' > limit" && attribute == "lower"));
     let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 2\"/></joint>", link("a"), link("b"))));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"));
     let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/></joint>", link("a"), link("b"))));
@@ -160,4 +162,77 @@ fn start_pose_is_checked() {
     assert!(matches!(pose.validate(&m), Err(ModelError::StartPose { ref joint, .. }) if joint == "k"));
     assert!(StartPose::parse_assignments("j=abc").is_err());
     assert!(StartPose::parse_assignments("j").is_err());
+}
+
+/// What robot packages ship and Pinocchio loads: accepted, each with a warning.
+#[test]
+fn real_world_quirks_load_with_a_warning() {
+    // Zero mass with an inertia (a foot frame): a massless body has no rotational inertia.
+    let body = format!("{}<link name=\"frame\"><inertial><mass value=\"0\"/><inertia ixx=\"1e-3\" iyy=\"1e-3\" izz=\"1e-3\"/></inertial></link>{}", link("a"), joint("j", "fixed", "a", "frame"));
+    let m = load_str(&robot(&body), &opts()).unwrap();
+    assert_eq!(m.bodies[0].inertia.inertia_com, load_str(&robot(&link("a")), &opts()).unwrap().bodies[0].inertia.inertia_com);
+    assert!(m.warnings.iter().any(|w| w.contains("'frame'") && w.contains("zero mass")), "{:?}", m.warnings);
+    // A tensor that is zero up to rounding noise is a point mass.
+    let noisy = robot(r#"<link name="a"><inertial><mass value="2"/><inertia ixx="0" iyy="0" izz="0" ixy="2.4e-35"/></inertial></link>"#);
+    let m = load_str(&noisy, &opts()).unwrap();
+    assert_eq!(m.bodies[0].inertia.inertia_com, nalgebra::Matrix3::zeros());
+    assert!(m.warnings.iter().any(|w| w.contains("rounding")), "{:?}", m.warnings);
+    // pybullet's lower > upper: no limit.
+    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\" effort=\"5\"/></joint>", link("a"), link("b"));
+    let m = load_str(&robot(&body), &opts()).unwrap();
+    assert_eq!(m.bodies[1].joint.limits, None);
+    assert_eq!(m.bodies[1].joint.effort, Some(5.0));
+    assert!(m.warnings.iter().any(|w| w.contains("'j'") && w.contains("no limit")), "{:?}", m.warnings);
+}
+
+/// Numbers that would overflow later are refused where they are written.
+#[test]
+fn overflowing_values_are_refused_at_load() {
+    let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="1e308"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
+    assert!(matches!(e, ModelError::InvalidValue { ref attribute, ref value, .. } if attribute == "value" && value == "1e308"), "{msg}");
+    assert!(msg.contains("link 'a' > inertial > mass"), "{msg}");
+    let (e, msg) = err(&robot(r#"<link name="a"><inertial><origin xyz="1e308 0 0"/><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
+    assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"), "{msg}");
+    for bound in ["1e308", "inf", "-inf"] {
+        let body = format!("{}{}<joint name=\"j\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"{bound}\" effort=\"1\" velocity=\"1\"/></joint>", link("a"), link("b"));
+        let (e, msg) = err(&robot(&body));
+        assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "upper"), "{bound}: {msg}");
+    }
+    // A huge axis is a direction: normalised without overflow.
+    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1e300 1e300 1e300\"/></joint>", link("a"), link("b"));
+    let (e, msg) = err(&robot(&body));
+    assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"), "{msg}");
+    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"3e5 3e5 3e5\"/></joint>", link("a"), link("b"));
+    let m = load_str(&robot(&body), &opts()).unwrap();
+    let JointKind::Revolute { axis } = &m.bodies[1].joint.kind else { panic!() };
+    assert!((axis.into_inner() - nalgebra::Vector3::repeat(1.0 / 3f64.sqrt())).norm() < 1e-12);
+}
+
+/// Hostile sizes fail fast with the file named.
+#[test]
+fn deep_nesting_and_huge_trees_are_refused_by_name() {
+    let deep = format!("<robot name=\"r\">{}{}</robot>", "<a>".repeat(150_000), "</a>".repeat(150_000));
+    let (e, msg) = err(&deep);
+    assert!(matches!(e, ModelError::Xml { .. }) && msg.contains("nested deeper"), "{msg}");
+    // A cycle through many links lists a few of them, not all.
+    let mut body = String::new();
+    for i in 0..1000 {
+        body += &link(&format!("l{i}"));
+        body += &joint(&format!("j{i}"), "revolute", &format!("l{i}"), &format!("l{}", (i + 1) % 1000));
+    }
+    let (e, msg) = err(&robot(&body));
+    assert!(matches!(e, ModelError::Cycle { ref links, .. } if links.len() == 1000));
+    assert!(msg.contains("and 990 more") && msg.len() < 300, "{msg}");
+}
+
+#[test]
+fn an_unknown_mesh_format_is_named_in_the_warning() {
+    let body = r#"<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial><collision><geometry><mesh filename="foot.xyz"/></geometry></collision></link>"#;
+    let dir = std::env::temp_dir().join(format!("gaitlab-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("foot.xyz"), "not a mesh").unwrap();
+    let m = load_str(&robot(body), &LoadOptions { base_dir: Some(dir.clone()), ..opts() }).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let w = m.warnings.iter().find(|w| w.contains("foot.xyz")).expect("a warning");
+    assert!(w.contains("not a mesh format") && !w.contains("{path"), "{w}");
 }

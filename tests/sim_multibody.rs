@@ -672,7 +672,9 @@ in_both_dims! {
         assert_eq!(world.joint_position_velocity("nope"), Err(unknown()));
         assert_eq!(world.apply_joint_torque("nope", 1.0), Err(unknown()));
         assert_eq!(world.servo_joint("nope", 0.0, 1.0, 1.0), Err(unknown()));
-        assert!(matches!(world.apply_joint_torque("pivot", f64::NAN), Err(SimError::NotFinite { .. })));
+        let nan = world.apply_joint_torque("pivot", f64::NAN).unwrap_err();
+        assert!(matches!(nan, SimError::JointEffort { ref joint, .. } if joint == "pivot"), "{nan}");
+        assert!(nan.to_string().contains("'pivot'"), "{nan}");
         assert!(world.robot_state(r + 1).is_err());
         assert!(world.robot_body_pose(r, 7).is_err());
         let mut bad = StartPose::default();

@@ -127,6 +127,23 @@ pub struct FpeOptions {
     /// ([`NoStepReason::TensileContact`]). Default `false`: the thesis reports the FPE
     /// continuously, also while the COM rises.
     pub require_compressive_impact: bool,
+    /// 3DFPE only: the spin the projected planar model starts with.
+    pub plane_spin: PlaneSpin,
+}
+
+/// The spin of the 3DFPE's projected planar model (Sec. 7.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlaneSpin {
+    /// Eq. 7.48 as printed: the average angular velocity projected onto the plane normal,
+    /// `ω⊥ = ω · ŵ`, spinning the plane's inertia `J = ŵᵀ J_C ŵ` (as Millard's own
+    /// implementation, RBDL's balance addon, does).
+    #[default]
+    #[serde(rename = "eq_7_48")]
+    Eq748,
+    /// The COM angular momentum along the normal, `H_C · ŵ`, the quantity the impact
+    /// conserves (7.37). Equal to Eq. 7.48 when `ŵ` is a principal axis of `J_C`.
+    ComMomentum,
 }
 
 impl Default for FpeOptions {
@@ -136,6 +153,7 @@ impl Default for FpeOptions {
             grid: 64,
             tolerance: 1e-13,
             require_compressive_impact: false,
+            plane_spin: PlaneSpin::default(),
         }
     }
 }
@@ -225,6 +243,13 @@ pub struct Sensitivities {
     pub leg_length: f64,
     /// `∂X/∂(T+V)` \[m/J\], Eq. 6.20.
     pub energy: f64,
+}
+
+impl Sensitivities {
+    /// All four are finite numbers.
+    pub fn is_finite(&self) -> bool {
+        [self.angular_momentum, self.inertia, self.leg_length, self.energy].iter().all(|x| x.is_finite())
+    }
 }
 
 struct Terms {

@@ -11,7 +11,8 @@
 //! `w = k × u`, along which `H_GP` points.
 
 use super::fpe::{
-    FpeOptions, FpeOutcome, PlanarFpe, PlanarState, Sensitivities, sensitivities, solve_planar_fpe,
+    FpeOptions, FpeOutcome, PlanarFpe, PlanarState, PlaneSpin, Sensitivities, sensitivities,
+    solve_planar_fpe,
 };
 use super::{BalanceError, M3, Result, V3, check_inertia, check_positive, check_vec, unit};
 
@@ -137,6 +138,9 @@ pub struct Fpe3d {
     /// Projection error `ε = 1 − Ĥ_GP · ŵ` (Eq. 7.44, the fraction of `H_GP` that the
     /// vertical-plane projection discards; 0 when `H_GP = 0`).
     pub projection_error: f64,
+    /// The fraction of `H_GP` out of the plane, `|H_GP × ŵ| / |H_GP|`: the sine of the angle
+    /// whose `1 − cos` is `projection_error`.
+    pub projection_error_sin: f64,
     /// `ε` of Eq. 7.44 evaluated with the momentum about the FPE point itself (`H_p1`).
     pub projection_error_at_contact: Option<f64>,
     /// Projected planar state (7.45–7.48).
@@ -177,11 +181,12 @@ struct Projection {
     u: V3,
     w: V3,
     eps: f64,
+    sin: f64,
     planar: PlanarState,
     omega_perp: f64,
 }
 
-fn project(s: &BodyState, ground: &GroundPlane, gravity: f64) -> Result<Projection> {
+fn project(s: &BodyState, ground: &GroundPlane, gravity: f64, spin: PlaneSpin) -> Result<Projection> {
     s.validate()?;
     check_positive("gravity", gravity)?;
     check_vec("ground_point", &ground.point)?;
@@ -211,22 +216,24 @@ fn project(s: &BodyState, ground: &GroundPlane, gravity: f64) -> Result<Projecti
         }
     };
     let w = k.cross(&u);
-    let eps = if hgp.norm() > 0.0 {
-        1.0 - hgp.dot(&w) / hgp.norm()
+    let (eps, sin) = if hgp.norm() > 0.0 {
+        (1.0 - hgp.dot(&w) / hgp.norm(), hgp.cross(&w).norm() / hgp.norm())
     } else {
-        0.0
+        (0.0, 0.0)
     };
     let j_perp = w.dot(&(s.inertia_about_com * w));
     let omega_perp = s.angular_velocity().dot(&w);
-    // The in-plane spin is the COM angular momentum along w, the quantity the impact
-    // conserves (7.37); it equals J_com ω⊥ of 7.48 when w is a principal axis.
+    let spin = match spin {
+        PlaneSpin::Eq748 => j_perp * omega_perp,
+        PlaneSpin::ComMomentum => s.angular_momentum_about_com.dot(&w),
+    };
     let planar = PlanarState {
         mass: m,
         inertia: j_perp,
         height: h,
         vx: v.dot(&u),
         vz: v.dot(&k),
-        spin: s.angular_momentum_about_com.dot(&w),
+        spin,
         gravity,
     };
     Ok(Projection {
@@ -236,6 +243,7 @@ fn project(s: &BodyState, ground: &GroundPlane, gravity: f64) -> Result<Projecti
         u,
         w,
         eps,
+        sin,
         planar,
         omega_perp,
     })
@@ -248,7 +256,7 @@ pub fn fpe_3d(
     gravity: f64,
     opts: &FpeOptions,
 ) -> Result<Fpe3d> {
-    let p = project(state, ground, gravity)?;
+    let p = project(state, ground, gravity, opts.plane_spin)?;
     let outcome = solve_planar_fpe(&p.planar, opts)?;
     let k = p.u.cross(&p.w);
     let fpe = outcome.step().map(|st| p.gp + p.u * st.x);
@@ -271,6 +279,7 @@ pub fn fpe_3d(
         u: p.u,
         w: p.w,
         projection_error: p.eps,
+        projection_error_sin: p.sin,
         projection_error_at_contact,
         planar: p.planar,
         omega_perp: p.omega_perp,
@@ -279,13 +288,14 @@ pub fn fpe_3d(
         capture_point: p.gp + p.u * (p.planar.vx * (p.h / gravity).sqrt()),
         energy_before: state.energy(&ground_n, gravity),
         energy_after: outcome.step().map(|s| s.energy_after),
-        sensitivities: outcome.step().map(|s| sensitivities(&p.planar, s)),
+        // At rest the root is double and the derivatives are unbounded: no numbers then.
+        sensitivities: outcome.step().map(|s| sensitivities(&p.planar, s)).filter(Sensitivities::is_finite),
     })
 }
 
 /// Capture point alone (Eq. 7.50): `GP + (v · û) √(h/g) û`, with `û` from Eq. 7.43.
 pub fn capture_point(state: &BodyState, ground: &GroundPlane, gravity: f64) -> Result<V3> {
-    let p = project(state, ground, gravity)?;
+    let p = project(state, ground, gravity, PlaneSpin::default())?;
     Ok(p.gp + p.u * (p.planar.vx * (p.h / gravity).sqrt()))
 }
 

@@ -35,7 +35,7 @@ pub mod support;
 
 pub use budget::{AssumptionChanges, ErrorBudget, error_budget, orbital_energy};
 pub use euler::{EulerParams, EulerState};
-pub use fpe::{FpeOptions, FpeOutcome, NoStepReason, PlanarFpe, PlanarState, Sensitivities};
+pub use fpe::{FpeOptions, FpeOutcome, NoStepReason, PlanarFpe, PlanarState, PlaneSpin, Sensitivities};
 pub use fpe3d::{BodyState, Fpe3d, GroundPlane, capture_point, fpe_3d};
 pub use pendulum::{EquivalentPendulum, Segment, equivalent_pendulum};
 pub use portrait::{CellClass, PhaseGrid, PortraitSpec, euler_portrait};
@@ -141,7 +141,9 @@ pub(crate) fn unit(name: &str, v: &V3) -> Result<V3> {
     }
 }
 
-/// Checks that `j` is finite, symmetric (to a relative 1e-9) and positive definite.
+/// Checks that `j` is finite, symmetric (to a relative 1e-9), physical by the URDF
+/// loader's own test (positive semi-definite, principal moments obeying the triangle
+/// inequality, [`crate::model::mass::inertia_problem`]) and positive definite.
 pub(crate) fn check_inertia(name: &str, j: &M3) -> Result<()> {
     for (i, x) in j.iter().enumerate() {
         if !x.is_finite() {
@@ -158,6 +160,10 @@ pub(crate) fn check_inertia(name: &str, j: &M3) -> Result<()> {
             name: name.to_string(),
             detail: format!("asymmetric by {asym:e}"),
         });
+    }
+    let sym = (j + j.transpose()) * 0.5;
+    if let Some(detail) = crate::model::mass::inertia_problem(&sym, 1e-6) {
+        return Err(BalanceError::BadInertia { name: name.to_string(), detail });
     }
     if nalgebra::Cholesky::new(*j).is_none() {
         return Err(BalanceError::BadInertia {

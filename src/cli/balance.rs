@@ -7,9 +7,10 @@ use clap::Args;
 use gaitlab::balance::portrait::EulerPortraitOptions;
 use gaitlab::balance::{euler_portrait, fpe_report_from_json};
 
-use super::output::OutputArgs;
+use super::output::{OutputArgs, Staged};
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct FpeArgs {
     /// Whole-body state: mass, gravity, com, com_velocity, inertia_about_com, angular_velocity or
     /// angular_momentum_about_com, ground_point, ground_normal.
@@ -30,6 +31,7 @@ pub fn fpe(a: &FpeArgs) -> anyhow::Result<()> {
 }
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct EulerArgs {
     /// Write the phase portraits of Fig. 7.5 to this PNG.
     #[arg(long, value_name = "FILE.png", default_value = "euler-pendulum.png")]
@@ -39,13 +41,15 @@ pub struct EulerArgs {
 }
 
 pub fn euler_pendulum(a: &EulerArgs) -> anyhow::Result<()> {
-    let portrait = euler_portrait(&a.portrait, &EulerPortraitOptions::default())?;
-    if let Some(rec) = a.output.recorder("gaitlab euler-pendulum")? {
-        #[cfg(feature = "rerun")]
+    let png = Staged::create(&a.portrait)?;
+    let rec = a.output.recorder("gaitlab euler-pendulum")?;
+    let mut portrait = euler_portrait(png.path(), &EulerPortraitOptions::default())?;
+    portrait.png = a.portrait.display().to_string();
+    #[cfg(feature = "rerun")]
+    if let Some(rec) = &rec {
         for grid in &portrait.grids {
-            gaitlab::record::portrait::log_phase_grid(&rec, grid)?;
+            gaitlab::record::portrait::log_phase_grid(rec, grid)?;
         }
-        let _ = rec;
     }
-    a.output.print(&portrait)
+    a.output.finish(&portrait, rec, [png])
 }

@@ -45,11 +45,12 @@ pub fn heel_drop(a: &HeelDropArgs) -> anyhow::Result<()> {
         body_weight: a.body_mass * gaitlab::sim::GRAVITY,
         load_rate: a.load_rate,
     };
+    let rec = a.output.recorder("gaitlab heel-drop")?;
     let (summary, cycle) = params.run(a.fit_damping)?;
-    if let Some(rec) = a.output.recorder("gaitlab heel-drop")? {
-        log_cycle(&rec, &cycle)?;
+    if let Some(rec) = &rec {
+        log_cycle(rec, &cycle)?;
     }
-    a.output.print(&summary)
+    a.output.finish(&summary, rec, [])
 }
 
 #[cfg(feature = "rerun")]
@@ -123,5 +124,5 @@ pub fn drop(a: &DropArgs) -> anyhow::Result<()> {
         let _ = (&recorder, world);
         Ok(())
     })?;
-    a.output.print(&summary)
+    a.output.finish(&summary, recorder, [])
 }

@@ -2,9 +2,13 @@
 
 mod balance;
 mod contact;
+mod finite;
 mod model;
 mod output;
+
+pub use output::StdoutError;
 mod reduced;
+mod staged;
 mod stepping;
 mod walk;
 

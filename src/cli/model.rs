@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use gaitlab::model::{LoadOptions, ModelKind, PointPadRule, StartPose, generate, load_file, zero_com_in_root};
+use gaitlab::model::{LoadOptions, ModelKind, PointPadRule, StartPose, generate, load_file, zero_com};
 
-use super::output::OutputArgs;
+use super::output::{OutputArgs, Staged};
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -29,10 +29,13 @@ pub fn model(a: &ModelArgs) -> anyhow::Result<()> {
     let (h, m) = a.kind.default_size();
     let urdf = generate(a.kind, a.height.unwrap_or(h), a.mass.unwrap_or(m))?;
     match &a.out {
-        Some(path) => std::fs::write(path, urdf).with_context(|| format!("writing {}", path.display()))?,
-        None => print!("{urdf}"),
+        Some(path) => {
+            let file = Staged::create(path)?;
+            std::fs::write(file.path(), urdf).with_context(|| format!("writing {}", path.display()))?;
+            file.commit()
+        }
+        None => super::output::emit(&urdf),
     }
-    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -111,7 +114,7 @@ pub fn inspect(a: &InspectArgs) -> anyhow::Result<()> {
         ..LoadOptions::default()
     };
     let model = load_file(&a.file, &options)?;
-    let text = String::from_utf8_lossy(&std::fs::read(&a.file)?).into_owned();
+    let text = String::from_utf8_lossy(&std::fs::read(&a.file).with_context(|| format!("reading {}", a.file.display()))?).into_owned();
     let mut warnings = model.warnings.clone();
     let recorder = a.output.recorder("gaitlab inspect")?;
     if a.dim.is_some() || recorder.is_some() {
@@ -135,9 +138,9 @@ pub fn inspect(a: &InspectArgs) -> anyhow::Result<()> {
         if let Some(rec) = &recorder {
             rec.log_snapshot(&snapshot)?;
         }
-        let _ = (snapshot, &recorder);
+        let _ = snapshot;
     }
-    let com = zero_com_in_root(&model);
+    let com = zero_com(&model);
     let summary = InspectSummary {
         links: count_links(&text),
         bodies: model
@@ -172,20 +175,27 @@ pub fn inspect(a: &InspectArgs) -> anyhow::Result<()> {
         warnings,
     };
     if a.output.json {
-        a.output.print(&summary)
+        a.output.finish(&summary, recorder, [])
     } else {
-        println!("{}: {} links, {} bodies, {} dofs, {:.3} kg", a.file.display(), summary.links, summary.bodies.len(), summary.dofs, summary.total_mass_kg);
-        println!("COM at zero pose (root frame): [{:.4}, {:.4}, {:.4}] m", com.x, com.y, com.z);
-        for b in &summary.bodies {
-            println!("  {:<28} <- {:<28} {:<10} {:>2} dof {:8.3} kg", b.name, b.joint, b.joint_type, b.dofs, b.mass_kg);
+        super::output::check_finite(&summary)?;
+        if let Some(r) = recorder {
+            r.finish()?;
         }
-        println!("pads: {}", summary.pads.len());
+        use std::fmt::Write;
+        let mut text = String::new();
+        writeln!(text, "{}: {} links, {} bodies, {} dofs, {:.3} kg", a.file.display(), summary.links, summary.bodies.len(), summary.dofs, summary.total_mass_kg)?;
+        writeln!(text, "COM at zero pose (world frame): [{:.4}, {:.4}, {:.4}] m", com.x, com.y, com.z)?;
+        for b in &summary.bodies {
+            writeln!(text, "  {:<28} <- {:<28} {:<10} {:>2} dof {:8.3} kg", b.name, b.joint, b.joint_type, b.dofs, b.mass_kg)?;
+        }
+        writeln!(text, "pads: {}", summary.pads.len())?;
         for p in &summary.pads {
-            println!("  {:<20} on {:<20} R = {:.4} m, k = {:.3e}", p.name, p.body, p.radius_m, p.stiffness);
+            writeln!(text, "  {:<20} on {:<20} R = {:.4} m, k = {:.3e}", p.name, p.body, p.radius_m, p.stiffness)?;
         }
         for w in &summary.warnings {
-            println!("warning: {w}");
+            writeln!(text, "warning: {w}")?;
         }
+        super::output::emit(&text)?;
         Ok(())
     }
 }

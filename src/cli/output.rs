@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+pub use super::staged::{Staged, stage};
+
 #[derive(Args, Debug, Clone, Default)]
 pub struct OutputArgs {
     /// Print the summary as JSON on stdout.
@@ -22,19 +24,46 @@ pub type Recorder = gaitlab::record::Recorder;
 #[cfg(not(feature = "rerun"))]
 pub type Recorder = ();
 
+/// A recording under way: the recorder, and the file it writes under a temporary name.
+pub struct Recording {
+    pub recorder: Recorder,
+    file: Option<Staged>,
+}
+
+impl std::ops::Deref for Recording {
+    type Target = Recorder;
+    fn deref(&self) -> &Recorder {
+        &self.recorder
+    }
+}
+
+impl Recording {
+    /// Closes the recording and gives its file its name.
+    pub fn finish(self) -> anyhow::Result<()> {
+        #[cfg(feature = "rerun")]
+        self.recorder.finish()?;
+        if let Some(file) = self.file {
+            file.commit()?;
+        }
+        Ok(())
+    }
+}
+
 impl OutputArgs {
-    /// The recorder the flags ask for, if any.
-    pub fn recorder(&self, app: &'static str) -> anyhow::Result<Option<Recorder>> {
+    /// The recording the flags ask for, if any; a file is created now (under a temporary
+    /// name), so an unwritable path fails before the run.
+    pub fn recorder(&self, app: &'static str) -> anyhow::Result<Option<Recording>> {
         #[cfg(feature = "rerun")]
         {
             use gaitlab::record::Sink;
-            let sink = match (&self.rrd, &self.connect) {
-                (Some(path), _) => Sink::File(path.clone()),
+            let file = stage(self.rrd.as_ref())?;
+            let sink = match (&file, &self.connect) {
+                (Some(f), _) => Sink::File(f.path().to_path_buf()),
                 (None, Some(addr)) if addr.is_empty() => Sink::Viewer(None),
                 (None, Some(addr)) => Sink::Viewer(Some(addr.clone())),
                 (None, None) => return Ok(None),
             };
-            Ok(Some(gaitlab::record::Recorder::new(app, &sink)?))
+            Ok(Some(Recording { recorder: gaitlab::record::Recorder::new(app, &sink)?, file }))
         }
         #[cfg(not(feature = "rerun"))]
         {
@@ -46,18 +75,54 @@ impl OutputArgs {
         }
     }
 
-    /// Prints the summary: JSON, or one `key: value` line per field.
+    /// The end of a successful run: the summary checked, the recording closed and every
+    /// staged file given its name, then the summary printed.
+    pub fn finish<T: serde::Serialize>(&self, summary: &T, recording: Option<Recording>, files: impl IntoIterator<Item = Staged>) -> anyhow::Result<()> {
+        check_finite(summary)?;
+        if let Some(r) = recording {
+            r.finish()?;
+        }
+        for f in files {
+            f.commit()?;
+        }
+        self.print(summary)
+    }
+
+    /// Prints the summary: JSON, or one `key: value` line per field. A NaN or infinite
+    /// number anywhere in it is an error: serde_json would print it as `null`.
     pub fn print<T: serde::Serialize>(&self, summary: &T) -> anyhow::Result<()> {
+        check_finite(summary)?;
         let value = serde_json::to_value(summary)?;
         if self.json {
-            println!("{}", serde_json::to_string_pretty(&value)?);
+            emit(&format!("{}\n", serde_json::to_string_pretty(&value)?))
         } else if let serde_json::Value::Object(map) = value {
-            for (k, v) in map {
-                println!("{k}: {v}");
-            }
+            emit(&map.into_iter().map(|(k, v)| format!("{k}: {v}\n")).collect::<String>())
+        } else {
+            Ok(())
         }
-        Ok(())
     }
+}
+
+/// A NaN or infinite number anywhere in a summary is a failed computation, not a result.
+pub fn check_finite<T: serde::Serialize>(summary: &T) -> anyhow::Result<()> {
+    match super::finite::first_non_finite(summary) {
+        Some((path, value)) => anyhow::bail!("the result's `{path}` is {value}: the computation failed"),
+        None => Ok(()),
+    }
+}
+
+/// Standard output could not be written (a full disk, a closed pipe).
+#[derive(Debug, thiserror::Error)]
+#[error("writing to standard output: {0}")]
+pub struct StdoutError(#[from] pub std::io::Error);
+
+/// Writes `text` to standard output and flushes it. Unlike `print!`, a closed pipe or a
+/// full disk is an error the caller sees (`main` leaves quietly on a closed pipe).
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(StdoutError)?;
+    Ok(())
 }
 
 /// A progress bar over the `dt` steps of `seconds` of simulation, hidden for short runs

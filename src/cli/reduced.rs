@@ -23,11 +23,11 @@ pub struct SlipArgs {
 
 pub fn slip(a: &SlipArgs) -> anyhow::Result<()> {
     let options = RunOptions { speed: a.speed, ..RunOptions::default() };
+    let rec = a.output.recorder("gaitlab slip")?;
     let run = run_gait_with(a.model, a.steps, &options)?;
-    if let Some(rec) = a.output.recorder("gaitlab slip")? {
-        #[cfg(feature = "rerun")]
-        gaitlab::record::reduced::log_gait(&rec, &run.samples)?;
-        let _ = rec;
+    #[cfg(feature = "rerun")]
+    if let Some(rec) = &rec {
+        gaitlab::record::reduced::log_gait(rec, &run.samples)?;
     }
-    a.output.print(&run)
+    a.output.finish(&run, rec, [])
 }

@@ -8,7 +8,7 @@ use gaitlab::stepping::push::{self, PushOptions};
 use gaitlab::stepping::stand::{self, StandOptions};
 use gaitlab::stepping::{BalanceTelemetry, Humanoid, StepEvent};
 
-use super::output::{OutputArgs, Recorder};
+use super::output::{OutputArgs, Recording};
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -37,6 +37,7 @@ pub struct PushArgs {
 }
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct StandArgs {
     /// Humanoid URDF with a floating root and pads (default urdf/humanoid3d.urdf).
     #[arg(long)]
@@ -53,7 +54,7 @@ const SNAPSHOT_EVERY: usize = 10;
 
 /// A per-step observer that records to Rerun (if asked) and keeps the first error.
 fn recorder_observer<'a>(
-    rec: &'a Option<Recorder>,
+    rec: &'a Option<Recording>,
     error: &'a mut Option<String>,
 ) -> impl FnMut(&World, &Humanoid, &BalanceTelemetry, &[StepEvent]) + 'a {
     let mut logged_steps = 0;
@@ -108,7 +109,7 @@ pub fn push(a: &PushArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!("recording failed: {e}");
     }
-    a.output.print(&summary)
+    a.output.finish(&summary, rec, [])
 }
 
 pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
@@ -127,5 +128,5 @@ pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!("recording failed: {e}");
     }
-    a.output.print(&summary)
+    a.output.finish(&summary, rec, [])
 }

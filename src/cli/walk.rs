@@ -17,9 +17,11 @@ use gaitlab::control::stop::StopPlacement;
 use gaitlab::control::walk::{self, DoubleStanceForces, GaitChange, Scenario, WalkOptions};
 use gaitlab::experiments::reference_grf;
 
-use super::output::OutputArgs;
+use super::output::{OutputArgs, stage};
+use gaitlab::range::parse_name;
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct WalkArgs {
     /// Planar gait model URDF (default urdf/sagittal11.urdf).
     #[arg(long)]
@@ -34,10 +36,11 @@ pub struct WalkArgs {
     /// feet) and stand; for `--steps` 2 or more.
     #[arg(long)]
     pub stop: bool,
-    /// Where `--stop` puts the stopping step's foot: at the foot placement estimator
+    /// Where `--stop` puts the stopping step's foot: `fpe`, at the foot placement estimator
     /// (thesis Eqs. 6.1–6.9, evaluated for the load hand-over; the capture point where it
-    /// has no root) or at the linear inverted pendulum's capture point after the hand-over.
-    #[arg(long, value_enum, default_value_t = StopPlacement::Fpe, requires = "stop")]
+    /// has no root), or `capture-point`, at the linear inverted pendulum's capture point
+    /// after the hand-over.
+    #[arg(long, value_name = "fpe|capture-point", value_parser = parse_name::<StopPlacement>, default_value = "fpe", requires = "stop")]
     pub stop_at: StopPlacement,
     /// Begin the walk from quiet standing in the SLIP's double-stance stance (the body
     /// gathered into the walk by the pendulum over the feet) instead of already moving;
@@ -57,7 +60,7 @@ pub struct WalkArgs {
     /// Begin the walk (and a start from standing) at this speed (m/s) and change to
     /// `--speed` over `--change-steps` steps, each on its own SLIP limit cycle; for
     /// `--steps` 2 or more.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long)]
     pub start_speed: Option<f64>,
     /// With `--start-speed`: begin on the default gait's SLIP (rest length, stiffness, leg
     /// angle, foot point) instead of the walk's, changing those to the walk's too.
@@ -80,17 +83,17 @@ pub struct WalkArgs {
     #[arg(long, default_value_t = GaitSpec::default().foot_point)]
     pub slip_foot_point: f64,
     /// Forward lean of the torso held while walking (rad), for `--steps` 2 or more.
-    #[arg(long, default_value_t = GaitSpec::default().torso_lean, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = GaitSpec::default().torso_lean)]
     pub torso_lean: f64,
     /// Toe-down pitch of the swing foot at each landing, from flat (rad; negative: heel
     /// first), for `--steps` 2 or more.
-    #[arg(long, default_value_t = GaitSpec::default().landing_toe_down, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = GaitSpec::default().landing_toe_down)]
     pub landing_toe_down: f64,
     /// How each double stance of a walk splits the ground force between the feet:
     /// `parallel` forces, or `slip-legs`, each foot's force leaning like its SLIP leg toward
     /// the mass (lower hip torques from 0.6 to 1.0 m/s; 1.2 m/s gaits begun in motion fall
     /// with it, `--gait fast` uses it); for `--steps` 2 or more.
-    #[arg(long, value_enum, default_value_t = DoubleStanceForces::Parallel)]
+    #[arg(long, value_name = "parallel|slip-legs", value_parser = parse_name::<DoubleStanceForces>, default_value = "parallel")]
     pub double_stance_forces: DoubleStanceForces,
     /// Control and physics step (s): the controller and the world both run at this step.
     /// At 0.5 and 0.25 ms the default gait needs `--landing-toe-down 0.03` (see
@@ -140,10 +143,6 @@ pub enum FootContact {
 
 /// Bodies and pads are recorded every this many steps; tracking and forces every step.
 const SNAPSHOT_EVERY: usize = 10;
-
-/// The longest `--dt` taken (s): the pads' contact stiffness needs steps of a few
-/// milliseconds at most, and the controller's gains (20 rad/s) are sampled at it.
-const MAX_DT_S: f64 = 0.005;
 
 pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let mut opts = match a.steps {
@@ -204,10 +203,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(model) = &a.model {
         opts.urdf = model.clone();
     }
-    if !(a.dt.is_finite() && a.dt > 0.0 && a.dt <= MAX_DT_S) {
-        anyhow::bail!("--dt {}: must be a step above 0 and at most {MAX_DT_S} s", a.dt);
-    }
-    opts.dt = a.dt;
+    opts.dt = gaitlab::range::within("--dt (s)", a.dt, walk::MIN_DT_S, walk::MAX_DT_S)?;
     if let Some(seconds) = a.seconds {
         if !(seconds.is_finite() && seconds > 0.0) {
             anyhow::bail!("--seconds {seconds}: must be a positive number of seconds");
@@ -217,17 +213,21 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     // Loaded here too (the runner loads it again, a fraction of a millisecond) so that a bad
     // model fails before any output file is created.
     let (model, _, map) = walk::load_model(&opts).with_context(|| format!("loading {}", opts.urdf.display()))?;
-    let mut csv = match &a.grf_csv {
-        Some(path) => {
-            let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-            let mut w = std::io::BufWriter::new(file);
-            writeln!(w, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n")?;
-            Some((path, w))
-        }
-        None => None,
-    };
     let reference = match &a.reference_grf {
         Some(path) => Some(reference_grf::read_sto(path)?),
+        None => None,
+    };
+    // The walk's gait (its limit cycle) before any output file: a gait that does not
+    // exist fails here.
+    walk::Walker::new(&opts)?;
+    let csv_file = stage(a.grf_csv.as_ref())?;
+    let mut csv = match &csv_file {
+        Some(staged) => {
+            let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
+            let mut w = std::io::BufWriter::new(file);
+            writeln!(w, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n")?;
+            Some((staged.target(), w))
+        }
         None => None,
     };
     let (mut time, mut loads) = (Vec::new(), [Vec::new(), Vec::new()]);
@@ -284,9 +284,9 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
             None
         }
     });
-    a.output.print(&WalkReport { summary: &summary, grf_comparison })?;
+    a.output.finish(&WalkReport { summary: &summary, grf_comparison }, rec, csv_file)?;
     if !a.output.json {
-        print!("{}", torque_table(&summary));
+        super::output::emit(&torque_table(&summary))?;
     }
     Ok(())
 }

@@ -27,6 +27,8 @@ pub enum ContactError {
     Negative { what: &'static str, value: f64 },
     #[error("friction: need 0 < v_static < v_dynamic, got v_static = {v_static}, v_dynamic = {v_dynamic}")]
     FrictionSpeeds { v_static: f64, v_dynamic: f64 },
+    #[error(transparent)]
+    Range(#[from] crate::range::OutOfRange),
 }
 
 pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ContactError> {

@@ -92,6 +92,8 @@ pub enum ControlError {
     /// An option out of its range: `expected` says what the range is.
     #[error("bad option {name} = {value}: expected {expected}")]
     BadOption { name: String, value: f64, expected: &'static str },
+    #[error(transparent)]
+    Range(#[from] crate::range::OutOfRange),
 }
 
 pub type Result<T> = std::result::Result<T, ControlError>;

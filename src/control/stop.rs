@@ -41,8 +41,8 @@ use crate::balance::fpe::solve_planar_fpe;
 use crate::balance::{FpeOptions, PlanarState};
 
 /// Where the stopping step puts its foot's centre (also `gaitlab walk --stop-at`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum StopPlacement {
     /// At the foot placement estimator (Eqs. 6.1–6.9) of the SLIP mass, evaluated for the
     /// hand-over ([`fpe_after_handover`]), or at the hand-over capture point where Eq. 6.8

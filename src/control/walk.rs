@@ -552,7 +552,8 @@ pub struct WalkOptions {
 /// How a walk on the SLIP splits each double stance's ground force between the feet
 /// (the module docs, "Double-stance forces"). Both give each foot the SLIP leg's share of the
 /// vertical load and set the centres of pressure alike.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum DoubleStanceForces {
     /// The feet's forces parallel ([`Sharing::GroundWrench`]): walks the widest range of
     /// gaits tried, 1.2 m/s among them.
@@ -1422,11 +1423,20 @@ pub struct Walker {
     fz_n: usize,
 }
 
+/// The shortest control and physics step a walk takes (s).
+pub const MIN_DT_S: f64 = 1e-4;
+/// The longest (s): the pads' contact stiffness needs steps of a few milliseconds at
+/// most, and the controller's gains (20 rad/s) are sampled at it.
+pub const MAX_DT_S: f64 = 5e-3;
+
 impl Walker {
     /// Loads the model, stands it on a half-space in a new world, and sets the controller
     /// up for `o.scenario`.
     pub fn new(o: &WalkOptions) -> Result<(Walker, World)> {
-        super::require_positive(&[("dt", o.dt), ("duration_s", o.duration_s)], "a finite time above 0 s")?;
+        // The pads need steps of a few milliseconds at most; below 0.1 ms a walk takes hours.
+        crate::range::within("dt (s)", o.dt, MIN_DT_S, MAX_DT_S)?;
+        // A day of walking: 10 km at 1.2 m/s is 8,333 s.
+        crate::range::above("duration (s)", o.duration_s, 0.0, 86_400.0)?;
         let (model, d, map) = load_model(o)?;
         let flat_angle = flat_foot_angle(&model, &d)?;
         let mut start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;

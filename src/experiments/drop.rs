@@ -65,6 +65,18 @@ impl Default for DropParams {
 }
 
 impl DropParams {
+    /// Every number within its documented range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        use crate::range::{above, within};
+        above("mass (kg)", self.mass, 0.0, 1e6)?;
+        above("radius (m)", self.radius, 0.0, 1.0)?;
+        above("stiffness (N/m³)", self.stiffness, 0.0, 1e12)?;
+        within("damping (s/m)", self.damping, 0.0, 1e3)?;
+        within("height (m)", self.height, 0.0, 10.0)?;
+        above("max time (s)", self.max_time, 0.0, 3600.0)?;
+        Ok(())
+    }
+
     pub fn law(&self) -> Result<ContactLaw, SimError> {
         Ok(match self.contact {
             ContactKind::HuntCrossley => {
@@ -105,14 +117,45 @@ pub fn run(p: &DropParams) -> Result<DropSummary, SimError> {
     run_observed(p, &mut |_| Ok::<(), SimError>(()))
 }
 
-/// Runs the drop, showing `observe` the world after every step (for recording).
+/// Drops the pad until it rests (speed under 1 mm/s for 0.5 s) or `max_time`, showing
+/// `observe` the world after every step (for recording).
 pub fn run_observed<E: From<SimError>>(
     p: &DropParams,
     observe: &mut dyn FnMut(&dyn SimWorld) -> Result<(), E>,
 ) -> Result<DropSummary, E> {
-    match p.dim {
-        2 => crate::sim::dim2::run_drop(p, observe),
-        3 => crate::sim::dim3::run_drop(p, observe),
-        d => Err(SimError::Dimension(d).into()),
+    p.validate()?;
+    let (law, rigid) = (p.law()?, p.contact == ContactKind::Rigid);
+    let mut world: Box<dyn SimWorld> = match p.dim {
+        2 => Box::new(crate::sim::dim2::drop_scene(p.ground, p.mass, p.height, law, rigid)?),
+        3 => Box::new(crate::sim::dim3::drop_scene(p.ground, p.mass, p.height, law, rigid)?),
+        d => return Err(SimError::Dimension(d).into()),
+    };
+    let motion = |w: &dyn SimWorld| w.body_motion("pad body").expect("the drop scene's body");
+    let (mut max_impulse, mut settled_since, mut last_moving) = (0.0f64, None::<f64>, 0.0);
+    while world.time() < p.max_time {
+        world.step()?;
+        observe(&*world)?;
+        max_impulse = max_impulse.max(world.max_rigid_pad_impulse());
+        if motion(&*world).1.norm() > 1.0e-3 {
+            last_moving = world.time();
+            settled_since = None;
+        } else if settled_since.is_none() {
+            settled_since = Some(world.time());
+        }
+        if settled_since.is_some_and(|t| world.time() - t >= 0.5) {
+            break;
+        }
     }
+    let (center, _) = motion(&*world);
+    Ok(DropSummary {
+        mass_kg: p.mass,
+        radius_m: p.radius,
+        stiffness: p.stiffness,
+        gravity: crate::sim::GRAVITY,
+        static_penetration_m: p.radius - center.z,
+        settle_time_s: last_moving,
+        settled: settled_since.is_some(),
+        max_rigid_impulse: max_impulse,
+        simulated_s: world.time(),
+    })
 }

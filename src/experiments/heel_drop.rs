@@ -7,7 +7,7 @@
 //! load rate. The force is Eq. 4.1. Energy loss is the loop area over the
 //! loading work.
 
-use crate::contact::{ContactError, VolumetricPad, positive, sphere_cap};
+use crate::contact::{ContactError, VolumetricPad, sphere_cap};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeelDropParams {
@@ -52,10 +52,16 @@ pub struct LoadCycle {
 const SAMPLES: usize = 4000;
 
 impl HeelDropParams {
+    /// Every number within its documented range (the pad's beside Table B.1's heel).
     fn validated(&self) -> Result<(), ContactError> {
+        use crate::range::{above, within};
         self.pad.validated()?;
-        positive("body weight", self.body_weight)?;
-        positive("load rate", self.load_rate)?;
+        above("pad radius (m)", self.pad.radius, 0.0, 1.0)?;
+        above("pad stiffness (N/m³)", self.pad.stiffness, 0.0, 1e12)?;
+        // The damping fit searches up to 1e4 s/m.
+        within("pad damping (s/m)", self.pad.damping, 0.0, 1e4)?;
+        above("body weight (N)", self.body_weight, 0.0, 1e5)?;
+        above("load rate (m/s)", self.load_rate, 0.0, 100.0)?;
         Ok(())
     }
 

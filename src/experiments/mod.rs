@@ -2,6 +2,5 @@
 //! return serialisable summaries.
 
 pub mod drop;
-pub mod foot;
 pub mod heel_drop;
 pub mod reference_grf;

@@ -39,6 +39,11 @@ pub fn candidates(filename: &str, urdf_dir: Option<&Path>, search: &[PathBuf]) -
 
 /// Load a mesh file, scaled, as merged vertices and triangles.
 pub fn load(path: &Path, scale: &Vector3<f64>) -> Result<(Vec<Point3<f64>>, Vec<[u32; 3]>), String> {
+    // Told here: mesh-loader's own message for an unknown type is an unformatted template.
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
+        return Err(format!("'{}' is not a mesh format gaitlab reads (STL, OBJ, COLLADA .dae)", path.display()));
+    }
     let scene = mesh_loader::Loader::default()
         .merge_meshes(true)
         .load(path)

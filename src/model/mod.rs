@@ -4,6 +4,7 @@
 
 pub mod anthropometry;
 pub mod error;
+pub mod foot;
 pub mod generate;
 pub mod mass;
 pub mod mesh;
@@ -15,6 +16,6 @@ pub mod urdf;
 pub use error::ModelError;
 pub use generate::{ModelKind, generate};
 pub use pads::{BoxPadRule, PadParams, PointPadRule};
-pub use planar::{PlanarInfo, PlanarJoint, StartPose, check_planar, lowest_pad_z, zero_com_in_root, zero_poses};
+pub use planar::{PlanarInfo, PlanarJoint, StartPose, check_planar, lowest_pad_z, zero_com, zero_poses};
 pub use tree::*;
 pub use urdf::{LoadOptions, load_file, load_str};

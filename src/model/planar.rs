@@ -16,21 +16,16 @@ pub fn zero_poses(model: &Model) -> Vec<Isometry3<f64>> {
     out
 }
 
-/// Whole-body COM at zero joint coordinates, in the root body's frame (the origin for a
-/// massless or empty model).
-pub fn zero_com_in_root(model: &Model) -> Point3<f64> {
+/// Whole-body COM at zero joint coordinates in the world frame: a root joined to the
+/// world sits at its joint's origin (rotation included), a free root at the world origin
+/// (the origin for a massless or empty model).
+pub fn zero_com(model: &Model) -> Point3<f64> {
     let poses = zero_poses(model);
     let m = model.total_mass();
     if poses.is_empty() || m <= 0.0 {
         return Point3::origin();
     }
-    let root_inv = poses[0].inverse();
-    let s: Vector3<f64> = model
-        .bodies
-        .iter()
-        .zip(&poses)
-        .map(|(b, p)| (root_inv * (p * b.inertia.com)).coords * b.inertia.mass)
-        .sum();
+    let s: Vector3<f64> = model.bodies.iter().zip(&poses).map(|(b, p)| (p * b.inertia.com).coords * b.inertia.mass).sum();
     Point3::from(s / m)
 }
 
@@ -100,7 +95,7 @@ pub fn check_planar(model: &Model, normal: Option<Unit<Vector3<f64>>>) -> Result
     let mut joints = Vec::with_capacity(model.bodies.len());
     for (i, b) in model.bodies.iter().enumerate() {
         let is_root = b.parent.is_none();
-        let out = |reason: String| ModelError::OutOfPlane { joint: b.joint.name.clone(), normal: [nv.x, nv.y, nv.z], reason };
+        let out = |reason: String| ModelError::OutOfPlane { file: model.source.clone(), joint: b.joint.name.clone(), normal: [nv.x, nv.y, nv.z], reason };
         let pj = match &b.joint.kind {
             JointKind::Fixed => PlanarJoint::Fixed,
             JointKind::Floating if is_root => PlanarJoint::Free,
@@ -155,11 +150,13 @@ impl StartPose {
         let mut out = HashMap::new();
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let (k, v) = item.split_once('=').ok_or_else(|| ModelError::StartPose {
+                file: "start pose".into(),
                 joint: item.into(),
                 value: f64::NAN,
                 reason: "expected name=value".into(),
             })?;
             let value: f64 = v.trim().parse().map_err(|_| ModelError::StartPose {
+                file: "start pose".into(),
                 joint: k.trim().into(),
                 value: f64::NAN,
                 reason: format!("'{}' is not a number", v.trim()),
@@ -176,7 +173,7 @@ impl StartPose {
         names.sort();
         for name in names {
             let value = self.joints[name];
-            let err = |reason: &str| ModelError::StartPose { joint: name.clone(), value, reason: reason.into() };
+            let err = |reason: &str| ModelError::StartPose { file: model.source.clone(), joint: name.clone(), value, reason: reason.into() };
             if !value.is_finite() {
                 return Err(err("not finite"));
             }
@@ -191,13 +188,13 @@ impl StartPose {
             }
             if let Some((lo, hi)) = b.joint.limits {
                 if value < lo || value > hi {
-                    return Err(ModelError::StartPose { joint: name.clone(), value, reason: format!("outside the limits [{lo}, {hi}]") });
+                    return Err(ModelError::StartPose { file: model.source.clone(), joint: name.clone(), value, reason: format!("outside the limits [{lo}, {hi}]") });
                 }
             }
         }
         let t = self.base.translation.vector;
         if t.iter().any(|v| !v.is_finite()) || self.base.rotation.coords.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::StartPose { joint: "(base)".into(), value: f64::NAN, reason: "base pose not finite".into() });
+            return Err(ModelError::StartPose { file: model.source.clone(), joint: "(base)".into(), value: f64::NAN, reason: "base pose not finite".into() });
         }
         Ok(())
     }

@@ -19,6 +19,8 @@ pub struct Model {
     pub bodies: Vec<Body>,
     /// Non-fatal findings while building (skipped meshes, ignored tags).
     pub warnings: Vec<String>,
+    /// Where the model came from (its file, or a label): later errors name it.
+    pub source: String,
 }
 
 /// One rigid body (a URDF link, together with every link fixed to it).

@@ -22,6 +22,8 @@ use rerun::{RecordingStream, RecordingStreamBuilder};
 use crate::sim::{DrawShape, Snapshot};
 
 pub const TIMELINE: &str = "sim_time";
+/// A viewer's address when `--connect` names none (the Rerun viewer's default).
+pub const DEFAULT_VIEWER: &str = "rerun+http://127.0.0.1:9876/proxy";
 /// Metres of arrow per newton of ground reaction force.
 pub const GRF_SCALE: f32 = 1.0e-3;
 
@@ -37,6 +39,31 @@ pub enum Sink {
 pub enum RecordError {
     #[error("rerun: {0}")]
     Rerun(#[from] rerun::RecordingStreamError),
+    #[error("no Rerun viewer at {url}: {reason} (start one with `rerun`, or record to a file with --rrd)")]
+    NoViewer { url: String, reason: String },
+    #[error("rerun: the recording was not delivered within {seconds} s: {reason}")]
+    Flush { seconds: u64, reason: String },
+}
+
+/// How long connecting to a viewer, and delivering the rest of a recording at the end, may take.
+const VIEWER_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// Whether anything listens at a viewer's `rerun+http://HOST:PORT/...` address. Rerun's own
+/// client retries an absent viewer for ever; this answers within [`VIEWER_TIMEOUT`].
+fn probe_viewer(url: &str) -> Result<(), RecordError> {
+    use std::net::ToSocketAddrs;
+    let no = |reason: String| RecordError::NoViewer { url: url.to_string(), reason };
+    let rest = url.split_once("://").map_or(url, |(_, r)| r);
+    let authority = rest.split('/').next().unwrap_or(rest);
+    let addrs: Vec<_> = authority.to_socket_addrs().map_err(|e| no(format!("cannot resolve '{authority}': {e}")))?.collect();
+    let mut last = String::from("no address");
+    for addr in addrs {
+        match std::net::TcpStream::connect_timeout(&addr, VIEWER_TIMEOUT) {
+            Ok(_) => return Ok(()),
+            Err(e) => last = format!("{addr}: {e}"),
+        }
+    }
+    Err(no(last))
 }
 
 /// A recording stream with gaitlab's conventions.
@@ -83,11 +110,26 @@ impl Recorder {
         let builder = RecordingStreamBuilder::new(app);
         let stream = match sink {
             Sink::File(path) => builder.save(path)?,
-            Sink::Viewer(None) => builder.connect_grpc()?,
-            Sink::Viewer(Some(url)) => builder.connect_grpc_opts(url.clone())?,
+            Sink::Viewer(url) => {
+                let url = url.clone().unwrap_or_else(|| DEFAULT_VIEWER.to_string());
+                probe_viewer(&url)?;
+                builder.connect_grpc_opts(url)?
+            }
         };
         stream.set_log_time_enabled(false);
         Ok(Recorder { stream })
+    }
+
+    /// Delivers what is still buffered, within [`VIEWER_TIMEOUT`] for a viewer that stopped
+    /// answering, and closes the recording (a file gets its footer once the last clone drops).
+    pub fn finish(self) -> Result<(), RecordError> {
+        let result = self.stream.flush_with_timeout(VIEWER_TIMEOUT);
+        if let Err(e) = result {
+            // Whatever is left goes nowhere: dropping must not wait for the viewer.
+            self.stream.set_sink(Box::new(rerun::sink::BufferedSink::new()));
+            return Err(RecordError::Flush { seconds: VIEWER_TIMEOUT.as_secs(), reason: e.to_string() });
+        }
+        Ok(())
     }
 
     pub fn to_file(app: &'static str, path: &Path) -> Result<Recorder, RecordError> {

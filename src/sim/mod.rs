@@ -15,7 +15,7 @@ pub mod dim3;
 use std::fmt;
 use std::str::FromStr;
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::contact::PadForce;
 
@@ -75,10 +75,16 @@ pub enum SimError {
     NotFinite { what: &'static str, value: f64 },
     #[error("simulation blew up at step {step} (t = {time:.4} s): body '{body}' has {what}")]
     BlowUp { step: u64, time: f64, body: String, what: String },
+    #[error(transparent)]
+    Range(#[from] crate::range::OutOfRange),
     #[error("dimension must be 2 or 3, got {0}")]
     Dimension(u8),
     #[error("model: {0}")]
     Model(String),
+    #[error("joint '{joint}': commanded effort {value} is not finite")]
+    JointEffort { joint: String, value: f64 },
+    #[error("{model}: {dofs} degrees of freedom are more than the {limit} one multibody may have (Rapier's mass matrix and each link's Jacobian grow with their square)")]
+    TooManyDofs { model: String, dofs: usize, limit: usize },
     #[error("no joint named '{0}'")]
     UnknownJoint(String),
     #[error("no rigid body with handle {0}")]
@@ -145,4 +151,9 @@ pub trait SimWorld: Send + Sync {
     fn pad_forces(&self) -> &[PadForce];
     /// Kinetic plus gravitational potential energy of all dynamic bodies (J).
     fn mechanical_energy(&self) -> f64;
+    /// The centre of mass and its velocity of the body named `name` (lifted 3D).
+    fn body_motion(&self, name: &str) -> Option<(Point3<f64>, Vector3<f64>)>;
+    /// The largest normal impulse Rapier's own solver applied to any pad in the last step
+    /// (N s; 0 for volumetric pads, which Rapier never touches).
+    fn max_rigid_pad_impulse(&self) -> f64;
 }

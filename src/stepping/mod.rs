@@ -92,6 +92,8 @@ pub enum SteppingError {
     Balance(#[from] crate::balance::BalanceError),
     #[error("model: {0}")]
     Model(#[from] ModelError),
+    #[error(transparent)]
+    Range(#[from] crate::range::OutOfRange),
     #[error("{0}")]
     Invalid(String),
 }

@@ -111,7 +111,7 @@ pub struct PushSummary {
     /// saturation), and its effort limit.
     pub peak_joint_torque_nm: std::collections::BTreeMap<String, f64>,
     pub effort_limit_nm: std::collections::BTreeMap<String, f64>,
-    /// Why the run stopped early, if it blew up or fell.
+    /// Why the run stopped early, if it fell (a blown-up simulation is an error instead).
     pub failure: Option<String>,
     /// Every step taken, with its target and timing.
     pub steps: Vec<StepEvent>,
@@ -148,6 +148,18 @@ pub fn control_step(
     Ok((tel, ratio(&cmd.torques), ratio(&applied)))
 }
 
+impl PushOptions {
+    /// Every number within its documented range.
+    pub fn validate(&self) -> Result<()> {
+        use crate::range::{above, within};
+        within("push impulse (N s)", self.impulse_ns, 0.0, 1e4)?;
+        within("push direction (degrees)", self.direction_deg, -360.0, 360.0)?;
+        within("settle time (s)", self.settle_s, 0.0, 60.0)?;
+        above("run time after the push (s)", self.max_time_s, 0.0, 600.0)?;
+        Ok(())
+    }
+}
+
 /// Stand, push, recover (stepping when the estimate says so, if `opts.stepping`).
 pub fn run(opts: &PushOptions) -> Result<PushSummary> {
     run_with(opts, |_, _, _, _| {})
@@ -156,16 +168,7 @@ pub fn run(opts: &PushOptions) -> Result<PushSummary> {
 /// [`run`], calling `observe(world, humanoid, telemetry, steps so far)` after every step
 /// (settling included), e.g. to record it.
 pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &BalanceTelemetry, &[StepEvent])) -> Result<PushSummary> {
-    for (name, value, ok) in [
-        ("impulse (N s)", opts.impulse_ns, opts.impulse_ns >= 0.0),
-        ("direction (degrees)", opts.direction_deg, true),
-        ("settle time (s)", opts.settle_s, opts.settle_s >= 0.0),
-        ("run time (s)", opts.max_time_s, opts.max_time_s > 0.0),
-    ] {
-        if !value.is_finite() || !ok {
-            return Err(SteppingError::Invalid(format!("push {name} {value} must be finite and not negative")));
-        }
-    }
+    opts.validate()?;
     let model = load_humanoid(opts.model.as_deref())?;
     let (mut world, h) = standing_world(&model)?;
     let (q, _) = h.state(&world)?;
@@ -210,11 +213,8 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
         let push = (k == 0).then_some(&impulse);
         let (tel, cmd, app) = match stepper.step(&mut world, &h, push) {
             Ok(x) => x,
-            Err(e) => {
-                s.fell = true;
-                s.failure = Some(e.to_string());
-                break;
-            }
+            // A blown-up simulation is a failed run, not a fall (the error names the body or joint).
+            Err(e) => return Err(e),
         };
         observe(&world, &h, &tel, &stepper.steps);
         let t = tel.time - t_push;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use super::swing::{StepEvent, Stepper};
 use super::telemetry::BalanceTelemetry;
-use super::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
+use super::{Humanoid, Result, load_humanoid, standing_world};
 use crate::sim::GRAVITY;
 use crate::sim::dim3::World;
 
@@ -51,12 +51,8 @@ pub struct StandSummary {
 
 /// Stands the humanoid for `opts.seconds`, calling `observe` after every step.
 pub fn run_with(opts: &StandOptions, mut observe: impl FnMut(&World, &Humanoid, &BalanceTelemetry, &[StepEvent])) -> Result<StandSummary> {
-    if !(opts.seconds.is_finite() && opts.seconds > 0.0 && opts.settle_s.is_finite() && opts.settle_s >= 0.0) {
-        return Err(SteppingError::Invalid(format!(
-            "stand time {} s and settle time {} s must be finite, positive and not negative",
-            opts.seconds, opts.settle_s
-        )));
-    }
+    crate::range::above("stand time (s)", opts.seconds, 0.0, 3600.0)?;
+    crate::range::within("settle time (s)", opts.settle_s, 0.0, 60.0)?;
     let model = load_humanoid(opts.model.as_deref())?;
     let (mut world, h) = standing_world(&model)?;
     let (q, _) = h.state(&world)?;
@@ -84,11 +80,8 @@ pub fn run_with(opts: &StandOptions, mut observe: impl FnMut(&World, &Humanoid, 
     for k in 0..n {
         let (tel, ratio, _) = match stepper.step(&mut world, &h, None) {
             Ok(x) => x,
-            Err(e) => {
-                s.fell = true;
-                s.failure = Some(e.to_string());
-                break;
-            }
+            // A blown-up simulation is a failed run, not a fall (the error names the body or joint).
+            Err(e) => return Err(e),
         };
         observe(&world, &h, &tel, &stepper.steps);
         s.max_torque_ratio = s.max_torque_ratio.max(ratio);

@@ -70,7 +70,7 @@ fn simple(name: &'static str, parent: Option<usize>, kind: JointKind, origin: Is
 }
 
 pub fn model(name: &str, bodies: Vec<Body>) -> Model {
-    Model { name: name.to_string(), bodies, warnings: vec![] }
+    Model { name: name.to_string(), bodies, warnings: vec![], source: name.to_string() }
 }
 
 /// A single pendulum: revolute about y at the world origin, COM at (0, 0, −l).

@@ -22,6 +22,11 @@ use crate::sim::SimError;
 const MIN_MASS: f64 = 1.0e-6;
 const MIN_INERTIA: f64 = 1.0e-9;
 
+/// Most degrees of freedom one spawned model may have: a 10,000-dof tree needs gigabytes
+/// (Rapier keeps a dense mass matrix and a 6 × n Jacobian per link), while real humanoids
+/// have a few dozen.
+pub const MAX_DOFS: usize = 1024;
+
 /// Collision groups: robot shapes touch the ground, not each other.
 fn robot_groups() -> InteractionGroups {
     InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And)
@@ -80,6 +85,9 @@ fn x_onto(axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
 /// Spawns `model` in `world` in the start pose `start`. The joint coordinates
 /// of `start` are model coordinates; a floating root takes `start.base`.
 pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, SimError> {
+    if model.dofs() > MAX_DOFS {
+        return Err(SimError::TooManyDofs { model: model.source.clone(), dofs: model.dofs(), limit: MAX_DOFS });
+    }
     let dynamics = Dynamics::new(model).map_err(|e| SimError::Model(e.to_string()))?;
     start.validate(model).map_err(|e| SimError::Model(e.to_string()))?;
     if lift::DIM == 2 {

@@ -1,4 +1,4 @@
-// Scenes and experiment runs shared by `dim2` and `dim3` (see `world.rs`).
+// Scenes shared by `dim2` and `dim3` (see `world.rs`): the experiments build on them.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -6,62 +6,22 @@ use super::lift;
 use super::rapier::prelude::*;
 use super::world::{JointMotion, World, WorldJoint};
 use crate::contact::ContactLaw;
-use crate::experiments::drop::{ContactKind, DropParams, DropSummary};
-use crate::experiments::foot::TwoSegmentFoot;
-use crate::sim::{SimError, SimWorld, positive};
+use crate::model::foot::TwoSegmentFoot;
+use crate::sim::{GroundKind, SimError, positive};
 
-/// One pad sphere carrying `mass`, its lowest point `height` above the ground.
-pub fn drop_scene(p: &DropParams) -> Result<(World, RigidBodyHandle), SimError> {
-    positive("mass", p.mass)?;
-    positive("radius", p.radius)?;
-    positive("stiffness", p.stiffness)?;
-    crate::sim::finite("height", p.height)?;
+/// One pad sphere (`law`) carrying `mass` on `ground`, its lowest point `height` above it:
+/// a body named "pad body" with one pad named "pad" (rigid: left to Rapier's contact).
+pub fn drop_scene(ground: GroundKind, mass: f64, height: f64, law: ContactLaw, rigid: bool) -> Result<World, SimError> {
+    positive("mass", mass)?;
+    let radius = positive("radius", law.radius())?;
+    crate::sim::finite("height", height)?;
     let mut world = World::new(crate::sim::DEFAULT_DT)?;
-    world.add_ground(p.ground);
-    let inertia = 0.4 * p.mass * p.radius * p.radius;
-    let start = Point3::new(0.0, 0.0, p.radius + p.height);
-    let body = world.add_dynamic_body("pad body", start, p.mass, Vector3::repeat(inertia))?;
-    let law = p.law()?;
-    world.add_pad("pad", body, Point3::origin(), law, p.contact == ContactKind::Rigid)?;
-    Ok((world, body))
-}
-
-/// Drops the pad until it rests (speed under 1 mm/s for 0.5 s) or `max_time`;
-/// `observe` sees the world after every step.
-pub fn run_drop<E: From<SimError>>(
-    p: &DropParams,
-    observe: &mut dyn FnMut(&dyn SimWorld) -> Result<(), E>,
-) -> Result<DropSummary, E> {
-    let (mut world, body) = drop_scene(p)?;
-    let collider = world.physics.bodies[body].colliders()[0];
-    let (mut max_impulse, mut settled_since, mut last_moving) = (0.0f64, None::<f64>, 0.0);
-    while world.time() < p.max_time {
-        world.step()?;
-        observe(&world)?;
-        max_impulse = max_impulse.max(world.rigid_impulse(collider));
-        let speed = lift::vector(world.physics.bodies[body].linvel()).norm();
-        if speed > 1.0e-3 {
-            last_moving = world.time();
-            settled_since = None;
-        } else if settled_since.is_none() {
-            settled_since = Some(world.time());
-        }
-        if settled_since.is_some_and(|t| world.time() - t >= 0.5) {
-            break;
-        }
-    }
-    let center = lift::point(world.physics.bodies[body].translation());
-    Ok(DropSummary {
-        mass_kg: p.mass,
-        radius_m: p.radius,
-        stiffness: p.stiffness,
-        gravity: crate::sim::GRAVITY,
-        static_penetration_m: p.radius - center.z,
-        settle_time_s: last_moving,
-        settled: settled_since.is_some(),
-        max_rigid_impulse: max_impulse,
-        simulated_s: world.time(),
-    })
+    world.add_ground(ground);
+    let inertia = 0.4 * mass * radius * radius;
+    let start = Point3::new(0.0, 0.0, radius + height);
+    let body = world.add_dynamic_body("pad body", start, mass, Vector3::repeat(inertia))?;
+    world.add_pad("pad", body, Point3::origin(), law, rigid)?;
+    Ok(world)
 }
 
 /// The two-segment foot of Fig. 4.2d as a two-link multibody: hind foot (root,

@@ -350,8 +350,10 @@ impl World {
     /// [`World::apply_joint_torque`] on joint `index` of `World::joints` (names repeat
     /// when several robots share a model; `Robot::tree` holds each one's indices).
     pub fn apply_joint_torque_at(&mut self, index: usize, tau: f64) -> Result<f64, SimError> {
-        finite("joint torque", tau)?;
         let joint = self.joints.get(index).ok_or_else(|| SimError::UnknownJoint(format!("#{index}")))?;
+        if !tau.is_finite() {
+            return Err(SimError::JointEffort { joint: joint.name.clone(), value: tau });
+        }
         let limit = joint.effort.unwrap_or(f64::INFINITY);
         let applied = tau.clamp(-limit, limit);
         self.apply_joint_effort(index, applied);
@@ -612,5 +614,13 @@ impl SimWorld for World {
     }
     fn mechanical_energy(&self) -> f64 {
         World::mechanical_energy(self)
+    }
+    fn body_motion(&self, name: &str) -> Option<(Point3<f64>, Vector3<f64>)> {
+        let (h, _) = self.names.iter().find(|(_, n)| n == name)?;
+        let com = lift::point(self.physics.bodies.get(*h)?.center_of_mass());
+        Some((com, self.body_velocity(*h).0))
+    }
+    fn max_rigid_pad_impulse(&self) -> f64 {
+        self.rigid_pads.iter().map(|p| self.rigid_impulse(p.collider)).fold(0.0, f64::max)
     }
 }
