@@ -4,11 +4,17 @@
 
 /// A number outside its documented range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{name} = {value}: must be {expected}")]
+#[error("{name} = {}: must be {expected}", number(*value))]
 pub struct OutOfRange {
     pub name: String,
     pub value: f64,
     pub expected: String,
+}
+
+/// A number as a reader wants it: plain in the everyday range, in exponent form when tiny or
+/// huge (`1e308`, not three hundred digits).
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
 }
 
 fn out(name: &str, value: f64, expected: String) -> OutOfRange {
@@ -17,12 +23,12 @@ fn out(name: &str, value: f64, expected: String) -> OutOfRange {
 
 /// `value` in the closed range `[min, max]`.
 pub fn within(name: &str, value: f64, min: f64, max: f64) -> Result<f64, OutOfRange> {
-    if value.is_finite() && (min..=max).contains(&value) { Ok(value) } else { Err(out(name, value, format!("from {min} to {max}"))) }
+    if value.is_finite() && (min..=max).contains(&value) { Ok(value) } else { Err(out(name, value, format!("from {} to {}", number(min), number(max)))) }
 }
 
 /// `value` in `(min, max]`: above `min`, at most `max`.
 pub fn above(name: &str, value: f64, min: f64, max: f64) -> Result<f64, OutOfRange> {
-    if value.is_finite() && value > min && value <= max { Ok(value) } else { Err(out(name, value, format!("above {min} and at most {max}"))) }
+    if value.is_finite() && value > min && value <= max { Ok(value) } else { Err(out(name, value, format!("above {} and at most {}", number(min), number(max)))) }
 }
 
 /// A count in `[min, max]`.

@@ -140,7 +140,7 @@ fn dt_sets_the_control_and_physics_step() {
     for bad in ["0", "-0.001", "0.01", "NaN", "1e-9"] {
         let out = gaitlab().args(["walk", "--steps", "2", "--dt", bad]).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains(&format!("--dt (s) = {}", bad.parse::<f64>().unwrap())) && err.contains("0.005"), "--dt {bad}: {err}");
+        assert!(!out.status.success() && err.contains(&format!("--dt (s) = {}", gaitlab::range::number(bad.parse::<f64>().unwrap()))) && err.contains("0.005"), "--dt {bad}: {err}");
     }
 }
 

@@ -212,7 +212,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     }
     // Loaded here too (the runner loads it again, a fraction of a millisecond) so that a bad
     // model fails before any output file is created.
-    let (model, _, map) = walk::load_model(&opts).with_context(|| format!("loading {}", opts.urdf.display()))?;
+    let (model, _, map) = walk::load_model(&opts)?;
     let reference = match &a.reference_grf {
         Some(path) => Some(reference_grf::read_sto(path)?),
         None => None,

@@ -919,8 +919,9 @@ pub fn load_model(o: &WalkOptions) -> Result<(Model, Dynamics, ModelMap)> {
             *pad = params.pad(pad.name.clone(), pad.center, pad.radius);
         }
     }
-    let d = Dynamics::new(&model)?;
-    let map = ModelMap::new(&model, &d)?;
+    let named = |e: ControlError| ControlError::Model(format!("{}: {e} (the walker needs a sagittal11-like planar model, see urdf/README.md)", model.source));
+    let d = Dynamics::new(&model).map_err(|e| named(e.into()))?;
+    let map = ModelMap::new(&model, &d).map_err(named)?;
     Ok((model, d, map))
 }
 

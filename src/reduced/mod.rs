@@ -32,8 +32,10 @@ pub enum ReducedError {
     NonFinite { what: String },
     #[error("integration failed at t = {t}: {reason}")]
     Integration { t: f64, reason: String },
-    #[error("the mass fell (y = {y} at t = {t})")]
+    #[error("the mass fell at t = {t:.2} s (its height {y:.3} m): a walking limit cycle of the open-loop SLIP is unstable (its Floquet multipliers), so the rounding of each step grows until it falls")]
     Fell { t: f64, y: f64 },
+    #[error(transparent)]
+    Range(#[from] crate::range::OutOfRange),
     #[error("not a walking step: events {events}")]
     NotWalking { events: String },
     #[error("no limit cycle found: {reason}")]

@@ -114,9 +114,9 @@ fn simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
 
 /// Run with explicit options.
 pub fn run_gait_with(model: ModelKind, steps: usize, o: &RunOptions) -> Result<GaitRun, ReducedError> {
-    if steps == 0 {
-        return Err(ReducedError::BadParameter { name: "steps".into(), value: 0.0 });
-    }
+    // The open-loop limit cycles are unstable: the thesis SLIP falls after about 500 steps.
+    crate::range::count("steps", steps, 1, 1000)?;
+    crate::range::above("speed (m/s)", o.speed, 0.0, 10.0)?;
     if !(o.sample_dt.is_finite() && o.sample_dt > 0.0) {
         return Err(ReducedError::BadParameter { name: "sample_dt".into(), value: o.sample_dt });
     }

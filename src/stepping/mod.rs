@@ -96,6 +96,16 @@ pub enum SteppingError {
     Range(#[from] crate::range::OutOfRange),
     #[error("{0}")]
     Invalid(String),
+    /// What went wrong with a model, told with its file.
+    #[error("{model}: {error}")]
+    InModel { model: String, error: Box<SteppingError> },
+}
+
+impl SteppingError {
+    /// This error, naming `model`'s file unless it already does.
+    pub fn in_model(self, model: &Model) -> SteppingError {
+        if self.to_string().contains(&model.source) { self } else { SteppingError::InModel { model: model.source.clone(), error: Box::new(self) } }
+    }
 }
 
 pub type Result<T> = std::result::Result<T, SteppingError>;
@@ -181,8 +191,15 @@ impl Humanoid {
     /// [`Humanoid::spawn`] with the root moved horizontally by `offset` (world x, y; m), so
     /// that several humanoids can stand in one world.
     pub fn spawn_at(world: &mut World, model: &Model, joints: HashMap<String, f64>, offset: Vector2<f64>) -> Result<Humanoid> {
+        Humanoid::build(world, model, joints, offset).map_err(|e| e.in_model(model))
+    }
+
+    fn build(world: &mut World, model: &Model, joints: HashMap<String, f64>, offset: Vector2<f64>) -> Result<Humanoid> {
         if !matches!(model.bodies.first().map(|b| &b.joint.kind), Some(JointKind::Floating)) {
-            return Err(SteppingError::Invalid(format!("model '{}' has no floating root", model.name)));
+            return Err(SteppingError::Invalid(format!(
+                "its root '{}' is joined to the world: a standing humanoid needs a free root (no parent joint)",
+                model.bodies.first().map_or("", |b| b.name.as_str())
+            )));
         }
         let dynamics = Dynamics::new(model)?;
         // Lowest pad in the start pose with the root at the origin.
@@ -201,7 +218,7 @@ impl Humanoid {
             .map(|(i, p)| (poses[i] * p.center).z - p.radius)
             .fold(f64::INFINITY, f64::min);
         if !lowest.is_finite() {
-            return Err(SteppingError::Invalid(format!("model '{}' has no pads", model.name)));
+            return Err(SteppingError::Invalid("it has no foot pads (see urdf/README.md for declaring them)".into()));
         }
         let start = StartPose {
             base: Isometry3::from_parts(Translation3::new(offset.x, offset.y, START_CLEARANCE - lowest), UnitQuaternion::identity()),
