@@ -81,7 +81,7 @@ impl Crowd {
 
     fn control(&mut self) {
         for (h, s) in &mut self.humans {
-            s.control(&mut self.world, h, None).unwrap();
+            s.control(&mut self.world, h).unwrap();
         }
     }
 
@@ -187,7 +187,7 @@ impl<'m> Swings<'m> {
             let (h, s) = &mut humans[0];
             if s.swinging().is_some() {
                 let t = Instant::now();
-                let r = s.step(world, h, None);
+                let r = s.step(world, h);
                 let d = t.elapsed();
                 if self.episodes == 1 {
                     let w = self.window.get_or_insert((self.k, self.k));
@@ -201,8 +201,8 @@ impl<'m> Swings<'m> {
                 }
                 return d;
             }
-            let push = (self.k == 0).then_some(&impulse);
-            let fallen = match s.step(world, h, push) {
+            let pushed = if self.k == 0 { h.apply_impulse(world, &impulse) } else { Ok(()) };
+            let fallen = match pushed.and_then(|()| s.step(world, h)) {
                 Ok((tel, _, _)) => tel.com.z < 0.7 * com_start[0],
                 Err(_) => true,
             };
@@ -342,7 +342,7 @@ fn benches(c: &mut Criterion, model: &Model, splits: &RefCell<BTreeMap<usize, Sp
     g.bench_function("stand", |b| {
         let Crowd { world, humans, .. } = stand.get_or_insert_with(|| Crowd::new(model, 1));
         let (h, s) = &mut humans[0];
-        b.iter(|| s.step(world, h, None).unwrap())
+        b.iter(|| s.step(world, h).unwrap())
     });
     if let Some(c) = &stand {
         c.check("stand, after the benchmark");
@@ -391,7 +391,7 @@ fn benches(c: &mut Criterion, model: &Model, splits: &RefCell<BTreeMap<usize, Sp
                     let last = cr.humans.len() - 1;
                     for (i, (h, s)) in cr.humans.iter_mut().enumerate() {
                         let t = Instant::now();
-                        s.control(&mut cr.world, h, None).unwrap();
+                        s.control(&mut cr.world, h).unwrap();
                         let d = t.elapsed();
                         sp.control += d;
                         if i == 0 {

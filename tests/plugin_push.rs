@@ -120,8 +120,10 @@ fn sideways_push_message_is_recovered_and_reported_every_step() {
     let mut stepper = Stepper::new(&h, &q0).unwrap();
     let impulse = push::horizontal_impulse(ns, deg);
     for (k, m) in seen.iter().enumerate() {
-        let push = (k == push_step as usize).then_some(&impulse);
-        let (tel, _, _) = stepper.step(&mut world, &h, push).unwrap();
+        if k == push_step as usize {
+            h.apply_impulse(&mut world, &impulse).unwrap();
+        }
+        let (tel, _, _) = stepper.step(&mut world, &h).unwrap();
         assert_eq!(tel.capture_point, m.telemetry.capture_point, "step {k} differs");
         assert_eq!(tel.com_velocity, m.telemetry.com_velocity, "step {k} differs");
     }

@@ -35,7 +35,7 @@ fn two_humanoids_two_metres_apart_both_stand_on_their_own_pads() {
     let mut samples = 0usize;
     for k in 0..2000 {
         for (i, (h, s)) in crowd.iter_mut().enumerate() {
-            let (tel, _, _) = s.control(&mut world, h, None).unwrap_or_else(|e| panic!("humanoid {i} at {} s: {e}", world.time()));
+            let (tel, _, _) = s.control(&mut world, h).unwrap_or_else(|e| panic!("humanoid {i} at {} s: {e}", world.time()));
             if k >= 1000 {
                 let c0 = *com_ref[i].get_or_insert(tel.com);
                 drift[i] = drift[i].max((tel.com - c0).norm());

@@ -3,7 +3,8 @@
 //! recovered by the stance controller without the stepping condition ever holding.
 
 use gaitlab::sim::GRAVITY;
-use gaitlab::stepping::push::{self, PushOptions, apply_push, control_step, horizontal_impulse};
+use gaitlab::stepping::push::{self, PushOptions, horizontal_impulse};
+use gaitlab::stepping::stance::control_step;
 use gaitlab::stepping::{StanceController, load_humanoid, standing_world, telemetry};
 use nalgebra::{Point3, Vector3};
 
@@ -27,7 +28,7 @@ fn push_changes_whole_body_momentum_by_the_impulse() {
     let (q, _) = h.state(&world).unwrap();
     let ctl = StanceController::new(&h, &q).unwrap();
     for _ in 0..500 {
-        control_step(&mut world, &h, &ctl, None).unwrap();
+        control_step(&mut world, &h, &ctl).unwrap();
     }
     let m = h.mass();
     let dt = world.dt();
@@ -38,7 +39,7 @@ fn push_changes_whole_body_momentum_by_the_impulse() {
         let k0 = h.dynamics.kinematics(&q0, Some(&v0)).unwrap();
         let cmd = ctl.command(&h, &k0, telemetry::feet_in_contact(&world, &h)).unwrap();
         StanceController::apply(&mut world, &h, &cmd).unwrap();
-        apply_push(&mut world, &h, &impulse).unwrap();
+        h.apply_impulse(&mut world, &impulse).unwrap();
         world.step().unwrap();
         let pads = h.total_pad_force(&world);
         let (q1, v1) = h.state(&world).unwrap();
@@ -48,10 +49,10 @@ fn push_changes_whole_body_momentum_by_the_impulse() {
         eprintln!("{ns} N s at {deg}°: momentum balance error {err:.2e} N s");
         assert!(err < 0.01 * ns, "{ns} N s at {deg}°: Δp = {:?}, expected {expected:?} (err {err})", p1 - p0);
         // Undo the push for the next case: equal and opposite, then let it settle.
-        apply_push(&mut world, &h, &(-impulse)).unwrap();
+        h.apply_impulse(&mut world, &(-impulse)).unwrap();
         world.step().unwrap();
         for _ in 0..1000 {
-            control_step(&mut world, &h, &ctl, None).unwrap();
+            control_step(&mut world, &h, &ctl).unwrap();
         }
     }
 }
@@ -68,12 +69,13 @@ fn capture_point_after_a_forward_push_is_eq_7_50() {
         let (q, _) = h.state(&world).unwrap();
         let ctl = StanceController::new(&h, &q).unwrap();
         for _ in 0..1000 {
-            control_step(&mut world, &h, &ctl, None).unwrap();
+            control_step(&mut world, &h, &ctl).unwrap();
         }
         let (q0, v0) = h.state(&world).unwrap();
         let before = h.dynamics.whole_body(&q0, &v0).unwrap();
         let impulse = horizontal_impulse(ns, 0.0);
-        control_step(&mut world, &h, &ctl, Some(&impulse)).unwrap();
+        h.apply_impulse(&mut world, &impulse).unwrap();
+        control_step(&mut world, &h, &ctl).unwrap();
         let (q1, v1) = h.state(&world).unwrap();
         let k1 = h.dynamics.kinematics(&q1, Some(&v1)).unwrap();
         let tel = telemetry::measure(&world, &h, &k1).unwrap();

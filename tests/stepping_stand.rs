@@ -3,7 +3,7 @@
 //! URDF effort limits, never against recorded outputs.
 
 use gaitlab::sim::GRAVITY;
-use gaitlab::stepping::push::control_step;
+use gaitlab::stepping::stance::control_step;
 use gaitlab::stepping::{StanceController, load_humanoid, standing_world};
 use nalgebra::Vector3;
 
@@ -22,7 +22,7 @@ fn stands_three_seconds_with_its_weight_on_the_pads() {
     let (mut fz_sum, mut load_l, mut load_r, mut n) = (0.0, 0.0, 0.0, 0usize);
     let mut last = None;
     for k in 0..3000 {
-        let (tel, commanded, applied) = control_step(&mut world, &h, &ctl, None).unwrap();
+        let (tel, commanded, applied) = control_step(&mut world, &h, &ctl).unwrap();
         assert!(applied <= 1.0 + 1e-12, "applied torque beyond an effort limit at step {k}");
         if k >= 1000 {
             let c0: Vector3<f64> = *com_at_1s.get_or_insert(tel.com);

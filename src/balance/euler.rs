@@ -16,7 +16,7 @@
 //! inertial `ω̇` of C.11 is used with `dH/dt = J ω̇ + (J1 − J2) β̇ (ω₁₂₃ × 1̂)`.)
 
 use super::fpe3d::{BodyState, GroundPlane};
-use super::ode::{dopri_step, next_h};
+use crate::reduced::ode::{ErrorNorm, Work, next_h, try_step};
 use super::{BalanceError, M3, Result, V3, check_finite, check_positive};
 
 /// Model parameters (immutable).
@@ -520,6 +520,7 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
     let mut samples = Vec::new();
     let mut f = |y: &[f64; 6]| rhs(p, y);
     let mut steps = 0;
+    let mut work = Work::new(6);
     let finish = |term, t, y: &[f64; 6], impacts, min_fz, max_slip, samples| SimResult {
         termination: term,
         time: t,
@@ -620,14 +621,14 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
         };
         h = h.min(opts.t_max - t).max(1e-12);
         let (ynew, hacc) = loop {
-            match dopri_step(&mut f, &y, &k1, h, opts.rtol, opts.atol) {
-                Some((y5, _, err)) if err <= 1.0 => {
+            match rk_step(&mut f, &y, &k1, h, opts.rtol, opts.atol, &mut work) {
+                Some((y5, err)) if err <= 1.0 => {
                     let hn = next_h(h, err);
                     let hacc = h;
                     h = hn;
                     break (y5, hacc);
                 }
-                Some((_, _, err)) => h = next_h(h, err).min(0.5 * h),
+                Some((_, err)) => h = next_h(h, err).min(0.5 * h),
                 None => h *= 0.25,
             }
             if h < 1e-14 {
@@ -648,8 +649,8 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
             let mut best = y;
             for _ in 0..60 {
                 let mid = 0.5 * (lo + hi);
-                match dopri_step(&mut f, &y, &k1, mid, opts.rtol, opts.atol) {
-                    Some((ym, _, _)) if ym[1] > 0.0 => {
+                match rk_step(&mut f, &y, &k1, mid, opts.rtol, opts.atol, &mut work) {
+                    Some((ym, _)) if ym[1] > 0.0 => {
                         lo = mid;
                         best = ym;
                     }
@@ -668,4 +669,27 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
             y = ynew;
         }
     }
+}
+
+/// One step of the crate's Dormand–Prince integrator on the autonomous pendulum state, its
+/// error by the largest component: the new state and the error norm, `None` if `f` failed.
+fn rk_step(
+    f: &mut impl FnMut(&[f64; 6]) -> Option<[f64; 6]>,
+    y: &[f64; 6],
+    k1: &[f64; 6],
+    h: f64,
+    rtol: f64,
+    atol: f64,
+    work: &mut Work,
+) -> Option<([f64; 6], f64)> {
+    work.k[0].copy_from_slice(k1);
+    let mut rhs = |_t: f64, y: &[f64], out: &mut [f64]| match f(y.try_into().expect("six states")) {
+        Some(k) => {
+            out.copy_from_slice(&k);
+            true
+        }
+        None => false,
+    };
+    let err = try_step(&mut rhs, 0.0, y, h, work, rtol, atol, ErrorNorm::Max)?;
+    Some((work.y1.as_slice().try_into().expect("six states"), err))
 }

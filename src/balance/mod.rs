@@ -27,7 +27,6 @@ pub mod budget;
 pub mod euler;
 pub mod fpe;
 pub mod fpe3d;
-mod ode;
 pub mod pendulum;
 pub mod portrait;
 pub mod state_json;

@@ -157,7 +157,12 @@ fn step_humanoid(mut sim: ResMut<HumanoidSim>) {
     }
     let push = sim.pending.take();
     let HumanoidSim { world, humanoid, stepper, .. } = &mut *sim;
-    match stepper.step(world, humanoid, push.as_ref()) {
+    let stepped = match &push {
+        Some(impulse) => humanoid.apply_impulse(world, impulse),
+        None => Ok(()),
+    }
+    .and_then(|()| stepper.step(world, humanoid));
+    match stepped {
         Ok((telemetry, torque_ratio, applied_ratio)) => {
             sim.last = Some(StepOutput { telemetry, push, torque_ratio, applied_ratio });
         }

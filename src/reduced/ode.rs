@@ -161,28 +161,61 @@ impl Segment {
     }
 }
 
-struct Work {
-    k: [Vec<f64>; 7],
+/// The stages of one step: `k[0]` must hold `f(t, y)` before a step.
+pub(crate) struct Work {
+    pub k: [Vec<f64>; 7],
     tmp: Vec<f64>,
-    y1: Vec<f64>,
+    pub y1: Vec<f64>,
 }
 
 impl Work {
-    fn new(n: usize) -> Self {
+    pub fn new(n: usize) -> Self {
         Self { k: std::array::from_fn(|_| vec![0.0; n]), tmp: vec![0.0; n], y1: vec![0.0; n] }
     }
+}
+
+/// How a step's error is measured over the components, each scaled by `atol + rtol |y|`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ErrorNorm {
+    /// Root mean square (Hairer's choice, used by the reduced models).
+    Rms,
+    /// The largest component (the Euler pendulum's portraits are classified with it).
+    Max,
 }
 
 /// One Dormand–Prince step from (t, y) with k[0] = f(t, y) already filled.
 /// Leaves the new state in `w.y1`, f(t+h, y1) in `w.k[6]`; returns the scaled error norm.
 fn dp_step<F: Fn(f64, &[f64], &mut [f64])>(f: &F, t: f64, y: &[f64], h: f64, w: &mut Work, o: &OdeOptions) -> f64 {
+    let mut g = |t: f64, y: &[f64], out: &mut [f64]| {
+        f(t, y, out);
+        true
+    };
+    try_step(&mut g, t, y, h, w, o.rtol, o.atol, ErrorNorm::Rms).unwrap_or(f64::NAN)
+}
+
+/// The one Dormand–Prince 5(4) step of the crate, for right-hand sides that may fail
+/// (`f` returns false: `None`). Leaves the new state in `w.y1`, f(t+h, y1) in `w.k[6]`;
+/// returns the scaled error norm (≤ 1 means accept).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn try_step<F: FnMut(f64, &[f64], &mut [f64]) -> bool>(
+    f: &mut F,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    w: &mut Work,
+    rtol: f64,
+    atol: f64,
+    norm: ErrorNorm,
+) -> Option<f64> {
     let n = y.len();
     let Work { k, tmp, y1 } = w;
     macro_rules! stage {
         ($dst:expr, $c:expr, $( ($a:expr, $j:expr) ),* ) => {{
             for i in 0..n { tmp[i] = y[i] + h * (0.0 $( + $a * k[$j][i] )*); }
             let (_, rest) = k.split_at_mut($dst);
-            f(t + $c * h, tmp, &mut rest[0]);
+            if !f(t + $c * h, tmp, &mut rest[0]) {
+                return None;
+            }
         }};
     }
     stage!(1, C2, (A21, 0));
@@ -193,14 +226,26 @@ fn dp_step<F: Fn(f64, &[f64], &mut [f64])>(f: &F, t: f64, y: &[f64], h: f64, w: 
     for i in 0..n {
         y1[i] = y[i] + h * (A71 * k[0][i] + A73 * k[2][i] + A74 * k[3][i] + A75 * k[4][i] + A76 * k[5][i]);
     }
-    f(t + h, y1, &mut k[6]);
-    let mut err = 0.0;
+    if !f(t + h, y1, &mut k[6]) {
+        return None;
+    }
+    let (mut sum, mut max) = (0.0, 0.0f64);
     for i in 0..n {
         let e = h * (E1 * k[0][i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] + E6 * k[5][i] + E7 * k[6][i]);
-        let sc = o.atol + o.rtol * y[i].abs().max(y1[i].abs());
-        err += (e / sc).powi(2);
+        let r = e / (atol + rtol * y[i].abs().max(y1[i].abs()));
+        sum += r * r;
+        max = max.max(r.abs());
     }
-    (err / n as f64).sqrt()
+    let err = match norm {
+        ErrorNorm::Rms => (sum / n as f64).sqrt(),
+        ErrorNorm::Max => max,
+    };
+    (err.is_finite() && y1.iter().all(|x| x.is_finite())).then_some(err)
+}
+
+/// The next step size from an error norm (the standard safety-factor controller).
+pub(crate) fn next_h(h: f64, err: f64) -> f64 {
+    h * if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) }
 }
 
 fn dense_of(t: f64, y: &[f64], h: f64, w: &Work) -> DenseStep {
@@ -299,8 +344,7 @@ where
         y.copy_from_slice(&w.y1);
         let k6 = w.k[6].clone();
         w.k[0].copy_from_slice(&k6);
-        let fac = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
-        h *= fac;
+        h = next_h(h, err);
     }
     Ok(Segment { steps, t_end: t, y_end: y, event: None })
 }

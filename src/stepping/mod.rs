@@ -288,6 +288,19 @@ impl Humanoid {
         Ok(Humanoid { model: model.clone(), dynamics, robot, feet, torso, actuated, lumbar })
     }
 
+    /// An impulse (N s, world frame) at the torso COM, delivered as a force held over the
+    /// coming step (`impulse / dt`): a push. Call before the world steps.
+    pub fn apply_impulse(&self, world: &mut World, impulse: &Vector3<f64>) -> Result<()> {
+        if !impulse.iter().all(|x| x.is_finite()) {
+            return Err(SteppingError::Invalid(format!("push impulse {impulse:?} is not finite")));
+        }
+        let f = push::push_force(impulse, world.dt());
+        let handle = world.robots[self.robot].bodies[self.torso];
+        let rb = world.physics.bodies.get_mut(handle).ok_or_else(|| SteppingError::Invalid("torso body missing from the world".into()))?;
+        rb.add_force(crate::sim::dim3::lift::to_vector(&f), true);
+        Ok(())
+    }
+
     /// `(q, v)` of the humanoid in the dynamics layout, read from the world.
     pub fn state(&self, world: &World) -> Result<(DVector<f64>, DVector<f64>)> {
         Ok(world.robot_state(self.robot)?)

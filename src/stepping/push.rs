@@ -12,12 +12,11 @@ use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
-use super::stance::{StanceController, StanceGains};
+use super::stance::StanceGains;
 use super::swing::{StepEvent, StepParams, Stepper};
-use super::telemetry::{self, BalanceTelemetry};
-use super::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
+use super::telemetry::BalanceTelemetry;
+use super::{Humanoid, Result, load_humanoid, standing_world};
 use crate::sim::dim3::World;
-use crate::sim::dim3::rapier::prelude::Vector;
 
 /// Horizontal impulse of magnitude `ns` (N s) at `direction_deg` from the forward (+x) axis,
 /// counter-clockwise seen from above (90° pushes to the left, +y).
@@ -29,23 +28,6 @@ pub fn horizontal_impulse(ns: f64, direction_deg: f64) -> Vector3<f64> {
 /// The one-step force that delivers `impulse` over a step `dt`.
 pub fn push_force(impulse: &Vector3<f64>, dt: f64) -> Vector3<f64> {
     impulse / dt
-}
-
-/// Adds the push force to the torso body (at its COM) for the coming step. Call after the
-/// controller and before `World::step`.
-pub fn apply_push(world: &mut World, h: &Humanoid, impulse: &Vector3<f64>) -> Result<()> {
-    if !impulse.iter().all(|x| x.is_finite()) {
-        return Err(SteppingError::Invalid(format!("push impulse {impulse:?} is not finite")));
-    }
-    let f = push_force(impulse, world.dt());
-    let handle = world.robots[h.robot].bodies[h.torso];
-    let rb = world
-        .physics
-        .bodies
-        .get_mut(handle)
-        .ok_or_else(|| SteppingError::Invalid("torso body missing from the world".into()))?;
-    rb.add_force(Vector::new(f.x as f32, f.y as f32, f.z as f32), true);
-    Ok(())
 }
 
 /// Options of [`run`].
@@ -125,29 +107,6 @@ pub const STILL_TIME: f64 = 0.3;
 /// Fallen: COM below this fraction of its standing height.
 pub const FALLEN_HEIGHT_FRACTION: f64 = 0.7;
 
-/// One controller step: read state, command torques for the feet in contact, step the
-/// world. Returns the telemetry of the state the torques were computed at and the largest
-/// commanded and applied torque ratios.
-pub fn control_step(
-    world: &mut World,
-    h: &Humanoid,
-    ctl: &StanceController,
-    push: Option<&Vector3<f64>>,
-) -> Result<(BalanceTelemetry, f64, f64)> {
-    let (q, v) = h.state(world)?;
-    let k = h.dynamics.kinematics(&q, Some(&v))?;
-    let tel = telemetry::measure(world, h, &k)?;
-    let contact = if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &k) };
-    let cmd = ctl.command(h, &k, contact)?;
-    let applied = StanceController::apply(world, h, &cmd)?;
-    if let Some(i) = push {
-        apply_push(world, h, i)?;
-    }
-    world.step()?;
-    let ratio = |t: &[f64]| h.actuated.iter().zip(t).map(|(a, t)| t.abs() / a.effort).fold(0.0, f64::max);
-    Ok((tel, ratio(&cmd.torques), ratio(&applied)))
-}
-
 impl PushOptions {
     /// Every number within its documented range.
     pub fn validate(&self) -> Result<()> {
@@ -180,7 +139,7 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
     }
     let settle_steps = (opts.settle_s / world.dt()).round() as usize;
     for _ in 0..settle_steps {
-        let (tel, _, _) = stepper.step(&mut world, &h, None)?;
+        let (tel, _, _) = stepper.step(&mut world, &h)?;
         observe(&world, &h, &tel, &stepper.steps);
     }
     let (q, _) = h.state(&world)?;
@@ -210,8 +169,10 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
     let steps = (opts.max_time_s / world.dt()).round() as usize;
     let mut still_since: Option<f64> = None;
     for k in 0..steps {
-        let push = (k == 0).then_some(&impulse);
-        let (tel, cmd, app) = match stepper.step(&mut world, &h, push) {
+        if k == 0 {
+            h.apply_impulse(&mut world, &impulse)?;
+        }
+        let (tel, cmd, app) = match stepper.step(&mut world, &h) {
             Ok(x) => x,
             // A blown-up simulation is a failed run, not a fall (the error names the body or joint).
             Err(e) => return Err(e),

@@ -27,6 +27,7 @@
 
 use nalgebra::{DVector, Point3, UnitQuaternion, Vector3};
 
+use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result};
 use crate::dynamics::Kinematics;
 use crate::sim::GRAVITY;
@@ -284,4 +285,19 @@ impl Humanoid {
         let c = centroid(&hl);
         hl.iter().map(|p| [c[0] + scale * (p[0] - c[0]), c[1] + scale * (p[1] - c[1])]).collect()
     }
+}
+
+/// One stance-only step: read the state, command torques for the feet in contact, step the
+/// world. Returns the telemetry of the state the torques were computed at and the largest
+/// commanded and applied torque ratios. Outside forces go on the world before the call.
+pub fn control_step(world: &mut World, h: &Humanoid, ctl: &StanceController) -> Result<(BalanceTelemetry, f64, f64)> {
+    let (q, v) = h.state(world)?;
+    let k = h.dynamics.kinematics(&q, Some(&v))?;
+    let tel = telemetry::measure(world, h, &k)?;
+    let contact = if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &k) };
+    let cmd = ctl.command(h, &k, contact)?;
+    let applied = StanceController::apply(world, h, &cmd)?;
+    world.step()?;
+    let ratio = |t: &[f64]| h.actuated.iter().zip(t).map(|(a, t)| t.abs() / a.effort).fold(0.0, f64::max);
+    Ok((tel, ratio(&cmd.torques), ratio(&applied)))
 }

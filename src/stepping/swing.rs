@@ -278,16 +278,17 @@ impl Stepper {
 
     /// One control step (read state, torques, optional push, world step). Returns the
     /// telemetry and the largest commanded and applied torque ratios.
-    pub fn step(&mut self, world: &mut World, h: &Humanoid, push: Option<&Vector3<f64>>) -> Result<(BalanceTelemetry, f64, f64)> {
-        let out = self.control(world, h, push)?;
+    pub fn step(&mut self, world: &mut World, h: &Humanoid) -> Result<(BalanceTelemetry, f64, f64)> {
+        let out = self.control(world, h)?;
         world.step()?;
         Ok(out)
     }
 
     /// [`Stepper::step`] without the world step: reads the state, applies this humanoid's
-    /// torques (and the push) for the coming step. Several humanoids in one world each call
-    /// this, then the world steps once.
-    pub fn control(&mut self, world: &mut World, h: &Humanoid, push: Option<&Vector3<f64>>) -> Result<(BalanceTelemetry, f64, f64)> {
+    /// torques for the coming step. Several humanoids in one world each call this, then the
+    /// world steps once. Outside forces (a push, [`Humanoid::apply_impulse`]) go on the
+    /// world before its step, in either order.
+    pub fn control(&mut self, world: &mut World, h: &Humanoid) -> Result<(BalanceTelemetry, f64, f64)> {
         let (q, v) = h.state(world)?;
         // One forward pass for everything below.
         let k = h.dynamics.kinematics(&q, Some(&v))?;
@@ -356,9 +357,6 @@ impl Stepper {
             _ => self.stance.command(h, &k, if world.steps() == 0 { [true, true] } else { on_ground })?,
         };
         let applied = StanceController::apply(world, h, &cmd)?;
-        if let Some(i) = push {
-            super::push::apply_push(world, h, i)?;
-        }
         let ratio = |t: &[f64]| h.actuated.iter().zip(t).map(|(a, t)| t.abs() / a.effort).fold(0.0, f64::max);
         let out = (tel, ratio(&cmd.torques), ratio(&applied));
         self.last_torques = cmd.torques;
