@@ -5,7 +5,7 @@ use gaitlab::model::*;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let atlas = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/atlas_minimal_contact.urdf")).unwrap();
+    let atlas = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/atlas_minimal_contact.urdf")).unwrap();
     let humanoid = generate(ModelKind::Humanoid3d, 1.8, 80.0).unwrap();
     let opts = LoadOptions::default();
     c.bench_function("sanitize_only_atlas", |b| b.iter(|| black_box(urdf::sanitize(black_box(&atlas)))));

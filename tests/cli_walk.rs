@@ -183,7 +183,7 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     let out = gaitlab().args(["walk", "--steps", "4", "--stop-at", "fpe"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--stop"));
     // The walk's stances against the measured human half cycle.
-    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/referenceGRF.sto");
+    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/referenceGRF.sto");
     let json = walk_json(["walk", "--steps", "6", "--json", "--reference-grf", reference]);
     let c = &json["grf_comparison"];
     assert!(c["model_stances"].as_u64().unwrap() >= 4 && c["rms_difference_bw"].as_f64().unwrap() > 0.0, "{c}");

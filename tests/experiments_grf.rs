@@ -1,11 +1,11 @@
-//! The human GRF reference (`shared/real-world/referenceGRF.sto`) and the stance profiles a
+//! The human GRF reference (`tests/data/referenceGRF.sto`) and the stance profiles a
 //! walk is compared with it by (`experiments::reference_grf`): the file read back against a
 //! plain reading of its table here, the humps of an analytic stance recovered, and bad
 //! files refused by name.
 
 use gaitlab::experiments::reference_grf::{self, PROFILE_POINTS, StanceProfile};
 
-const FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/referenceGRF.sto");
+const FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/referenceGRF.sto");
 
 /// `(time, left vy, right vy)` rows of the file, read without the library.
 fn table() -> Vec<[f64; 3]> {

@@ -100,7 +100,7 @@ fn bad_pads_are_errors() {
 
 #[test]
 fn crlf_bom_whitespace_and_nul_are_tolerated() {
-    let clean = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world/compass_gait.urdf")).unwrap();
+    let clean = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/compass_gait.urdf")).unwrap();
     let reference = load_str(&clean, &LoadOptions::default()).unwrap();
     let dirty = format!("\u{feff} \n\t  {}\0\0", clean.replace('\n', "\r\n"));
     assert_eq!(load_str(&dirty, &LoadOptions::default()).unwrap(), reference);

@@ -1,4 +1,4 @@
-//! Every URDF in shared/real-world loads, with the link/dof/mass counts of its README,
+//! Every real-world URDF in tests/data loads, with the link/dof/mass counts of its README,
 //! and fixed-joint merging keeps mass, COM and inertia exact (checked against an
 //! independent computation from urdf-rs's own reading of the file).
 
@@ -6,8 +6,8 @@ use gaitlab::model::*;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 
-/// The real-world inputs in `shared/`, beside the repository.
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world");
+/// The real-world inputs, copied into the repository (`tests/data/README.md`).
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
 
 fn load(name: &str, opts: &LoadOptions) -> Model {
     load_file(format!("{DIR}/{name}"), opts).unwrap_or_else(|e| panic!("{e}"))
@@ -207,4 +207,19 @@ fn h1_foot_boxes_become_corner_pads() {
         // The pad's lowest point is the box bottom.
         assert!((p.center.z - p.radius - (-0.062)).abs() < 1e-12);
     }
+}
+
+/// `inspect`'s COM for a model rooted at `world`: in the world frame, the fixed joint's
+/// rotation included. By hand from the file (urdf-rs refuses its inertia-less links): in
+/// the ramp frame 0.1 kg at z = 0.5 (stance leg), 1 kg at 1 + 1 (body), 0.1 kg at
+/// 1 − 0.5 (swing leg on the hip at the body link's frame), the ramp pitched 0.04 rad.
+#[test]
+fn a_world_rooted_models_com_is_in_the_world_frame() {
+    let m = load("compass_gait.urdf", &LoadOptions::default());
+    let z = (0.1 * 0.5 + 1.0 * 2.0 + 0.1 * 0.5) / 1.2;
+    let expected = Vector3::new(0.04f64.sin() * z, 0.0, 0.04f64.cos() * z);
+    let com = zero_com(&m);
+    assert!((com.coords - expected).norm() < 1e-12, "{com} vs {expected}");
+    // 7 cm forward of the root frame's vertical, where a root-frame report puts it.
+    assert!(com.x > 0.069, "{com}");
 }

@@ -11,8 +11,8 @@ use gaitlab::sim::SimError;
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 
 const G: f64 = 9.81;
-/// The real-world inputs in `shared/`, beside the repository.
-const REAL_WORLD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/real-world");
+/// The real-world inputs, copied into the repository (`tests/data/README.md`).
+const REAL_WORLD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
 
 fn urdf_dir() -> String {
     format!("{}/urdf", env!("CARGO_MANIFEST_DIR"))

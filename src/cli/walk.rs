@@ -115,7 +115,7 @@ pub struct WalkArgs {
     pub grf_csv: Option<PathBuf>,
     /// Compare the walk's vertical ground forces, stance by stance, with the measured
     /// human half gait cycle in this OpenSim `.sto` file (e.g.
-    /// `../shared/real-world/referenceGRF.sto`): `grf_comparison` in the summary gives
+    /// `tests/data/referenceGRF.sto`): `grf_comparison` in the summary gives
     /// both stances' humps and valley and their RMS difference.
     #[arg(long, value_name = "FILE")]
     pub reference_grf: Option<PathBuf>,

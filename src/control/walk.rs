@@ -148,7 +148,7 @@
 //!   - GRF: a full stance, smoothed over 30 ms, has the two humps of human walking (1.17–1.46
 //!     W at 26–33 % of stance and 1.18–1.19 W at 69 %, a 0.77 W valley at 51–53 %); the
 //!     largest raw values are 1.2–1.7 W (landing spikes of 2–4 W without the damping).
-//!     Against the measured human stance of `shared/real-world/referenceGRF.sto` (a
+//!     Against the measured human stance of `tests/data/referenceGRF.sto` (a
 //!     0.52 s stance of a 62 kg walker: a 1.86 W loading peak at 11 %, a 0.73 W valley at
 //!     30 %, 1.01 W at 82 %; `gaitlab walk --reference-grf`, `experiments::reference_grf`)
 //!     the mean of 19 stances (0.74 s: 1.25 W at 29 %, 0.78 W at 49 %, 1.18 W at 67 %)

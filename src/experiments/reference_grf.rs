@@ -4,7 +4,7 @@
 //! simulated walk's per-foot loads, and the humps, valley and RMS difference between them.
 //! Pure functions over plain data.
 //!
-//! The human file (`shared/real-world/referenceGRF.sto`) holds half a gait cycle starting
+//! The human file (`tests/data/referenceGRF.sto`) holds half a gait cycle starting
 //! at a heel strike: the foot that strikes carries its stance to the file's end, and the
 //! other foot's unloading at the start is, by left–right symmetry, how that stance ends.
 //! The body weight is the mean total vertical force over the half cycle (a periodic gait

@@ -1,6 +1,8 @@
 //! The planar (sagittal) world on rapier2d: engine x forward, engine y up.
 
 pub use rapier2d as rapier;
+/// The geometry the pads query the ground with (Rapier's own parry version).
+pub use parry2d as parry;
 
 #[path = "shared/world.rs"]
 mod world;

@@ -1,6 +1,8 @@
 //! The spatial world on rapier3d (z up, the URDF convention).
 
 pub use rapier3d as rapier;
+/// The geometry the pads query the ground with (Rapier's own parry version).
+pub use parry3d as parry;
 
 #[path = "shared/world.rs"]
 mod world;

@@ -4,7 +4,7 @@
 use nalgebra::{Point3, Unit, Vector3};
 
 use super::lift;
-use super::rapier::parry::query;
+use super::parry::query;
 use super::rapier::prelude::*;
 use crate::contact::{self, ContactLaw, ContactPoint, PadForce};
 use crate::sim::{BodyState, DrawShape, GroundKind, SimError, SimWorld, Snapshot, finite, positive};
