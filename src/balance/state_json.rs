@@ -65,6 +65,10 @@ pub const RANGES: [(&str, f64, &str); 7] = [
     ("gravity", 1e3, "m/s²"),
 ];
 
+/// The weakest gravity taken (m/s²): the capture point's time constant √(h/g) overflows
+/// as g goes to zero.
+const MIN_GRAVITY: f64 = 1e-3;
+
 fn field_err(field: &str, message: impl Into<String>) -> BalanceError {
     BalanceError::Field {
         field: field.to_string(),
@@ -135,7 +139,7 @@ pub fn parse_fpe_state(text: &str) -> Result<FpeInput> {
         Gravity::Vector(g) => {
             let g = vec3("gravity", "gravity", g)?;
             let gn = g.norm();
-            if gn == 0.0 || (g / gn + normal).norm() > 1e-6 {
+            if gn < MIN_GRAVITY || (g / gn + normal).norm() > 1e-6 {
                 return Err(field_err(
                     "gravity",
                     format!("a gravity vector must point along -ground_normal, got [{}, {}, {}]", g.x, g.y, g.z),
@@ -145,8 +149,8 @@ pub fn parse_fpe_state(text: &str) -> Result<FpeInput> {
         }
         Gravity::Magnitude(g) => {
             let g = bounded("gravity", "gravity", g)?;
-            if g <= 0.0 {
-                return Err(field_err("gravity", format!("must be > 0, got {g}")));
+            if g < MIN_GRAVITY {
+                return Err(field_err("gravity", format!("must be at least {MIN_GRAVITY} m/s², got {g}")));
             }
             g
         }

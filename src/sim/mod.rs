@@ -89,6 +89,16 @@ pub enum SimError {
     UnknownJoint(String),
     #[error("no rigid body with handle {0}")]
     NoBody(String),
+    /// What went wrong spawning a model, told with its file.
+    #[error("{model}: {error}")]
+    InModel { model: String, error: Box<SimError> },
+}
+
+impl SimError {
+    /// This error, naming the model's `source` (its file) unless it already does.
+    pub fn in_model(self, source: &str) -> SimError {
+        if self.to_string().contains(source) { self } else { SimError::InModel { model: source.to_string(), error: Box::new(self) } }
+    }
 }
 
 pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, SimError> {

@@ -85,6 +85,10 @@ fn x_onto(axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
 /// Spawns `model` in `world` in the start pose `start`. The joint coordinates
 /// of `start` are model coordinates; a floating root takes `start.base`.
 pub fn spawn_model(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, SimError> {
+    spawn(world, model, start).map_err(|e| e.in_model(&model.source))
+}
+
+fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, SimError> {
     if model.dofs() > MAX_DOFS {
         return Err(SimError::TooManyDofs { model: model.source.clone(), dofs: model.dofs(), limit: MAX_DOFS });
     }
