@@ -16,7 +16,11 @@ fn chain(n: usize) -> Model {
             Body {
                 name: format!("link{i}"),
                 parent: if i == 0 { None } else { Some(i - 1) },
-                joint: Joint::new(format!("j{i}"), JointKind::Revolute { axis: Unit::new_normalize(axis) }, Isometry3::translation(0.0, 0.0, if i == 0 { 0.0 } else { 0.3 })),
+                joint: Joint::new(
+                    format!("j{i}"),
+                    JointKind::Revolute { axis: Unit::new_normalize(axis) },
+                    Isometry3::translation(0.0, 0.0, if i == 0 { 0.0 } else { 0.3 }),
+                ),
                 inertia: SpatialInertia {
                     mass: 1.0,
                     com: Point3::new(0.01, 0.0, 0.15),
@@ -37,9 +41,7 @@ fn bench(c: &mut Criterion) {
         let d = Dynamics::new(&chain(n)).unwrap();
         let q = DVector::from_fn(n, |i, _| 0.1 * i as f64 - 0.3);
         let v = DVector::from_fn(n, |i, _| 0.5 - 0.05 * i as f64);
-        g.bench_with_input(BenchmarkId::new("mass_matrix_crba", n), &n, |b, _| {
-            b.iter(|| d.mass_matrix(black_box(&q)).unwrap())
-        });
+        g.bench_with_input(BenchmarkId::new("mass_matrix_crba", n), &n, |b, _| b.iter(|| d.mass_matrix(black_box(&q)).unwrap()));
         g.bench_with_input(BenchmarkId::new("bias_forces_rnea", n), &n, |b, _| {
             b.iter(|| d.bias_forces(black_box(&q), black_box(&v)).unwrap())
         });

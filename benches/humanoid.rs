@@ -75,12 +75,7 @@ fn benches(c: &mut Criterion) {
         step(&mut world, &joints);
     }
     let whole = t.elapsed().as_secs_f64() / n as f64;
-    eprintln!(
-        "humanoid3d: step {:.1} µs, contact pass {:.2} µs, contact pass / step = {:.3}",
-        whole * 1e6,
-        pass * 1e6,
-        pass / whole
-    );
+    eprintln!("humanoid3d: step {:.1} µs, contact pass {:.2} µs, contact pass / step = {:.3}", whole * 1e6, pass * 1e6, pass / whole);
 }
 
 criterion_group!(humanoid, benches);

@@ -161,7 +161,17 @@ struct Swings<'m> {
 
 impl<'m> Swings<'m> {
     fn new(model: &'m Model) -> Swings<'m> {
-        Swings { model, crowd: Crowd::new(model, 1), k: 0, episodes: 1, timed_in_episode: 0, dry_episodes: 0, timed: 0, touchdowns: 0, window: None }
+        Swings {
+            model,
+            crowd: Crowd::new(model, 1),
+            k: 0,
+            episodes: 1,
+            timed_in_episode: 0,
+            dry_episodes: 0,
+            timed: 0,
+            touchdowns: 0,
+            window: None,
+        }
     }
 
     fn restart(&mut self) {
@@ -470,7 +480,12 @@ fn summary(dir: &std::path::Path, since: SystemTime, mut json: serde_json::Map<S
     }
     for id in ["stand", "swing"] {
         if let Some(t) = est(id) {
-            eprintln!("{id:>6}: {:>10.0} steps/s ({:.1} µs/step){}", rate(t), t * 1e6, reference.map(|r| format!(", {:.1} × reference", t / r)).unwrap_or_default());
+            eprintln!(
+                "{id:>6}: {:>10.0} steps/s ({:.1} µs/step){}",
+                rate(t),
+                t * 1e6,
+                reference.map(|r| format!(", {:.1} × reference", t / r)).unwrap_or_default()
+            );
             put(&format!("{id}_s"), t);
         }
     }
@@ -513,9 +528,21 @@ fn wants_interleaved() -> bool {
     }
     // Criterion's options that take a value; the first other bare argument is the filter.
     let valued = [
-        "--warm-up-time", "--measurement-time", "--sample-size", "--nresamples", "--noise-threshold", "--confidence-level",
-        "--significance-level", "--save-baseline", "--baseline", "--baseline-lenient", "--load-baseline", "--color",
-        "--output-format", "--plotting-backend", "--format",
+        "--warm-up-time",
+        "--measurement-time",
+        "--sample-size",
+        "--nresamples",
+        "--noise-threshold",
+        "--confidence-level",
+        "--significance-level",
+        "--save-baseline",
+        "--baseline",
+        "--baseline-lenient",
+        "--load-baseline",
+        "--color",
+        "--output-format",
+        "--plotting-backend",
+        "--format",
     ];
     let mut filter = None;
     let mut skip = false;

@@ -58,7 +58,11 @@ fn main() {
             walker.advanced();
         }
         let (c, a) = (control.as_secs_f64() / steps, advance.as_secs_f64() / steps);
-        eprintln!("\n== walk summary (this run) ==\nsagittal11 with controller and four pads: {rate:.0} steps/s ({:.1} µs/step), median of {} interleaved rounds", 1e6 / rate, rates.len());
+        eprintln!(
+            "\n== walk summary (this run) ==\nsagittal11 with controller and four pads: {rate:.0} steps/s ({:.1} µs/step), median of {} interleaved rounds",
+            1e6 / rate,
+            rates.len()
+        );
         eprintln!("per step: Walker::control {:.1} µs, World::advance {:.1} µs (control / advance {:.2})", c * 1e6, a * 1e6, c / a);
         println!("walk-summary-json: {}", serde_json::json!({ "steps_per_s": rate, "rounds": rates, "control_s": c, "advance_s": a }));
     }

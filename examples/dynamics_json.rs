@@ -11,14 +11,23 @@
 use gaitlab::dynamics::{Dynamics, JointType};
 use gaitlab::model::{Body, Joint, JointKind, Model, SpatialInertia};
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 fn rot_inertia(abc: [f64; 3], rpy: [f64; 3]) -> Matrix3<f64> {
     let r = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
     r.matrix() * Matrix3::from_diagonal(&Vector3::from(abc)) * r.matrix().transpose()
 }
 
-fn body(name: &str, parent: Option<usize>, kind: JointKind, xyz: [f64; 3], rpy: [f64; 3], mass: f64, com: [f64; 3], inertia: Matrix3<f64>) -> Body {
+fn body(
+    name: &str,
+    parent: Option<usize>,
+    kind: JointKind,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+    inertia: Matrix3<f64>,
+) -> Body {
     Body {
         name: name.into(),
         parent,
@@ -43,24 +52,141 @@ fn models() -> Vec<Model> {
     let pri = |x, y, z| JointKind::Prismatic { axis: axis(x, y, z) };
     let m = |name: &str, bodies| Model { name: name.into(), bodies, warnings: vec![], source: name.into() };
     vec![
-        m("double_pendulum_3d", vec![
-            body("a", None, rev(0.2, 1.0, 0.1), [0.0, 0.0, 1.0], [0.1, 0.0, 0.3], 1.2, [0.05, 0.02, -0.3], rot_inertia([0.03, 0.04, 0.02], [0.3, 0.2, 0.1])),
-            body("b", Some(0), rev(1.0, 0.3, 0.0), [0.02, 0.0, -0.6], [0.0, 0.4, 0.0], 0.8, [0.0, 0.04, -0.25], rot_inertia([0.02, 0.015, 0.01], [0.5, -0.2, 0.7])),
-        ]),
-        m("branched_rp_tree", vec![
-            body("l0", None, rev(0.0, 0.0, 1.0), [0.0, 0.0, 0.5], [0.0, 0.0, 0.0], 2.0, [0.0, 0.01, 0.1], rot_inertia([0.02, 0.03, 0.025], [0.0, 0.1, 0.0])),
-            body("l1", Some(0), rev(0.0, 1.0, 0.0), [0.0, 0.0, 0.2], [0.2, 0.0, 0.0], 1.5, [0.1, 0.0, 0.02], rot_inertia([0.01, 0.012, 0.008], [0.3, 0.0, 0.2])),
-            body("l2", Some(1), pri(1.0, 0.1, 0.0), [0.3, 0.0, 0.0], [0.0, 0.3, 0.1], 0.7, [0.05, 0.0, 0.0], rot_inertia([0.004, 0.005, 0.003], [0.2, 0.2, 0.2])),
-            body("l3", Some(2), rev(0.3, -0.4, 0.8), [0.1, 0.02, 0.0], [0.1, -0.2, 0.0], 0.5, [0.0, 0.03, 0.04], rot_inertia([0.002, 0.003, 0.0025], [0.0, 0.5, 0.1])),
-            body("l4", Some(0), rev(1.0, 0.0, 0.0), [0.0, 0.1, 0.0], [0.0, 0.0, 0.5], 0.9, [0.0, 0.1, 0.0], rot_inertia([0.006, 0.002, 0.006], [0.1, 0.0, 0.0])),
-            body("l5", Some(4), pri(0.0, 0.0, 1.0), [0.0, 0.2, 0.0], [0.0, 0.0, 0.0], 0.3, [0.0, 0.0, 0.02], rot_inertia([0.001, 0.001, 0.0005], [0.0, 0.0, 0.3])),
-        ]),
-        m("floating_ball_chain", vec![
-            body("base", None, JointKind::Floating, [0.1, -0.2, 1.0], [0.2, -0.1, 0.4], 3.0, [0.03, -0.02, 0.05], rot_inertia([0.05, 0.06, 0.04], [0.1, 0.2, 0.3])),
-            body("ball", Some(0), JointKind::Spherical, [0.0, 0.1, -0.15], [0.3, 0.0, -0.2], 1.1, [0.01, 0.02, -0.2], rot_inertia([0.02, 0.025, 0.01], [0.4, 0.1, 0.0])),
-            body("hinge", Some(1), rev(0.3, 1.0, -0.2), [0.0, 0.0, -0.4], [0.0, 0.2, 0.1], 0.9, [0.0, -0.03, -0.18], rot_inertia([0.012, 0.015, 0.006], [-0.2, 0.3, 0.5])),
-            body("slider", Some(2), pri(0.1, 0.2, 1.0), [0.02, 0.0, -0.35], [0.1, -0.3, 0.2], 0.5, [0.02, 0.01, -0.05], rot_inertia([0.004, 0.005, 0.003], [0.6, 0.0, -0.4])),
-        ]),
+        m(
+            "double_pendulum_3d",
+            vec![
+                body(
+                    "a",
+                    None,
+                    rev(0.2, 1.0, 0.1),
+                    [0.0, 0.0, 1.0],
+                    [0.1, 0.0, 0.3],
+                    1.2,
+                    [0.05, 0.02, -0.3],
+                    rot_inertia([0.03, 0.04, 0.02], [0.3, 0.2, 0.1]),
+                ),
+                body(
+                    "b",
+                    Some(0),
+                    rev(1.0, 0.3, 0.0),
+                    [0.02, 0.0, -0.6],
+                    [0.0, 0.4, 0.0],
+                    0.8,
+                    [0.0, 0.04, -0.25],
+                    rot_inertia([0.02, 0.015, 0.01], [0.5, -0.2, 0.7]),
+                ),
+            ],
+        ),
+        m(
+            "branched_rp_tree",
+            vec![
+                body(
+                    "l0",
+                    None,
+                    rev(0.0, 0.0, 1.0),
+                    [0.0, 0.0, 0.5],
+                    [0.0, 0.0, 0.0],
+                    2.0,
+                    [0.0, 0.01, 0.1],
+                    rot_inertia([0.02, 0.03, 0.025], [0.0, 0.1, 0.0]),
+                ),
+                body(
+                    "l1",
+                    Some(0),
+                    rev(0.0, 1.0, 0.0),
+                    [0.0, 0.0, 0.2],
+                    [0.2, 0.0, 0.0],
+                    1.5,
+                    [0.1, 0.0, 0.02],
+                    rot_inertia([0.01, 0.012, 0.008], [0.3, 0.0, 0.2]),
+                ),
+                body(
+                    "l2",
+                    Some(1),
+                    pri(1.0, 0.1, 0.0),
+                    [0.3, 0.0, 0.0],
+                    [0.0, 0.3, 0.1],
+                    0.7,
+                    [0.05, 0.0, 0.0],
+                    rot_inertia([0.004, 0.005, 0.003], [0.2, 0.2, 0.2]),
+                ),
+                body(
+                    "l3",
+                    Some(2),
+                    rev(0.3, -0.4, 0.8),
+                    [0.1, 0.02, 0.0],
+                    [0.1, -0.2, 0.0],
+                    0.5,
+                    [0.0, 0.03, 0.04],
+                    rot_inertia([0.002, 0.003, 0.0025], [0.0, 0.5, 0.1]),
+                ),
+                body(
+                    "l4",
+                    Some(0),
+                    rev(1.0, 0.0, 0.0),
+                    [0.0, 0.1, 0.0],
+                    [0.0, 0.0, 0.5],
+                    0.9,
+                    [0.0, 0.1, 0.0],
+                    rot_inertia([0.006, 0.002, 0.006], [0.1, 0.0, 0.0]),
+                ),
+                body(
+                    "l5",
+                    Some(4),
+                    pri(0.0, 0.0, 1.0),
+                    [0.0, 0.2, 0.0],
+                    [0.0, 0.0, 0.0],
+                    0.3,
+                    [0.0, 0.0, 0.02],
+                    rot_inertia([0.001, 0.001, 0.0005], [0.0, 0.0, 0.3]),
+                ),
+            ],
+        ),
+        m(
+            "floating_ball_chain",
+            vec![
+                body(
+                    "base",
+                    None,
+                    JointKind::Floating,
+                    [0.1, -0.2, 1.0],
+                    [0.2, -0.1, 0.4],
+                    3.0,
+                    [0.03, -0.02, 0.05],
+                    rot_inertia([0.05, 0.06, 0.04], [0.1, 0.2, 0.3]),
+                ),
+                body(
+                    "ball",
+                    Some(0),
+                    JointKind::Spherical,
+                    [0.0, 0.1, -0.15],
+                    [0.3, 0.0, -0.2],
+                    1.1,
+                    [0.01, 0.02, -0.2],
+                    rot_inertia([0.02, 0.025, 0.01], [0.4, 0.1, 0.0]),
+                ),
+                body(
+                    "hinge",
+                    Some(1),
+                    rev(0.3, 1.0, -0.2),
+                    [0.0, 0.0, -0.4],
+                    [0.0, 0.2, 0.1],
+                    0.9,
+                    [0.0, -0.03, -0.18],
+                    rot_inertia([0.012, 0.015, 0.006], [-0.2, 0.3, 0.5]),
+                ),
+                body(
+                    "slider",
+                    Some(2),
+                    pri(0.1, 0.2, 1.0),
+                    [0.02, 0.0, -0.35],
+                    [0.1, -0.3, 0.2],
+                    0.5,
+                    [0.02, 0.01, -0.05],
+                    rot_inertia([0.004, 0.005, 0.003], [0.6, 0.0, -0.4]),
+                ),
+            ],
+        ),
     ]
 }
 

@@ -28,8 +28,8 @@ fn main() -> AppExit {
         .add_systems(FixedUpdate, report.after(GaitSet::WriteBack));
     #[cfg(feature = "rerun")]
     if let Some(path) = rrd {
-        let rec = gaitlab::record::Recorder::to_file("gaitlab foot_drop example", std::path::Path::new(&path))
-            .expect("can create the recording");
+        let rec =
+            gaitlab::record::Recorder::to_file("gaitlab foot_drop example", std::path::Path::new(&path)).expect("can create the recording");
         app.insert_resource(Recording(rec)).add_systems(FixedUpdate, record.after(GaitSet::WriteBack));
     }
     #[cfg(not(feature = "rerun"))]
@@ -48,10 +48,8 @@ fn report(mut telemetry: MessageReader<PadTelemetry>, links: Query<(&Name, &Tran
     for t in telemetry.read() {
         let step = (t.time * 1000.0).round() as u64;
         if step % 100 == 0 {
-            let loads: Vec<String> =
-                t.names.iter().zip(&t.pads).map(|(n, f)| format!("{n} {:6.2} N", f.normal_force.norm())).collect();
-            let heights: Vec<String> =
-                links.iter().map(|(n, tr)| format!("{n} z={:.4}", tr.translation.z)).collect();
+            let loads: Vec<String> = t.names.iter().zip(&t.pads).map(|(n, f)| format!("{n} {:6.2} N", f.normal_force.norm())).collect();
+            let heights: Vec<String> = links.iter().map(|(n, tr)| format!("{n} z={:.4}", tr.translation.z)).collect();
             println!("t = {:.2} s  {}  {}", t.time, loads.join("  "), heights.join("  "));
         }
         if t.time >= SECONDS {

@@ -58,12 +58,7 @@ fn push_now_and_then(sim: Res<HumanoidSim>, mut pushes: MessageWriter<Push>, mut
     }
 }
 
-fn report(
-    sim: Res<HumanoidSim>,
-    mut telemetry: MessageReader<StepTelemetry>,
-    mut exit: MessageWriter<AppExit>,
-    mut done: Local<bool>,
-) {
+fn report(sim: Res<HumanoidSim>, mut telemetry: MessageReader<StepTelemetry>, mut exit: MessageWriter<AppExit>, mut done: Local<bool>) {
     for t in telemetry.read() {
         for e in &t.new_steps {
             println!(

@@ -42,6 +42,12 @@ fn main() -> anyhow::Result<()> {
         walker.advanced();
     }
     let s = walker.summary();
-    println!("fell {}, {} touchdowns, COM within {:.1} mm, ends on {:?}", s.fell, s.steps_completed, s.max_com_tracking_error_m * 1e3, s.slip_gait);
+    println!(
+        "fell {}, {} touchdowns, COM within {:.1} mm, ends on {:?}",
+        s.fell,
+        s.steps_completed,
+        s.max_com_tracking_error_m * 1e3,
+        s.slip_gait
+    );
     Ok(())
 }

@@ -13,11 +13,11 @@ pub mod control;
 pub mod dynamics;
 pub mod experiments;
 pub mod model;
+#[cfg(feature = "bevy")]
+pub mod plugin;
 pub mod range;
+#[cfg(feature = "rerun")]
+pub mod record;
 pub mod reduced;
 pub mod sim;
 pub mod stepping;
-#[cfg(feature = "rerun")]
-pub mod record;
-#[cfg(feature = "bevy")]
-pub mod plugin;

@@ -23,12 +23,20 @@ fn out(name: &str, value: f64, expected: String) -> OutOfRange {
 
 /// `value` in the closed range `[min, max]`.
 pub fn within(name: &str, value: f64, min: f64, max: f64) -> Result<f64, OutOfRange> {
-    if value.is_finite() && (min..=max).contains(&value) { Ok(value) } else { Err(out(name, value, format!("from {} to {}", number(min), number(max)))) }
+    if value.is_finite() && (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(out(name, value, format!("from {} to {}", number(min), number(max))))
+    }
 }
 
 /// `value` in `(min, max]`: above `min`, at most `max`.
 pub fn above(name: &str, value: f64, min: f64, max: f64) -> Result<f64, OutOfRange> {
-    if value.is_finite() && value > min && value <= max { Ok(value) } else { Err(out(name, value, format!("above {} and at most {}", number(min), number(max)))) }
+    if value.is_finite() && value > min && value <= max {
+        Ok(value)
+    } else {
+        Err(out(name, value, format!("above {} and at most {}", number(min), number(max))))
+    }
 }
 
 /// A count in `[min, max]`.

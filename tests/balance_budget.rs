@@ -2,16 +2,11 @@
 //! (7.54–7.55) and the capture-point spring (7.51), each against a simulation or closed form.
 
 use gaitlab::balance::budget::{
-    AssumptionChanges, LegSample, change_from_onset, error_budget, leg_stiffness_series,
-    orbital_energy, orbital_energy_change, range_change,
+    AssumptionChanges, LegSample, change_from_onset, error_budget, leg_stiffness_series, orbital_energy, orbital_energy_change,
+    range_change,
 };
-use gaitlab::balance::fpe::{
-    FpeOptions, Perturbation, PlanarState, sensitivities, solve_planar_fpe,
-    solve_planar_fpe_perturbed,
-};
-use gaitlab::balance::fpe3d::{
-    BodyState, GroundPlane, capture_leg_preload, capture_leg_stiffness, fpe_3d,
-};
+use gaitlab::balance::fpe::{FpeOptions, Perturbation, PlanarState, sensitivities, solve_planar_fpe, solve_planar_fpe_perturbed};
+use gaitlab::balance::fpe3d::{BodyState, GroundPlane, capture_leg_preload, capture_leg_stiffness, fpe_3d};
 use gaitlab::balance::{BalanceError, M3, V3};
 
 const G: f64 = 9.81;
@@ -24,48 +19,23 @@ fn error_budget_predicts_the_resolved_shift() {
     let opts = FpeOptions::default();
     let sol = *solve_planar_fpe(&s, &opts).unwrap().step().unwrap();
     let sens = sensitivities(&s, &sol);
-    let ch = AssumptionChanges {
-        leg_length: 0.004,
-        inertia: 0.1,
-        energy: 1.5,
-        angular_momentum: 0.8,
-    };
+    let ch = AssumptionChanges { leg_length: 0.004, inertia: 0.1, energy: 1.5, angular_momentum: 0.8 };
     let b = error_budget(&sens, &ch).unwrap();
-    let p = Perturbation {
-        d_momentum: 0.8,
-        d_inertia: 0.1,
-        d_leg_length: 0.004,
-        d_energy: 1.5,
-    };
-    let x = solve_planar_fpe_perturbed(&s, &p, &opts)
-        .unwrap()
-        .step()
-        .unwrap()
-        .x;
+    let p = Perturbation { d_momentum: 0.8, d_inertia: 0.1, d_leg_length: 0.004, d_energy: 1.5 };
+    let x = solve_planar_fpe_perturbed(&s, &p, &opts).unwrap().step().unwrap().x;
     let sum = b.a_l + b.a_j + b.a_tv + b.a_hp;
-    assert!(
-        ((x - sol.x) - sum).abs() < 0.03 * sum.abs(),
-        "{} vs {sum}",
-        x - sol.x
-    );
+    assert!(((x - sol.x) - sum).abs() < 0.03 * sum.abs(), "{} vs {sum}", x - sol.x);
     let mse = (b.a_l.powi(2) + b.a_j.powi(2) + b.a_tv.powi(2) + b.a_hp.powi(2)).sqrt();
     assert!((b.a_mse - mse).abs() < 1e-15);
     // Signs: more momentum / energy → step further; longer leg at the top / more inertia → shorter.
     assert!(b.a_hp > 0.0 && b.a_tv > 0.0 && b.a_l < 0.0 && b.a_j < 0.0);
-    let bad = AssumptionChanges {
-        energy: f64::NAN,
-        ..ch
-    };
-    assert!(
-        matches!(error_budget(&sens, &bad), Err(BalanceError::NonFinite { name, .. }) if name == "changes.energy")
-    );
+    let bad = AssumptionChanges { energy: f64::NAN, ..ch };
+    assert!(matches!(error_budget(&sens, &bad), Err(BalanceError::NonFinite { name, .. }) if name == "changes.energy"));
 }
 
 #[test]
 fn change_measures_of_eq_6_16() {
-    let xs: Vec<f64> = (0..1001)
-        .map(|i| 2.0 + 0.5 * (i as f64 * 0.01).sin())
-        .collect();
+    let xs: Vec<f64> = (0..1001).map(|i| 2.0 + 0.5 * (i as f64 * 0.01).sin()).collect();
     // max − min of 0.5 sin over more than a period is 1.0.
     assert!((range_change(&xs).unwrap() - 1.0).abs() < 1e-4);
     // Largest signed deviation from the contact-onset value 10.0 is 8.5 - 10.0.
@@ -100,13 +70,7 @@ fn orbital_energy_is_conserved_by_the_lip_and_zero_at_the_capture_point() {
     let z = 0.95;
     let up = V3::z();
     let cop = V3::new(0.0, 0.0, 0.0);
-    let traj = lip(
-        V3::new(-0.2, 0.05, 0.0),
-        V3::new(0.9, -0.1, 0.0),
-        z,
-        1.0,
-        1e-4,
-    );
+    let traj = lip(V3::new(-0.2, 0.05, 0.0), V3::new(0.9, -0.1, 0.0), z, 1.0, 1e-4);
     let e0 = orbital_energy(&(traj[0].0 + up * z), &traj[0].1, &cop, &up, G, None).unwrap();
     for (x, v) in &traj {
         let e = orbital_energy(&(x + up * z), v, &cop, &up, G, None).unwrap();
@@ -131,10 +95,7 @@ fn orbital_energy_is_conserved_by_the_lip_and_zero_at_the_capture_point() {
     assert!(xe.norm() < 2e-3 && ve.norm() < 7e-3, "{xe} {ve}");
     // Eq. 7.62.
     assert!((orbital_energy_change(2.0, 2.5).unwrap() - 0.25).abs() < 1e-15);
-    assert!(matches!(
-        orbital_energy_change(0.0, 1.0),
-        Err(BalanceError::ZeroDenominator { .. })
-    ));
+    assert!(matches!(orbital_energy_change(0.0, 1.0), Err(BalanceError::ZeroDenominator { .. })));
 }
 
 #[test]
@@ -147,10 +108,7 @@ fn capture_spring_keeps_the_lip_height() {
     let k_fd = (force(l2) - force(l1)) / (l1 - l2);
     assert!((k_fd - capture_leg_stiffness(m, G, h).unwrap()).abs() < 1e-9);
     let lcap = 0.4;
-    assert!(
-        (capture_leg_preload(m, G, h, lcap).unwrap() - force((lcap * lcap + h * h).sqrt())).abs()
-            < 1e-9
-    );
+    assert!((capture_leg_preload(m, G, h, lcap).unwrap() - force((lcap * lcap + h * h).sqrt())).abs() < 1e-9);
     assert!(capture_leg_stiffness(m, G, 0.0).is_err());
 }
 
@@ -167,11 +125,7 @@ fn leg_stiffness_recovers_a_simulated_spring_leg() {
     let mut samples = Vec::new();
     let cop = V3::new(0.3, 0.0, 0.0);
     for _ in 0..20_000 {
-        samples.push(LegSample {
-            com: cop + r,
-            cop,
-            grf: grf(r),
-        });
+        samples.push(LegSample { com: cop + r, cop, grf: grf(r) });
         let (k1r, k1v) = (v, acc(r));
         let (k2r, k2v) = (v + k1v * (0.5 * dt), acc(r + k1r * (0.5 * dt)));
         let (k3r, k3v) = (v + k2v * (0.5 * dt), acc(r + k2r * (0.5 * dt)));

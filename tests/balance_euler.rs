@@ -4,10 +4,9 @@
 
 use gaitlab::balance::V3;
 use gaitlab::balance::euler::{
-    EulerParams, EulerState, SimOptions, Termination, angular_velocity, dynamics, energy,
-    energy_rate, planar_alpha_dd, planar_normal_force, region1_margin, region2_alpha_dot_sq,
-    region3_lower_alpha_dot_sq, rocking_energy_loss, rocking_impact, rocking_ratio, simulate,
-    to_body_state, wight_alpha_dd,
+    EulerParams, EulerState, SimOptions, Termination, angular_velocity, dynamics, energy, energy_rate, planar_alpha_dd,
+    planar_normal_force, region1_margin, region2_alpha_dot_sq, region3_lower_alpha_dot_sq, rocking_energy_loss, rocking_impact,
+    rocking_ratio, simulate, to_body_state, wight_alpha_dd,
 };
 use gaitlab::balance::fpe::FpeOptions;
 use gaitlab::balance::fpe3d::fpe_3d;
@@ -19,13 +18,7 @@ fn p75() -> EulerParams {
 }
 
 fn st(alpha: f64, alpha_dot: f64, theta_dot: f64, beta_dot: f64) -> EulerState {
-    EulerState {
-        alpha,
-        alpha_dot,
-        theta_dot,
-        beta_dot,
-        ..EulerState::default()
-    }
+    EulerState { alpha, alpha_dot, theta_dot, beta_dot, ..EulerState::default() }
 }
 
 /// Newton–Euler in an inertial frame aligned with 1̂2̂3̂ at this instant, with the geometric
@@ -44,8 +37,7 @@ fn world_angular_acceleration(p: &EulerParams, s: &EulerState) -> V3 {
     let n = V3::x();
     let hstep = 1e-6;
     let rho = rho_of(n);
-    let rho_dot =
-        (rho_of(n + w.cross(&n) * hstep) - rho_of(n - w.cross(&n) * hstep)) / (2.0 * hstep);
+    let rho_dot = (rho_of(n + w.cross(&n) * hstep) - rho_of(n - w.cross(&n) * hstep)) / (2.0 * hstep);
     let j = Matrix3::from_diagonal(&V3::new(p.j1, p.j2, p.j2));
     let m = p.mass;
     let k = j + (Matrix3::identity() * rho.norm_squared() - rho * rho.transpose()) * m;
@@ -56,26 +48,14 @@ fn world_angular_acceleration(p: &EulerParams, s: &EulerState) -> V3 {
 #[test]
 fn rolling_equations_match_an_independent_newton_euler_solve() {
     let p = p75().frictionless();
-    for s in [
-        st(0.3, 0.5, 1.0, -0.7),
-        st(0.05, -0.2, 4.0, 0.3),
-        st(0.8, 1.2, -2.0, 1.5),
-        st(0.2, 0.0, 5.0, 0.0),
-    ] {
+    for s in [st(0.3, 0.5, 1.0, -0.7), st(0.05, -0.2, 4.0, 0.3), st(0.8, 1.2, -2.0, 1.5), st(0.2, 0.0, 5.0, 0.0)] {
         let d = dynamics(&p, &s).unwrap();
         let (sa, ca) = s.alpha.sin_cos();
         let (bd, ad, td) = (s.beta_dot, s.alpha_dot, s.theta_dot);
         // C.11 (checked by hand: derivative of C.9 with C.4–C.6).
-        let wdot = V3::new(
-            d.beta_dd,
-            d.alpha_dd - bd * td * sa - td * td * sa * ca,
-            -d.theta_dd * sa - 2.0 * ad * td * ca - bd * ad,
-        );
+        let wdot = V3::new(d.beta_dd, d.alpha_dd - bd * td * sa - td * td * sa * ca, -d.theta_dd * sa - 2.0 * ad * td * ca - bd * ad);
         let wd = world_angular_acceleration(&p, &s);
-        assert!(
-            (wdot - wd).norm() < 1e-6 * wd.norm().max(1.0),
-            "{s:?}: {wdot} vs {wd}"
-        );
+        assert!((wdot - wd).norm() < 1e-6 * wd.norm().max(1.0), "{s:?}: {wdot} vs {wd}");
     }
 }
 
@@ -99,31 +79,18 @@ fn planar_projection_equals_wights_model_7_4_7_5() {
 
 #[test]
 fn energy_is_conserved_without_losses_and_never_increases_with_them() {
-    let opts = SimOptions {
-        t_max: 2.0,
-        record: true,
-        alpha_fall: 1.3,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { t_max: 2.0, record: true, alpha_fall: 1.3, ..SimOptions::default() };
     // 3D motion: spin, precession and tilt together.
     let s0 = st(0.15, 0.1, 2.0, -1.0);
     let p = p75().frictionless();
     let r = simulate(&p, &s0, &opts).unwrap();
     let u0 = energy(&p, &s0);
-    let drift = r
-        .samples
-        .iter()
-        .map(|(_, _, u)| (u - u0).abs())
-        .fold(0.0, f64::max);
+    let drift = r.samples.iter().map(|(_, _, u)| (u - u0).abs()).fold(0.0, f64::max);
     assert!(drift < 1e-7 * u0, "drift {drift}");
     assert!(r.samples.len() > 50);
     // With exaggerated rolling resistance and spin friction: U never increases (7.17) and
     // dU/dt along the trajectory equals the torque power τ·ω.
-    let lossy = EulerParams {
-        kappa: 0.05,
-        mu_s: 0.2,
-        ..p75()
-    };
+    let lossy = EulerParams { kappa: 0.05, mu_s: 0.2, ..p75() };
     let r = simulate(&lossy, &s0, &opts).unwrap();
     let mut decreased = 0.0;
     for w in r.samples.windows(3) {
@@ -137,10 +104,7 @@ fn energy_is_conserved_without_losses_and_never_increases_with_them() {
             let fd = ((u2 - u1) / h1 * h0 + (u1 - u0) / h0 * h1) / (h0 + h1);
             let an = energy_rate(&lossy, &s1).unwrap();
             assert!(an <= 0.0);
-            assert!(
-                (fd - an).abs() < 2e-3 * an.abs().max(1.0) + 1e-6,
-                "t {t1}: fd {fd} an {an}"
-            );
+            assert!((fd - an).abs() < 2e-3 * an.abs().max(1.0) + 1e-6, "t {t1}: fd {fd} an {an}");
         }
     }
     assert!(decreased > 0.1, "{decreased}");
@@ -152,60 +116,35 @@ fn rocking_impact_conserves_momentum_and_loses_exactly_7_18() {
     for ad in [-0.05, -0.3, -1.1] {
         let before = st(0.0, ad, 0.0, 0.0);
         let after = rocking_impact(&p, &before).unwrap();
-        assert!(
-            (after.alpha_dot - (-ad * rocking_ratio(&p))).abs() < 1e-12,
-            "7.13"
-        );
+        assert!((after.alpha_dot - (-ad * rocking_ratio(&p))).abs() < 1e-12, "7.13");
         let du = energy(&p, &after) - energy(&p, &before);
-        assert!(
-            (du - rocking_energy_loss(&p, ad)).abs() < 1e-10 * du.abs(),
-            "{du} vs {}",
-            rocking_energy_loss(&p, ad)
-        );
+        assert!((du - rocking_energy_loss(&p, ad)).abs() < 1e-10 * du.abs(), "{du} vs {}", rocking_energy_loss(&p, ad));
     }
     // And in simulation: a planar cell that rocks once has lost exactly 7.18 (no rolling
     // resistance so the impact is the only loss).
     let pf = p.frictionless();
     let s0 = st(0.05, -0.15, 0.0, 0.0);
-    let r = simulate(
-        &pf,
-        &s0,
-        &SimOptions {
-            record: true,
-            ..SimOptions::default()
-        },
-    )
-    .unwrap();
+    let r = simulate(&pf, &s0, &SimOptions { record: true, ..SimOptions::default() }).unwrap();
     assert_eq!(r.impacts, 1);
     let u_end = r.samples.last().unwrap().2;
     // α̇ just before the impact from energy: ½ I_p α̇² + m g c = U0.
-    let ad1 =
-        -((2.0 * (energy(&pf, &s0) - pf.mass * pf.gravity * pf.c)) / pf.pivot_inertia()).sqrt();
+    let ad1 = -((2.0 * (energy(&pf, &s0) - pf.mass * pf.gravity * pf.c)) / pf.pivot_inertia()).sqrt();
     let expected = energy(&pf, &s0) + rocking_energy_loss(&pf, ad1);
-    assert!(
-        (u_end - expected).abs() < 1e-7 * expected,
-        "{u_end} vs {expected}"
-    );
+    assert!((u_end - expected).abs() < 1e-7 * expected, "{u_end} vs {expected}");
 }
 
 #[test]
 fn region_1_is_the_energy_below_the_peak() {
     // 7.21 is 2 (m g √(a²+c²) − U) written out.
     let p = p75();
-    for s in [
-        st(0.05, 0.1, 0.3, -0.2),
-        st(0.09, -0.3, 2.0, 0.5),
-        st(0.02, 0.0, 5.0, 1.0),
-    ] {
+    for s in [st(0.05, 0.1, 0.3, -0.2), st(0.09, -0.3, 2.0, 0.5), st(0.02, 0.0, 5.0, 1.0)] {
         let lhs = 2.0 * (p.peak_potential() - energy(&p, &s));
         assert!((region1_margin(&p, &s) - lhs).abs() < 1e-9);
     }
 }
 
 fn classify(p: &EulerParams, alpha: f64, alpha_dot: f64) -> Termination {
-    simulate(p, &st(alpha, alpha_dot, 0.0, 0.0), &SimOptions::default())
-        .unwrap()
-        .termination
+    simulate(p, &st(alpha, alpha_dot, 0.0, 0.0), &SimOptions::default()).unwrap().termination
 }
 
 #[test]
@@ -216,16 +155,8 @@ fn regions_2_and_3_bound_the_simulated_outcomes() {
     // Region 2 (inside the foot, moving toward the flat position).
     for alpha in [0.02, 0.06, 0.09] {
         let ub = region2_alpha_dot_sq(&p, alpha).sqrt();
-        assert_eq!(
-            classify(&p, alpha, -ub * 0.995),
-            Termination::Stable,
-            "alpha {alpha}"
-        );
-        assert_eq!(
-            classify(&p, alpha, -ub * 1.005),
-            Termination::Fallen,
-            "alpha {alpha}"
-        );
+        assert_eq!(classify(&p, alpha, -ub * 0.995), Termination::Stable, "alpha {alpha}");
+        assert_eq!(classify(&p, alpha, -ub * 1.005), Termination::Fallen, "alpha {alpha}");
     }
     // Region 3 (COM outside the foot): between 7.32 and 7.33.
     for alpha in [0.15, 0.3] {
@@ -234,19 +165,9 @@ fn regions_2_and_3_bound_the_simulated_outcomes() {
         let ub = region2_alpha_dot_sq(&p, alpha).sqrt();
         assert!(ub > lb);
         let mid = 0.5 * (lb + ub);
-        assert_eq!(
-            classify(&p, alpha, -mid),
-            Termination::Stable,
-            "alpha {alpha}"
-        );
-        assert_eq!(
-            classify(&p, alpha, -(lb - 0.01 * (ub - lb))),
-            Termination::Fallen
-        );
-        assert_eq!(
-            classify(&p, alpha, -(ub + 0.01 * (ub - lb))),
-            Termination::Fallen
-        );
+        assert_eq!(classify(&p, alpha, -mid), Termination::Stable, "alpha {alpha}");
+        assert_eq!(classify(&p, alpha, -(lb - 0.01 * (ub - lb))), Termination::Fallen);
+        assert_eq!(classify(&p, alpha, -(ub + 0.01 * (ub - lb))), Termination::Fallen);
     }
 }
 

@@ -3,8 +3,8 @@
 //! invariance, a full 3D momentum-conserving impact and finite differences.
 
 use gaitlab::balance::fpe::{
-    FpeOptions, FpeOutcome, NoStepReason, Perturbation, PlanarState, eq_6_8,
-    finite_difference_sensitivities, sensitivities, solve_planar_fpe, solve_planar_fpe_perturbed,
+    FpeOptions, FpeOutcome, NoStepReason, Perturbation, PlanarState, eq_6_8, finite_difference_sensitivities, sensitivities,
+    solve_planar_fpe, solve_planar_fpe_perturbed,
 };
 use gaitlab::balance::fpe3d::{BodyState, GroundPlane, capture_point, fpe_3d};
 use gaitlab::balance::{BalanceError, M3, V3};
@@ -59,10 +59,7 @@ fn simulate_step(s: &PlanarState, x_foot: f64, t_end: f64) -> Fate {
             return Fate::FellBack; // stopped short and turned back
         }
     }
-    Fate::Balanced {
-        angle_from_top: (th - top).abs(),
-        speed: thd.abs(),
-    }
+    Fate::Balanced { angle_from_top: (th - top).abs(), speed: thd.abs() }
 }
 
 fn states() -> Vec<PlanarState> {
@@ -78,30 +75,16 @@ fn states() -> Vec<PlanarState> {
 fn stepping_on_the_fpe_comes_to_rest_upright_fig_6_2() {
     for s in states() {
         let sol = step(&s);
-        assert!(
-            sol.x * s.vx > 0.0,
-            "step is in the direction of motion: {sol:?}"
-        );
+        assert!(sol.x * s.vx > 0.0, "step is in the direction of motion: {sol:?}");
         match simulate_step(&s, sol.x, 3.0) {
-            Fate::Balanced {
-                angle_from_top,
-                speed,
-            } => {
+            Fate::Balanced { angle_from_top, speed } => {
                 assert!(angle_from_top < 1e-3, "{s:?}: {angle_from_top}");
                 assert!(speed < 3e-3, "{s:?}: {speed}");
             }
             other => panic!("{s:?}: stepping on the FPE gave {other:?}"),
         }
-        assert_eq!(
-            simulate_step(&s, sol.x * 0.97, 3.0),
-            Fate::FellForward,
-            "{s:?} shorter step"
-        );
-        assert_eq!(
-            simulate_step(&s, sol.x * 1.03, 3.0),
-            Fate::FellBack,
-            "{s:?} longer step"
-        );
+        assert_eq!(simulate_step(&s, sol.x * 0.97, 3.0), Fate::FellForward, "{s:?} shorter step");
+        assert_eq!(simulate_step(&s, sol.x * 1.03, 3.0), Fate::FellBack, "{s:?} longer step");
     }
 }
 
@@ -110,11 +93,7 @@ fn solution_is_a_root_of_eq_6_8_as_printed() {
     for s in states() {
         let sol = step(&s);
         let scale = 2.0 * s.mass * G * s.height;
-        assert!(
-            eq_6_8(&s, sol.phi).abs() < 1e-11 * scale,
-            "{}",
-            eq_6_8(&s, sol.phi)
-        );
+        assert!(eq_6_8(&s, sol.phi).abs() < 1e-11 * scale, "{}", eq_6_8(&s, sol.phi));
         // Post-contact energy equals the peak potential energy m g L (Eq. 6.6–6.7).
         let peak = s.mass * G * sol.leg_length;
         assert!((sol.energy_after - peak).abs() < 1e-10 * peak);
@@ -122,8 +101,7 @@ fn solution_is_a_root_of_eq_6_8_as_printed() {
         let (sp, cp) = sol.phi.sin_cos();
         let (m, h, j) = (s.mass, s.height, s.inertia);
         let th1 = s.spin / j;
-        let th2 =
-            (m * h * (s.vx * cp + s.vz * sp) * cp + j * th1 * cp * cp) / (m * h * h + j * cp * cp);
+        let th2 = (m * h * (s.vx * cp + s.vz * sp) * cp + j * th1 * cp * cp) / (m * h * h + j * cp * cp);
         assert!((th2 - sol.theta_dot_after).abs() < 1e-12 * th2.abs().max(1.0));
     }
 }
@@ -139,22 +117,14 @@ fn cubic_root_in_unit(a: f64, b: f64, c: f64, d: f64) -> f64 {
         vec![(-q / 2.0 + sq).cbrt() + (-q / 2.0 - sq).cbrt()]
     } else {
         let r = (-p / 3.0).sqrt();
-        let ang = (3.0 * q / (2.0 * p) * (-3.0 / p).sqrt())
-            .clamp(-1.0, 1.0)
-            .acos()
-            / 3.0;
-        (0..3)
-            .map(|k| 2.0 * r * (ang - 2.0 * std::f64::consts::PI * k as f64 / 3.0).cos())
-            .collect()
+        let ang = (3.0 * q / (2.0 * p) * (-3.0 / p).sqrt()).clamp(-1.0, 1.0).acos() / 3.0;
+        (0..3).map(|k| 2.0 * r * (ang - 2.0 * std::f64::consts::PI * k as f64 / 3.0).cos()).collect()
     };
     roots
         .into_iter()
         .map(|t| t - b / 3.0)
         .filter(|x| *x > 0.0 && *x <= 1.0 + 1e-12)
-        .fold(
-            f64::NAN,
-            |best, x| if best.is_nan() || x > best { x } else { best },
-        )
+        .fold(f64::NAN, |best, x| if best.is_nan() || x > best { x } else { best })
 }
 
 #[test]
@@ -164,24 +134,14 @@ fn no_spin_no_vertical_velocity_matches_closed_form_cubic_in_3d() {
     let rot = Rotation3::from_axis_angle(&Unit::new_normalize(V3::new(0.3, -0.5, 0.8)), 0.7);
     let normal = rot * V3::z();
     let ground = GroundPlane::new(V3::new(0.2, -1.0, 0.4), normal).unwrap();
-    for (speed, jdiag) in [
-        (0.7, [11.0, 13.0, 3.0]),
-        (1.6, [9.0, 9.5, 2.0]),
-        (0.2, [12.0, 12.0, 12.0]),
-    ] {
+    for (speed, jdiag) in [(0.7, [11.0, 13.0, 3.0]), (1.6, [9.0, 9.5, 2.0]), (0.2, [12.0, 12.0, 12.0])] {
         let m = 70.0;
         let h = 0.97;
         let j_body = M3::from_diagonal(&V3::new(jdiag[0], jdiag[1], jdiag[2]));
         let j = rot.matrix() * j_body * rot.matrix().transpose();
         let dir = rot * V3::new(0.6, 0.8, 0.0);
         let com = ground.point + rot * V3::new(0.3, -0.2, 0.0) + normal * h;
-        let state = BodyState {
-            mass: m,
-            com,
-            com_velocity: dir * speed,
-            inertia_about_com: j,
-            angular_momentum_about_com: V3::zeros(),
-        };
+        let state = BodyState { mass: m, com, com_velocity: dir * speed, inertia_about_com: j, angular_momentum_about_com: V3::zeros() };
         let r = fpe_3d(&state, &ground, G, &FpeOptions::default()).unwrap();
         let jp = r.w.dot(&(j * r.w));
         let c = cubic_root_in_unit(
@@ -193,11 +153,7 @@ fn no_spin_no_vertical_velocity_matches_closed_form_cubic_in_3d() {
         let x_closed = h * c.acos().tan();
         let gp = com - normal * h;
         let expected = gp + dir * x_closed;
-        assert!(
-            (r.fpe.unwrap() - expected).norm() < 1e-9,
-            "{:?} vs {expected:?}",
-            r.fpe
-        );
+        assert!((r.fpe.unwrap() - expected).norm() < 1e-9, "{:?} vs {expected:?}", r.fpe);
         assert!((r.u - dir).norm() < 1e-12);
         assert!(r.projection_error.abs() < 1e-12);
         // Capture point (7.50): v √(h/g) along the motion.
@@ -206,26 +162,14 @@ fn no_spin_no_vertical_velocity_matches_closed_form_cubic_in_3d() {
 }
 
 fn random_state(seed: u64) -> BodyState {
-    let mut x = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
+    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
     let mut rnd = move || {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
         (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     };
-    let a = M3::new(
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-        rnd(),
-    );
+    let a = M3::new(rnd(), rnd(), rnd(), rnd(), rnd(), rnd(), rnd(), rnd(), rnd());
     // A physical inertia: tr(S) E − S of a positive definite second moment S (it obeys the
     // triangle inequality the estimator checks).
     let second_moment = a * a.transpose() * 3.0 + M3::identity() * 2.0;
@@ -275,8 +219,7 @@ fn rotating_the_state_rotates_fpe_and_capture_point() {
         // Any rigid re-orientation of the world, ground included.
         let rot = Rotation3::from_axis_angle(&Unit::new_normalize(V3::new(1.0, 2.0, -0.5)), 1.1);
         let pivot = V3::new(3.0, -1.0, 2.0);
-        let g2 =
-            GroundPlane::new(pivot + rot * (ground.point - pivot), rot * ground.normal).unwrap();
+        let g2 = GroundPlane::new(pivot + rot * (ground.point - pivot), rot * ground.normal).unwrap();
         let r = fpe_3d(&transform(&s, &rot, &pivot), &g2, G, &FpeOptions::default()).unwrap();
         if let (Some(a), Some(b)) = (base.fpe, r.fpe) {
             assert!((pivot + rot * (a - pivot) - b).norm() < 1e-10);
@@ -345,10 +288,7 @@ fn analytic_sensitivities_match_shrinking_finite_differences() {
             ];
             for i in 0..4 {
                 // Forward differences converge at first order.
-                assert!(
-                    errs[i] < prev[i] * 0.2 || errs[i] < 1e-7,
-                    "{s:?} delta {delta} term {i}: {errs:?} prev {prev:?}"
-                );
+                assert!(errs[i] < prev[i] * 0.2 || errs[i] < 1e-7, "{s:?} delta {delta} term {i}: {errs:?} prev {prev:?}");
                 prev[i] = errs[i];
             }
             if delta == 1e-4 {
@@ -366,20 +306,10 @@ fn sensitivity_predicts_the_perturbed_solution() {
     let sol = step(&s);
     let an = sensitivities(&s, &sol);
     for dh in [0.5, 0.25, 0.125] {
-        let p = Perturbation {
-            d_momentum: dh,
-            ..Default::default()
-        };
-        let x = solve_planar_fpe_perturbed(&s, &p, &FpeOptions::default())
-            .unwrap()
-            .step()
-            .unwrap()
-            .x;
+        let p = Perturbation { d_momentum: dh, ..Default::default() };
+        let x = solve_planar_fpe_perturbed(&s, &p, &FpeOptions::default()).unwrap().step().unwrap().x;
         let rem = (x - sol.x - an.angular_momentum * dh).abs();
-        assert!(
-            rem < 0.02 * dh * an.angular_momentum.abs() * (dh / 0.5),
-            "{rem}"
-        );
+        assert!(rem < 0.02 * dh * an.angular_momentum.abs() * (dh / 0.5), "{rem}");
     }
 }
 
@@ -387,10 +317,7 @@ fn sensitivity_predicts_the_perturbed_solution() {
 fn no_step_results_and_bad_input() {
     // Rising fast: the leg would have to pull.
     let rising = PlanarState::from_angular_speed(75.0, 12.0, 1.0, 0.5, 3.0, 0.0, G);
-    let strict = FpeOptions {
-        require_compressive_impact: true,
-        ..FpeOptions::default()
-    };
+    let strict = FpeOptions { require_compressive_impact: true, ..FpeOptions::default() };
     match solve_planar_fpe(&rising, &strict).unwrap() {
         FpeOutcome::NoStep(NoStepReason::TensileContact { phi }) => assert!(phi.abs() > 0.0),
         other => panic!("{other:?}"),
@@ -400,22 +327,13 @@ fn no_step_results_and_bad_input() {
     assert!(lenient.impulse_along_leg < 0.0);
     // Too fast for the reach limit.
     let fast = PlanarState::from_angular_speed(75.0, 12.0, 1.0, 6.0, 0.0, 0.0, G);
-    let opts = FpeOptions {
-        phi_max: 0.5,
-        ..FpeOptions::default()
-    };
-    assert_eq!(
-        solve_planar_fpe(&fast, &opts).unwrap(),
-        FpeOutcome::NoStep(NoStepReason::NoRootWithinReach { phi_max: 0.5 })
-    );
+    let opts = FpeOptions { phi_max: 0.5, ..FpeOptions::default() };
+    assert_eq!(solve_planar_fpe(&fast, &opts).unwrap(), FpeOutcome::NoStep(NoStepReason::NoRootWithinReach { phi_max: 0.5 }));
     // At rest: step under the COM.
     let rest = PlanarState::from_angular_speed(75.0, 12.0, 1.0, 0.0, 0.0, 0.0, G);
     assert_eq!(step(&rest).phi, 0.0);
     // Errors name the value.
-    let bad = PlanarState {
-        mass: f64::NAN,
-        ..rest
-    };
+    let bad = PlanarState { mass: f64::NAN, ..rest };
     match solve_planar_fpe(&bad, &FpeOptions::default()) {
         Err(BalanceError::NonPositive { name, .. }) => assert_eq!(name, "mass"),
         other => panic!("{other:?}"),
@@ -427,19 +345,9 @@ fn no_step_results_and_bad_input() {
         inertia_about_com: M3::identity(),
         angular_momentum_about_com: V3::zeros(),
     };
+    assert!(matches!(fpe_3d(&below, &GroundPlane::z_up(), G, &FpeOptions::default()), Err(BalanceError::ComNotAboveGround { .. })));
     assert!(matches!(
-        fpe_3d(&below, &GroundPlane::z_up(), G, &FpeOptions::default()),
-        Err(BalanceError::ComNotAboveGround { .. })
-    ));
-    assert!(matches!(
-        capture_point(
-            &below,
-            &GroundPlane {
-                point: V3::zeros(),
-                normal: V3::zeros()
-            },
-            G
-        ),
+        capture_point(&below, &GroundPlane { point: V3::zeros(), normal: V3::zeros() }, G),
         Err(BalanceError::ZeroVector { .. })
     ));
 }

@@ -1,7 +1,7 @@
 //! The whole-body equivalent pendulum of a multibody state (Eqs. C.32–C.36),
 //! fed from the dynamics module, against its spatial-momentum recursion.
 
-use gaitlab::balance::{Segment, equivalent_pendulum, fpe_3d, FpeOptions, GroundPlane};
+use gaitlab::balance::{FpeOptions, GroundPlane, Segment, equivalent_pendulum, fpe_3d};
 use gaitlab::dynamics::Dynamics;
 use gaitlab::model::{LoadOptions, ModelKind, generate, load_str};
 use nalgebra::DVector;

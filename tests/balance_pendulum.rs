@@ -1,8 +1,7 @@
 //! Whole-body equivalent pendulum (C.32–C.36, 6.3, 6.12–6.15) against sums over point masses.
 
 use gaitlab::balance::pendulum::{
-    Segment, angular_momentum_about, equivalent_pendulum, planar_average_angular_speed,
-    planar_inertia_about_com, system_energy,
+    Segment, angular_momentum_about, equivalent_pendulum, planar_average_angular_speed, planar_inertia_about_com, system_energy,
 };
 use gaitlab::balance::{BalanceError, M3, V3};
 use nalgebra::{Rotation3, Unit};
@@ -29,13 +28,7 @@ impl Cluster {
             let d = r - c;
             j += (M3::identity() * d.norm_squared() - d * d.transpose()) * *m;
         }
-        Segment {
-            mass: self.points.iter().map(|p| p.0).sum(),
-            com: c,
-            inertia: j,
-            velocity: self.v,
-            angular_velocity: self.w,
-        }
+        Segment { mass: self.points.iter().map(|p| p.0).sum(), com: c, inertia: j, velocity: self.v, angular_velocity: self.w }
     }
 }
 
@@ -47,21 +40,10 @@ fn clusters() -> Vec<Cluster> {
         let pts = (0..4)
             .map(|k| {
                 let kf = k as f64;
-                (
-                    1.0 + 0.5 * kf + f,
-                    base + V3::new(
-                        (kf * 1.3 + f).sin() * 0.2,
-                        (kf * 0.7).cos() * 0.1,
-                        0.05 * kf,
-                    ),
-                )
+                (1.0 + 0.5 * kf + f, base + V3::new((kf * 1.3 + f).sin() * 0.2, (kf * 0.7).cos() * 0.1, 0.05 * kf))
             })
             .collect();
-        out.push(Cluster {
-            points: pts,
-            v: V3::new(0.5 - 0.1 * f, 0.2 * f, -0.1),
-            w: V3::new(0.3 * f, -1.0, 0.5 - f * 0.2),
-        });
+        out.push(Cluster { points: pts, v: V3::new(0.5 - 0.1 * f, 0.2 * f, -0.1), w: V3::new(0.3 * f, -1.0, 0.5 - f * 0.2) });
     }
     out
 }
@@ -71,14 +53,7 @@ fn matches_point_mass_sums() {
     let cl = clusters();
     let segs: Vec<Segment> = cl.iter().map(|c| c.segment()).collect();
     let e = equivalent_pendulum(&segs).unwrap();
-    let all: Vec<(f64, V3, V3)> = cl
-        .iter()
-        .flat_map(|c| {
-            c.points
-                .iter()
-                .map(move |(m, r)| (*m, *r, c.point_velocity(r)))
-        })
-        .collect();
+    let all: Vec<(f64, V3, V3)> = cl.iter().flat_map(|c| c.points.iter().map(move |(m, r)| (*m, *r, c.point_velocity(r)))).collect();
     let m: f64 = all.iter().map(|p| p.0).sum();
     let com = all.iter().map(|p| p.1 * p.0).sum::<V3>() / m;
     let vcm = all.iter().map(|p| p.2 * p.0).sum::<V3>() / m;
@@ -92,12 +67,7 @@ fn matches_point_mass_sums() {
     assert!((e.mass - m).abs() < 1e-12);
     assert!((e.com - com).norm() < 1e-12);
     assert!((e.com_velocity - vcm).norm() < 1e-12);
-    assert!(
-        (e.inertia_about_com - j).norm() < 1e-10,
-        "{} vs {}",
-        e.inertia_about_com,
-        j
-    );
+    assert!((e.inertia_about_com - j).norm() < 1e-10, "{} vs {}", e.inertia_about_com, j);
     assert!((e.angular_momentum_about_com - h).norm() < 1e-10);
     // Eq. 6.12 about a fixed point, against the point-mass sum.
     let p = V3::new(0.4, -0.3, 0.0);
@@ -105,10 +75,7 @@ fn matches_point_mass_sums() {
     assert!((angular_momentum_about(&segs, &p) - hp).norm() < 1e-10);
     // Eq. 6.15: segment energies equal the point-mass kinetic energy (König) plus potential.
     let up = V3::z();
-    let e_pts: f64 = all
-        .iter()
-        .map(|(mi, r, v)| 0.5 * mi * v.norm_squared() + mi * 9.81 * r.z)
-        .sum();
+    let e_pts: f64 = all.iter().map(|(mi, r, v)| 0.5 * mi * v.norm_squared() + mi * 9.81 * r.z).sum();
     assert!((system_energy(&segs, 9.81, &up, &V3::zeros()) - e_pts).abs() < 1e-9);
 }
 
@@ -132,11 +99,7 @@ fn a_rigid_body_split_into_segments_has_its_own_angular_velocity() {
         })
         .collect();
     let e = equivalent_pendulum(&segs).unwrap();
-    assert!(
-        (e.average_angular_velocity - w).norm() < 1e-12,
-        "{}",
-        e.average_angular_velocity
-    );
+    assert!((e.average_angular_velocity - w).norm() < 1e-12, "{}", e.average_angular_velocity);
     assert!((e.com_velocity - (v0 + w.cross(&e.com))).norm() < 1e-12);
     let bs = e.body_state();
     assert!((bs.angular_velocity() - w).norm() < 1e-12);
@@ -146,11 +109,7 @@ fn a_rigid_body_split_into_segments_has_its_own_angular_velocity() {
 fn planar_formulas_agree_with_the_3d_ones() {
     // Segments in the x-y plane rotating about z: Eq. 6.14 equals J_zz of C.35, and Eq. 6.3
     // is the weighted mean.
-    let data = [
-        (3.0, 0.2, [0.1, 0.9], 1.2),
-        (5.0, 0.5, [0.0, 0.4], -0.3),
-        (1.5, 0.05, [0.3, 0.1], 2.0),
-    ];
+    let data = [(3.0, 0.2, [0.1, 0.9], 1.2), (5.0, 0.5, [0.0, 0.4], -0.3), (1.5, 0.05, [0.3, 0.1], 2.0)];
     let segs: Vec<Segment> = data
         .iter()
         .map(|(m, j, r, w)| Segment {
@@ -185,11 +144,6 @@ fn bad_segments_are_named() {
     }
     segs[1].mass = 1.0;
     segs[2].velocity.y = f64::NAN;
-    assert!(
-        matches!(equivalent_pendulum(&segs), Err(BalanceError::NonFinite { name, .. }) if name == "segments[2].velocity[1]")
-    );
-    assert!(matches!(
-        equivalent_pendulum(&[]),
-        Err(BalanceError::Empty { .. })
-    ));
+    assert!(matches!(equivalent_pendulum(&segs), Err(BalanceError::NonFinite { name, .. }) if name == "segments[2].velocity[1]"));
+    assert!(matches!(equivalent_pendulum(&[]), Err(BalanceError::Empty { .. })));
 }

@@ -1,11 +1,7 @@
 //! Fig. 7.5 phase portraits: simulated classes against the analytic regions, PNG output.
 
-use gaitlab::balance::euler::{
-    EulerParams, EulerState, energy, region2_alpha_dot_sq, region3_lower_alpha_dot_sq,
-};
-use gaitlab::balance::portrait::{
-    CellClass, EulerPortraitOptions, PortraitSpec, euler_portrait, phase_portrait,
-};
+use gaitlab::balance::euler::{EulerParams, EulerState, energy, region2_alpha_dot_sq, region3_lower_alpha_dot_sq};
+use gaitlab::balance::portrait::{CellClass, EulerPortraitOptions, PortraitSpec, euler_portrait, phase_portrait};
 
 /// Planar analytic prediction without rolling resistance (Sec. 7.2): stable iff
 /// α̇ ≥ 0: U below the peak (region 1); α̇ < 0: α̇² below 7.27/7.33 and, outside the foot,
@@ -13,14 +9,7 @@ use gaitlab::balance::portrait::{
 fn predict(p: &EulerParams, alpha: f64, ad: f64, tol: f64) -> Option<bool> {
     let ap = p.alpha_peak();
     let near = |a: f64, b: f64| (a - b).abs() <= tol * b.abs().max(1e-3);
-    let u = energy(
-        p,
-        &EulerState {
-            alpha,
-            alpha_dot: ad,
-            ..EulerState::default()
-        },
-    );
+    let u = energy(p, &EulerState { alpha, alpha_dot: ad, ..EulerState::default() });
     let peak = p.peak_potential();
     // Energy margin as an α̇² equivalent.
     let e_sq = 2.0 * (peak - u) / p.pivot_inertia() + ad * ad;
@@ -83,19 +72,9 @@ fn simulated_classes_match_the_analytic_regions_without_turning() {
 fn spinning_shrinks_the_stable_set() {
     // Fig. 7.5: the regions of stability shrink as θ̇ grows.
     let p = EulerParams::fig_7_5();
-    let g0 = phase_portrait(&PortraitSpec {
-        params: p,
-        ..small_spec(0.0, 2)
-    })
-    .unwrap();
-    let g5 = phase_portrait(&PortraitSpec {
-        params: p,
-        ..small_spec(5.0, 2)
-    })
-    .unwrap();
-    let ok = |g: &gaitlab::balance::PhaseGrid| {
-        g.count(CellClass::Stable) + g.count(CellClass::NotFallen)
-    };
+    let g0 = phase_portrait(&PortraitSpec { params: p, ..small_spec(0.0, 2) }).unwrap();
+    let g5 = phase_portrait(&PortraitSpec { params: p, ..small_spec(5.0, 2) }).unwrap();
+    let ok = |g: &gaitlab::balance::PhaseGrid| g.count(CellClass::Stable) + g.count(CellClass::NotFallen);
     assert!(ok(&g5) < ok(&g0), "{} vs {}", ok(&g5), ok(&g0));
     assert_eq!(g5.count(CellClass::LiftOff), 0);
 }
@@ -106,12 +85,7 @@ fn portrait_png_and_summary() {
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("fig_7_5.png");
     let opts = EulerPortraitOptions {
-        spec: PortraitSpec {
-            n_alpha: 10,
-            n_alpha_dot: 8,
-            threads: 2,
-            ..PortraitSpec::fig_7_5(0.0)
-        },
+        spec: PortraitSpec { n_alpha: 10, n_alpha_dot: 8, threads: 2, ..PortraitSpec::fig_7_5(0.0) },
         theta_dots: vec![0.0, 5.0],
         panel_px: (200, 160),
     };
@@ -124,10 +98,7 @@ fn portrait_png_and_summary() {
     assert_eq!(s.panels.len(), 2);
     assert_eq!(s.grids.len(), 2);
     for (panel, g) in s.panels.iter().zip(&s.grids) {
-        assert_eq!(
-            panel.stable + panel.not_fallen + panel.fallen + panel.lift_off + panel.undecided,
-            80
-        );
+        assert_eq!(panel.stable + panel.not_fallen + panel.fallen + panel.lift_off + panel.undecided, 80);
         assert_eq!(panel.fpe_line_points, g.fpe_line.len());
     }
     let v = serde_json::to_value(&s).unwrap();
@@ -135,12 +106,6 @@ fn portrait_png_and_summary() {
     std::fs::remove_dir_all(&dir).ok();
     // Bad path and bad grid are errors, not panics.
     assert!(euler_portrait(std::path::Path::new("/nonexistent/dir/x.png"), &opts).is_err());
-    let bad = EulerPortraitOptions {
-        spec: PortraitSpec {
-            n_alpha: 0,
-            ..opts.spec
-        },
-        ..opts.clone()
-    };
+    let bad = EulerPortraitOptions { spec: PortraitSpec { n_alpha: 0, ..opts.spec }, ..opts.clone() };
     assert!(euler_portrait(&png, &bad).is_err());
 }

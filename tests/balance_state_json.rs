@@ -27,29 +27,12 @@ fn report_has_exactly_the_listed_keys_and_matches_the_library() {
     keys.sort();
     assert_eq!(
         keys,
-        [
-            "capture_point",
-            "energy",
-            "fpe",
-            "h",
-            "phi",
-            "plane_spin",
-            "projection_error",
-            "projection_error_sin",
-            "sensitivities",
-            "u"
-        ]
+        ["capture_point", "energy", "fpe", "h", "phi", "plane_spin", "projection_error", "projection_error_sin", "sensitivities", "u"]
     );
     let s = v["sensitivities"].as_object().unwrap();
     assert_eq!(s.len(), 4);
     let input = parse_fpe_state(GOOD).unwrap();
-    let lib = fpe_3d(
-        &input.state,
-        &input.ground,
-        input.gravity,
-        &FpeOptions::default(),
-    )
-    .unwrap();
+    let lib = fpe_3d(&input.state, &input.ground, input.gravity, &FpeOptions::default()).unwrap();
     assert_eq!(r.phi, lib.step().map(|s| s.phi));
     assert!((r.h - 1.0).abs() < 1e-15); // normal normalised
 }
@@ -58,13 +41,8 @@ fn report_has_exactly_the_listed_keys_and_matches_the_library() {
 fn angular_momentum_input_is_equivalent() {
     let a = parse_fpe_state(GOOD).unwrap();
     let h = a.state.angular_momentum_about_com;
-    let text = GOOD.replace(
-        r#""angular_velocity": [0.05, 0.2, 0.01]"#,
-        &format!(
-            r#""angular_momentum_about_com": [{}, {}, {}]"#,
-            h.x, h.y, h.z
-        ),
-    );
+    let text =
+        GOOD.replace(r#""angular_velocity": [0.05, 0.2, 0.01]"#, &format!(r#""angular_momentum_about_com": [{}, {}, {}]"#, h.x, h.y, h.z));
     let b = parse_fpe_state(&text).unwrap();
     assert_eq!(a, b);
     let vec_g = GOOD.replace(r#""gravity": 9.81"#, r#""gravity": [0, 0, -9.81]"#);
@@ -73,62 +51,22 @@ fn angular_momentum_input_is_equivalent() {
 
 #[test]
 fn errors_name_the_field() {
-    assert_eq!(
-        field_of(parse_fpe_state(&GOOD.replace(r#""mass": 75.0"#, r#""mass": -1"#)).unwrap_err()),
-        "mass"
-    );
-    assert_eq!(
-        field_of(parse_fpe_state(&GOOD.replace("[0.6, 0.2, -0.05]", "[0.6, 0.2]")).unwrap_err()),
-        "com_velocity"
-    );
-    assert_eq!(
-        field_of(
-            parse_fpe_state(&GOOD.replace("[0.1, 0.2, 1.0]", r#"[0.1, "x", 1.0]"#)).unwrap_err()
-        ),
-        "com[1]"
-    );
-    assert_eq!(
-        field_of(parse_fpe_state(&GOOD.replace("[0, 0, 3]]", "[0, 0, -3]]")).unwrap_err()),
-        "inertia_about_com"
-    );
-    assert_eq!(
-        field_of(
-            parse_fpe_state(&GOOD.replace(r#""gravity": 9.81"#, r#""gravity": [9.81, 0, 0]"#))
-                .unwrap_err()
-        ),
-        "gravity"
-    );
-    assert_eq!(
-        field_of(parse_fpe_state(&GOOD.replace("[0, 0, 2]", "[0, 0, 0]")).unwrap_err()),
-        "ground_normal"
-    );
-    assert_eq!(
-        field_of(
-            parse_fpe_state(&GOOD.replace("[0.1, 0.2, 1.0]", "[0.1, 0.2, -1.0]")).unwrap_err()
-        ),
-        "com"
-    );
-    let both = GOOD.replace(
-        r#""mass": 75.0,"#,
-        r#""mass": 75.0, "angular_momentum_about_com": [0,0,0],"#,
-    );
-    assert_eq!(
-        field_of(parse_fpe_state(&both).unwrap_err()),
-        "angular_velocity"
-    );
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace(r#""mass": 75.0"#, r#""mass": -1"#)).unwrap_err()), "mass");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace("[0.6, 0.2, -0.05]", "[0.6, 0.2]")).unwrap_err()), "com_velocity");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace("[0.1, 0.2, 1.0]", r#"[0.1, "x", 1.0]"#)).unwrap_err()), "com[1]");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace("[0, 0, 3]]", "[0, 0, -3]]")).unwrap_err()), "inertia_about_com");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace(r#""gravity": 9.81"#, r#""gravity": [9.81, 0, 0]"#)).unwrap_err()), "gravity");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace("[0, 0, 2]", "[0, 0, 0]")).unwrap_err()), "ground_normal");
+    assert_eq!(field_of(parse_fpe_state(&GOOD.replace("[0.1, 0.2, 1.0]", "[0.1, 0.2, -1.0]")).unwrap_err()), "com");
+    let both = GOOD.replace(r#""mass": 75.0,"#, r#""mass": 75.0, "angular_momentum_about_com": [0,0,0],"#);
+    assert_eq!(field_of(parse_fpe_state(&both).unwrap_err()), "angular_velocity");
     let neither = GOOD.replace(r#""angular_velocity": [0.05, 0.2, 0.01],"#, "");
-    assert_eq!(
-        field_of(parse_fpe_state(&neither).unwrap_err()),
-        "angular_velocity"
-    );
+    assert_eq!(field_of(parse_fpe_state(&neither).unwrap_err()), "angular_velocity");
     let missing = GOOD.replace(r#""com": [0.1, 0.2, 1.0], "#, "");
     assert_eq!(field_of(parse_fpe_state(&missing).unwrap_err()), "com");
     let unknown = GOOD.replace(r#""mass": 75.0,"#, r#""mass": 75.0, "masss": 1,"#);
     assert_eq!(field_of(parse_fpe_state(&unknown).unwrap_err()), "masss");
-    assert!(matches!(
-        parse_fpe_state("{ not json"),
-        Err(BalanceError::Json(_))
-    ));
+    assert!(matches!(parse_fpe_state("{ not json"), Err(BalanceError::Json(_))));
 }
 
 #[test]

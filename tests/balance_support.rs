@@ -8,19 +8,9 @@ use nalgebra::{Rotation3, Unit};
 
 fn square_contacts(rot: &Rotation3<f64>, origin: V3) -> Vec<V3> {
     // Corners of a 0.3 × 0.2 rectangle plus interior points, slightly above the plane.
-    let mut pts = vec![
-        [0.0, 0.0],
-        [0.3, 0.0],
-        [0.3, 0.2],
-        [0.0, 0.2],
-        [0.1, 0.1],
-        [0.2, 0.05],
-        [0.15, 0.2],
-    ];
+    let mut pts = vec![[0.0, 0.0], [0.3, 0.0], [0.3, 0.2], [0.0, 0.2], [0.1, 0.1], [0.2, 0.05], [0.15, 0.2]];
     pts.reverse();
-    pts.iter()
-        .map(|p| origin + rot * V3::new(p[0], p[1], 0.01))
-        .collect()
+    pts.iter().map(|p| origin + rot * V3::new(p[0], p[1], 0.01)).collect()
 }
 
 #[test]
@@ -61,12 +51,7 @@ fn every_contact_is_inside_its_hull() {
 #[test]
 fn instability_is_distance_over_leg_length() {
     let ground = GroundPlane::z_up();
-    let feet = vec![
-        V3::new(-0.1, -0.05, 0.0),
-        V3::new(0.1, -0.05, 0.0),
-        V3::new(0.1, 0.05, 0.0),
-        V3::new(-0.1, 0.05, 0.0),
-    ];
+    let feet = vec![V3::new(-0.1, -0.05, 0.0), V3::new(0.1, -0.05, 0.0), V3::new(0.1, 0.05, 0.0), V3::new(-0.1, 0.05, 0.0)];
     // Walking forward along x from above the polygon centre: the FPE is ahead of the foot.
     let state = BodyState {
         mass: 75.0,
@@ -86,10 +71,7 @@ fn instability_is_distance_over_leg_length() {
     assert_eq!(b.fpe_inside, Some(false));
     assert!(!b.balanced);
     // Standing still: FPE and capture point under the COM, inside, instability 0.
-    let still = BodyState {
-        com_velocity: V3::zeros(),
-        ..state
-    };
+    let still = BodyState { com_velocity: V3::zeros(), ..state };
     let r = fpe_3d(&still, &ground, 9.81, &FpeOptions::default()).unwrap();
     let b = balance_state(&feet, &ground, &r).unwrap();
     assert!(b.balanced);

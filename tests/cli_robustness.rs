@@ -25,7 +25,8 @@ fn scratch(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn a_reader_that_stops_reading_is_not_an_error_but_a_full_disk_is() {
-    let mut child = gaitlab().args(["inspect", "urdf/humanoid3d.urdf", "--json"]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut child =
+        gaitlab().args(["inspect", "urdf/humanoid3d.urdf", "--json"]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     // Read one byte, then close the pipe, as `| head -c 1` does.
     let mut out = child.stdout.take().unwrap();
     let mut one = [0u8; 1];
@@ -48,7 +49,10 @@ fn an_absent_viewer_is_told_at_once() {
     if !cfg!(feature = "rerun") {
         return;
     }
-    failed_with(&["walk", "--steps", "2", "--connect", "rerun+http://127.0.0.1:1/proxy"], "no Rerun viewer at rerun+http://127.0.0.1:1/proxy");
+    failed_with(
+        &["walk", "--steps", "2", "--connect", "rerun+http://127.0.0.1:1/proxy"],
+        "no Rerun viewer at rerun+http://127.0.0.1:1/proxy",
+    );
 }
 
 #[test]
@@ -61,7 +65,10 @@ fn numbers_out_of_their_ranges_are_refused_with_the_range() {
     failed_with(&["push", "--impulse", "10", "--direction", "400"], "push direction (degrees) = 400");
     // A negative number is a number, given its range error rather than a parse error.
     failed_with(&["walk", "--dt", "-0.001"], "--dt (s) = -0.001");
-    let out = gaitlab().args(["push", "--impulse", "10", "--direction", "-45", "--settle", "0.1", "--seconds", "0.2", "--json"]).output().unwrap();
+    let out = gaitlab()
+        .args(["push", "--impulse", "10", "--direction", "-45", "--settle", "0.1", "--seconds", "0.2", "--json"])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
@@ -93,12 +100,21 @@ fn hostile_files_fail_fast_naming_the_file() {
     std::fs::write(&deep, format!("<robot>{}{}</robot>", "<a>".repeat(150_000), "</a>".repeat(150_000))).unwrap();
     failed_with(&["inspect", &deep.display().to_string()], "deep.urdf: malformed XML: elements nested deeper than 100 levels");
     let heavy = dir.join("heavy.urdf");
-    std::fs::write(&heavy, r#"<robot name="r"><link name="a"><inertial><mass value="1e308"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link></robot>"#).unwrap();
+    std::fs::write(
+        &heavy,
+        r#"<robot name="r"><link name="a"><inertial><mass value="1e308"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link></robot>"#,
+    )
+    .unwrap();
     failed_with(&["stand", "--model", &heavy.display().to_string()], "heavy.urdf: link 'a' > inertial > mass: value=\"1e308\"");
     // A chain of 2,000 links loads for `inspect` but is too many degrees of freedom to spawn.
-    let mut chain = String::from(r#"<robot name="chain"><link name="l0"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#);
+    let mut chain = String::from(
+        r#"<robot name="chain"><link name="l0"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#,
+    );
     for i in 1..2000 {
-        chain += &format!(r#"<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link><joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#, i - 1);
+        chain += &format!(
+            r#"<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link><joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+            i - 1
+        );
     }
     chain += "</robot>";
     let path = dir.join("chain.urdf");

@@ -29,7 +29,17 @@ fn one_step_writes_json_grf_csv_and_recording() {
     let out = cmd.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["steps_completed", "fell", "double_stance_phases", "max_com_tracking_error_m", "rms_com_tracking_error_m", "max_torso_error_rad", "peak_joint_torque_nm", "realtime_factor", "body_weight_n"] {
+    for key in [
+        "steps_completed",
+        "fell",
+        "double_stance_phases",
+        "max_com_tracking_error_m",
+        "rms_com_tracking_error_m",
+        "max_torso_error_rad",
+        "peak_joint_torque_nm",
+        "realtime_factor",
+        "body_weight_n",
+    ] {
         assert!(json.get(key).is_some(), "missing key {key}: {json}");
     }
     assert_eq!(json["steps_completed"], 1);
@@ -50,7 +60,10 @@ fn one_step_writes_json_grf_csv_and_recording() {
         // The same by phase: each control step of each leg in exactly one phase. One step
         // from standing stands, steps (single stance and swing) and stops (double stance).
         let phases = json["joint_torques_by_phase"].as_object().unwrap();
-        assert_eq!(phases.keys().collect::<Vec<_>>(), ["double_stance_leading", "double_stance_trailing", "single_stance", "standing", "swing"]);
+        assert_eq!(
+            phases.keys().collect::<Vec<_>>(),
+            ["double_stance_leading", "double_stance_trailing", "single_stance", "standing", "swing"]
+        );
         let counted: u64 = phases.values().map(|p| p[kind]["control_steps"].as_u64().unwrap()).sum();
         assert_eq!(counted, t["control_steps"].as_u64().unwrap(), "{kind}");
         assert_eq!(phases["swing"][kind]["control_steps"], phases["single_stance"][kind]["control_steps"]);
@@ -140,13 +153,33 @@ fn dt_sets_the_control_and_physics_step() {
     for bad in ["0", "-0.001", "0.01", "NaN", "1e-9"] {
         let out = gaitlab().args(["walk", "--steps", "2", "--dt", bad]).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains(&format!("--dt (s) = {}", gaitlab::range::number(bad.parse::<f64>().unwrap()))) && err.contains("0.005"), "--dt {bad}: {err}");
+        assert!(
+            !out.status.success()
+                && err.contains(&format!("--dt (s) = {}", gaitlab::range::number(bad.parse::<f64>().unwrap())))
+                && err.contains("0.005"),
+            "--dt {bad}: {err}"
+        );
     }
 }
 
 #[test]
 fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
-    let args = ["walk", "--steps", "4", "--from-standing", "--speed", "0.8", "--slip-leg-angle", "0.35", "--start-speed", "0.6", "--start-on-default-slip", "--change-steps", "2", "--json"];
+    let args = [
+        "walk",
+        "--steps",
+        "4",
+        "--from-standing",
+        "--speed",
+        "0.8",
+        "--slip-leg-angle",
+        "0.35",
+        "--start-speed",
+        "0.6",
+        "--start-on-default-slip",
+        "--change-steps",
+        "2",
+        "--json",
+    ];
     let json = walk_json(args);
     assert_eq!((json["steps_completed"].as_u64(), json["fell"].as_bool()), (Some(4), Some(false)), "{json}");
     let gait = &json["slip_gait"];
@@ -162,7 +195,25 @@ fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
         assert!(!out.status.success() && err.contains(&format!("{flag} {value}")), "{flag} {value}: {err}");
     }
     // A change whose steps have no walking SLIP cycle names the step and its gait.
-    let out = gaitlab().args(["walk", "--steps", "4", "--speed", "0.9", "--slip-stiffness", "27500", "--slip-leg-angle", "0.375", "--start-speed", "0.6", "--start-on-default-slip", "--change-steps", "1"]).output().unwrap();
+    let out = gaitlab()
+        .args([
+            "walk",
+            "--steps",
+            "4",
+            "--speed",
+            "0.9",
+            "--slip-stiffness",
+            "27500",
+            "--slip-leg-angle",
+            "0.375",
+            "--start-speed",
+            "0.6",
+            "--start-on-default-slip",
+            "--change-steps",
+            "1",
+        ])
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("step 1") && err.contains("0.9 m/s"), "{err}");
 }
@@ -189,7 +240,10 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     assert!(c["model_stances"].as_u64().unwrap() >= 4 && c["rms_difference_bw"].as_f64().unwrap() > 0.0, "{c}");
     for who in ["model", "reference"] {
         let s = &c[who];
-        assert!(s["first_peak_at"].as_f64() < s["valley_at"].as_f64() && s["valley_at"].as_f64() < s["second_peak_at"].as_f64(), "{who}: {s}");
+        assert!(
+            s["first_peak_at"].as_f64() < s["valley_at"].as_f64() && s["valley_at"].as_f64() < s["second_peak_at"].as_f64(),
+            "{who}: {s}"
+        );
     }
     let out = gaitlab().args(["walk", "--steps", "2", "--reference-grf", "no_such.sto"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no_such.sto"));
@@ -219,7 +273,8 @@ fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
         let json = walk_json(["walk", "--steps", "0", "--json", "--contact", contact]);
         assert_eq!(json["fell"], false);
         let weight = json["body_weight_n"].as_f64().unwrap();
-        let pads: Vec<(String, f64)> = json["max_pad_compression_m"].as_object().unwrap().iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap())).collect();
+        let pads: Vec<(String, f64)> =
+            json["max_pad_compression_m"].as_object().unwrap().iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap())).collect();
         (weight, pads)
     };
     let (weight, hc) = depths("hunt-crossley");
@@ -267,7 +322,9 @@ fn double_stance_forces_choose_the_split_and_need_a_walk() {
 
 #[test]
 fn gait_names_a_gait_ready_to_walk() {
-    let speed = |json: &serde_json::Value| json["slip_gait"]["step_length_m"].as_f64().unwrap() / json["slip_gait"]["step_period_s"].as_f64().unwrap();
+    let speed = |json: &serde_json::Value| {
+        json["slip_gait"]["step_length_m"].as_f64().unwrap() / json["slip_gait"]["step_period_s"].as_f64().unwrap()
+    };
     // `fast` starts from standing (so it has standing torques) and is on the 1.2 m/s gait
     // from its 13th step; the walk itself is tested in tests/control_gait.rs.
     let json = walk_json(["walk", "--gait", "fast", "--steps", "14", "--json"]);

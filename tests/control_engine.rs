@@ -28,7 +28,14 @@ fn engine_matches_dynamics_under_torque() {
     world.advance().unwrap();
     let (q1, v1) = walk::read_state(&world, &d).unwrap();
     for i in 0..d.nv() {
-        eprintln!("{:12} engine a {:10.4}  dyn a {:10.4}   dq/dt {:8.4} v1 {:8.4}", names[i], (v1[i] - v0[i]) / 1e-3, a[i], (q1[i] - q0[i]) / 1e-3, v1[i]);
+        eprintln!(
+            "{:12} engine a {:10.4}  dyn a {:10.4}   dq/dt {:8.4} v1 {:8.4}",
+            names[i],
+            (v1[i] - v0[i]) / 1e-3,
+            a[i],
+            (q1[i] - q0[i]) / 1e-3,
+            v1[i]
+        );
     }
     for i in 0..d.nv() {
         assert!(((v1[i] - v0[i]) / 1e-3 - a[i]).abs() < 0.05 * a[i].abs().max(1.0), "{}", names[i]);

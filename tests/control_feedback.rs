@@ -28,7 +28,14 @@ fn state(d: &Dynamics) -> (DVector<f64>, DVector<f64>) {
 /// Forward dynamics of the control model with point pins `(body, local
 /// point)` and locked joints (`v` indices): solves
 /// [M −Jᵀ; J 0] [a; λ] = [τ + τ_passive − C; −J̇v].
-fn constrained_forward(d: &Dynamics, q: &DVector<f64>, v: &DVector<f64>, tau: &DVector<f64>, pins: &[(usize, Point3<f64>)], locked: &[usize]) -> DVector<f64> {
+fn constrained_forward(
+    d: &Dynamics,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    tau: &DVector<f64>,
+    pins: &[(usize, Point3<f64>)],
+    locked: &[usize],
+) -> DVector<f64> {
     let nv = d.nv();
     let mut rows: Vec<(DVector<f64>, f64)> = Vec::new();
     for (body, p) in pins {
@@ -178,14 +185,32 @@ fn single_stance_flat_foot() {
 
 #[test]
 fn double_stance_load_sharing() {
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::HipWrench);
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundForce);
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], Sharing::GroundWrench);
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        Sharing::HipWrench,
+    );
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        Sharing::GroundForce,
+    );
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        Sharing::GroundWrench,
+    );
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        Sharing::GroundWrench,
+    );
     // The leading foot's leg leaning back toward the mass, the trailing one forward.
     let slope = Sharing::SlipLegs { slope: [-0.15, 0.2] };
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], slope);
-    check([LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }], slope);
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        slope,
+    );
+    check(
+        [LegTask::Stance { cop: [0.05, 0.0], load: 300.0, flat: false }, LegTask::Stance { cop: [-0.02, 0.0], load: 500.0, flat: true }],
+        slope,
+    );
 }
 
 /// SLIP-leg sharing against parallel forces at the same state and command: the net
@@ -195,7 +220,8 @@ fn double_stance_load_sharing() {
 fn slip_leg_forces_lean_at_their_slopes_with_the_same_net_force() {
     let (_, d, map) = walk::load_model(&WalkOptions::default()).unwrap();
     let (q, v) = state(&d);
-    let legs = [LegTask::Stance { cop: [0.05, 0.0], load: 400.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 400.0, flat: true }];
+    let legs =
+        [LegTask::Stance { cop: [0.05, 0.0], load: 400.0, flat: true }, LegTask::Stance { cop: [-0.02, 0.0], load: 400.0, flat: true }];
     let cmd = [0.0, 0.0, 0.0];
     let parallel = feedback::solve(&d, &map, &q, &v, cmd, &legs, Sharing::GroundWrench).unwrap();
     let slope = [-0.25, 0.25];
@@ -212,7 +238,14 @@ fn slip_leg_forces_lean_at_their_slopes_with_the_same_net_force() {
     for k in 0..2 {
         let (p, l) = (parallel.ground[k].unwrap(), leaning.ground[k].unwrap());
         assert!((p[0] - 0.5 * n0[0]).abs() < 1e-6 * n0[1], "parallel foot {k}: {p:?}");
-        assert!((l[0] - (0.5 * n1[0] + slope[k] * l[1] - 0.5 * (slope[0] * leaning.ground[0].unwrap()[1] + slope[1] * leaning.ground[1].unwrap()[1]))).abs() < 1e-6 * n1[1], "leaning foot {k}: {l:?}");
+        assert!(
+            (l[0]
+                - (0.5 * n1[0] + slope[k] * l[1]
+                    - 0.5 * (slope[0] * leaning.ground[0].unwrap()[1] + slope[1] * leaning.ground[1].unwrap()[1])))
+                .abs()
+                < 1e-6 * n1[1],
+            "leaning foot {k}: {l:?}"
+        );
         assert!(l[0] * slope[k] > 0.0 && l[0].abs() > 0.1 * l[1], "foot {k} leans at {slope:?}: {l:?}");
     }
 }

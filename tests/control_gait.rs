@@ -3,12 +3,12 @@
 
 use gaitlab::control::feedback;
 use gaitlab::control::gait::{GaitSpec, SlipGait};
-use gaitlab::control::swing::FootSwing;
 use gaitlab::control::phase::Phase;
+use gaitlab::control::swing::FootSwing;
 use gaitlab::control::torques::TorqueStats;
 use gaitlab::control::walk::{self, DoubleStanceForces, Scenario, WalkOptions};
-use std::collections::BTreeMap;
 use nalgebra::Point3;
+use std::collections::BTreeMap;
 
 fn gait() -> SlipGait {
     let spec = GaitSpec::default();
@@ -164,7 +164,10 @@ fn an_unreachable_walking_start_is_refused_clearly() {
     let bad = GaitSpec { stiffness: -1.0, ..GaitSpec::default() };
     let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect("a negative stiffness").to_string();
     assert!(e.contains("stiffness") && e.contains("-1"), "{e}");
-    for (bad, name) in [(GaitSpec { landing_toe_down: 0.7, ..GaitSpec::default() }, "landing_toe_down"), (GaitSpec { torso_lean: f64::NAN, ..GaitSpec::default() }, "torso_lean")] {
+    for (bad, name) in [
+        (GaitSpec { landing_toe_down: 0.7, ..GaitSpec::default() }, "landing_toe_down"),
+        (GaitSpec { torso_lean: f64::NAN, ..GaitSpec::default() }, "torso_lean"),
+    ] {
         let e = walk::Walker::new(&walk_options(bad, 1.0)).err().expect(name).to_string();
         assert!(e.contains(name) && e.contains("expected a finite angle under 0.5 rad"), "{e}");
     }
@@ -253,7 +256,10 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
     assert_eq!(s.touchdowns, touchdowns);
     let speed = (touchdowns[19].hat_com_x_m - touchdowns[9].hat_com_x_m) / (touchdowns[19].time_s - touchdowns[9].time_s);
     assert_eq!(s.speed_between_touchdowns(10, 20), Some(speed));
-    assert!((speed - 0.6).abs() < 0.02 && s.speed_between_touchdowns(10, 21).is_none() && s.speed_between_touchdowns(0, 2).is_none(), "{speed} m/s");
+    assert!(
+        (speed - 0.6).abs() < 0.02 && s.speed_between_touchdowns(10, 21).is_none() && s.speed_between_touchdowns(0, 2).is_none(),
+        "{speed} m/s"
+    );
     let mean = fz / n as f64;
     assert!((mean / s.body_weight_n - 1.0).abs() < 0.01, "mean vertical GRF {mean} N, weight {} N", s.body_weight_n);
     assert_torque_statistics_match(&s.joint_torques, s.body_weight_n, commanded);
@@ -279,7 +285,14 @@ fn walks_twenty_steps_on_the_slip_through_double_stances() {
 /// The URDF's effort limits of one leg's hip, knee and ankle (both legs have the same).
 fn effort_limits() -> [f64; 3] {
     let (model, _, map) = walk::load_model(&WalkOptions::default()).unwrap();
-    [0, 1, 2].map(|j| model.bodies.iter().find(|b| b.joint.name == map.actuated[j]).and_then(|b| b.joint.effort).expect("an actuated joint with an effort limit"))
+    [0, 1, 2].map(|j| {
+        model
+            .bodies
+            .iter()
+            .find(|b| b.joint.name == map.actuated[j])
+            .and_then(|b| b.joint.effort)
+            .expect("an actuated joint with an effort limit")
+    })
 }
 
 /// The summary's torque statistics against the commanded torques of every sample, sorted
@@ -393,7 +406,12 @@ fn a_change_planned_after_a_step_is_the_change_told_while_that_step_is_under_way
     while a.summary().steps_completed < 14 {
         let (xa, xb) = (a.control(&mut wa).unwrap().unwrap(), b.control(&mut wb).unwrap().unwrap());
         assert_eq!((xa.t, xa.phase), (xb.t, xb.phase));
-        let d = xa.com.iter().zip(xb.com).chain(xa.tau.iter().flatten().zip(xb.tau.into_iter().flatten())).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let d = xa
+            .com
+            .iter()
+            .zip(xb.com)
+            .chain(xa.tau.iter().flatten().zip(xb.tau.into_iter().flatten()))
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
         worst = worst.max(d);
         if b.summary().steps_completed == 8 && told_at.is_none() {
             b.change_gait(GaitSpec::fast(), 4).unwrap();
@@ -484,7 +502,12 @@ fn a_walk_from_standing_changes_to_1_0_m_per_s_and_walks_20_steps_within_1_cm() 
     let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking(to, 20).unwrap().starting_from_standing().unwrap();
     let s = walk::run(&o).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
-    assert!(s.steps_completed >= 20 && s.double_stance_phases > s.steps_completed, "{} steps, {} double stances", s.steps_completed, s.double_stance_phases);
+    assert!(
+        s.steps_completed >= 20 && s.double_stance_phases > s.steps_completed,
+        "{} steps, {} double stances",
+        s.steps_completed,
+        s.double_stance_phases
+    );
     assert!(s.max_com_tracking_error_m < 0.01, "COM error {} m", s.max_com_tracking_error_m);
     assert!(s.max_torso_error_rad < 0.03, "torso error {} rad", s.max_torso_error_rad);
     let gait = s.slip_gait.unwrap();

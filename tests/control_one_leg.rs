@@ -22,7 +22,10 @@ fn check(stiction: Option<gaitlab::contact::Stiction>) {
     let o = WalkOptions { duration_s: 3.0, scenario, sample_every: 50, stiction, ..WalkOptions::default() };
     let s = walk::run(&o).unwrap();
     for x in &s.samples {
-        eprintln!("t {:.2} {:?} com ({:.4}, {:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}", x.t, x.phase, x.com[0], x.com[1], x.torso, x.loads[0], x.loads[1], x.tau);
+        eprintln!(
+            "t {:.2} {:?} com ({:.4}, {:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}",
+            x.t, x.phase, x.com[0], x.com[1], x.torso, x.loads[0], x.loads[1], x.tau
+        );
     }
     eprintln!("{}", serde_json::to_string_pretty(&s).unwrap());
     assert!(s.stop_reason.is_none(), "{:?}", s.stop_reason);

@@ -9,7 +9,10 @@ fn stands_two_seconds_with_com_held() {
     let o = WalkOptions { scenario: Scenario::Stand, duration_s: 2.0, sample_every: 100, ..WalkOptions::default() };
     let s = walk::run(&o).unwrap();
     for x in &s.samples {
-        eprintln!("t {:.2} com ({:.4}, {:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}", x.t, x.com[0], x.com[1], x.torso, x.loads[0], x.loads[1], x.tau);
+        eprintln!(
+            "t {:.2} com ({:.4}, {:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}",
+            x.t, x.com[0], x.com[1], x.torso, x.loads[0], x.loads[1], x.tau
+        );
     }
     eprintln!("{}", serde_json::to_string_pretty(&s).unwrap());
     assert!(s.stop_reason.is_none(), "{:?}", s.stop_reason);

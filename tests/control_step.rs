@@ -13,7 +13,10 @@ fn check(stiction: Option<gaitlab::contact::Stiction>) {
     assert!(matches!(o.scenario, Scenario::Step { step_length: 0.15, .. }));
     let s = walk::run(&o).unwrap();
     for x in &s.samples {
-        eprintln!("t {:.2} {:?} com ({:.4}, {:.4}) ref ({:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}", x.t, x.phase, x.com[0], x.com[1], x.com_ref[0], x.torso, x.loads[0], x.loads[1], x.tau);
+        eprintln!(
+            "t {:.2} {:?} com ({:.4}, {:.4}) ref ({:.4}) torso {:.4} loads {:.1} {:.1} tau {:.1?}",
+            x.t, x.phase, x.com[0], x.com[1], x.com_ref[0], x.torso, x.loads[0], x.loads[1], x.tau
+        );
     }
     eprintln!("{}", serde_json::to_string_pretty(&s).unwrap());
     assert!(s.stop_reason.is_none(), "{:?}", s.stop_reason);

@@ -49,10 +49,17 @@ fn the_hand_over_capture_cop_is_where_the_pendulum_comes_to_rest() {
     let pf = stop::handover_capture(s, th, G).unwrap();
     assert!(pf > instant, "the capture point runs on during the hand-over: {pf} vs {instant}");
     let (xt, vt) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| pf * blend(t / th));
-    assert!((stop::capture_point(xt, vt, w) - pf).abs() < 1e-5, "capture point {} after the hand-over, p_f {pf}", stop::capture_point(xt, vt, w));
+    assert!(
+        (stop::capture_point(xt, vt, w) - pf).abs() < 1e-5,
+        "capture point {} after the hand-over, p_f {pf}",
+        stop::capture_point(xt, vt, w)
+    );
     let (x, v) = pendulum(x0, s.vel[0], z, 1.5, 1e-6, |t| pf * blend(t / th));
     let settled = pf + (xt - pf) * (-w * (1.5 - th)).exp();
-    assert!((x - settled).abs() < 1e-3 && v.abs() < 0.02 && (x - pf).abs() < (xt - pf).abs() / 20.0, "after 1.5 s: x {x}, expected {settled} (p_f {pf}), v {v}");
+    assert!(
+        (x - settled).abs() < 1e-3 && v.abs() < 0.02 && (x - pf).abs() < (xt - pf).abs() / 20.0,
+        "after 1.5 s: x {x}, expected {settled} (p_f {pf}), v {v}"
+    );
     // Hand over to a COP 1 cm short of p_f, and the capture point is left ahead of it: the
     // body runs away.
     let (x, v) = pendulum(x0, s.vel[0], z, th, 1e-6, |t| (pf - 0.01) * blend(t / th));
@@ -87,7 +94,11 @@ fn the_stopping_fpe_accounts_for_the_hand_over() {
         &FpeOptions::default(),
     )
     .unwrap();
-    assert!((xt + after.step().unwrap().x - c).abs() < 1e-4, "FPE after the hand-over at {}, foot centre {c}", xt + after.step().unwrap().x);
+    assert!(
+        (xt + after.step().unwrap().x - c).abs() < 1e-4,
+        "FPE after the hand-over at {}, foot centre {c}",
+        xt + after.step().unwrap().x
+    );
     // Here the FPE's rigid-body step is a little shorter than the pendulum's capture point
     // (as at the default gait, 7 mm), and a body moving backwards steps back.
     assert!(c < stop::handover_capture(s, th, G).unwrap());
@@ -249,7 +260,11 @@ fn a_walk_started_from_standing_speeds_up_to_0_8_m_per_s_and_stops() {
     // 6 and 14 steps it is still settling then, at 2.7 and 1.1 cm/s).
     let to = GaitSpec { speed: 0.8, leg_angle: 0.35, ..GaitSpec::default() };
     let change = GaitChange { from: GaitSpec::default(), steps: 2 };
-    let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }.walking_and_stopping(to, 10).unwrap().starting_from_standing().unwrap();
+    let o = WalkOptions { gait_change: Some(change), ..WalkOptions::default() }
+        .walking_and_stopping(to, 10)
+        .unwrap()
+        .starting_from_standing()
+        .unwrap();
     let s = walk::run(&o).unwrap();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     assert_eq!(s.steps_completed, 10);

@@ -74,7 +74,11 @@ fn free_flight_conserves_momentum_with_internal_torques() {
         dhc = dhc.max((d.whole_body(&q, &v).unwrap().angular_momentum_com - hc0).norm());
         moved = moved.max((d.center_of_mass(&q).unwrap() - c0 - p0 * (k as f64 + 1.0) * h / d.total_mass()).norm());
     }
-    eprintln!("free flight 1 s: |ΔP| {dp:.2e} (|P| {:.2}), |ΔH_o| {dh:.2e} (|H| {:.2}), |ΔH_com| {dhc:.2e}, COM off its straight line {moved:.2e} m", p0.norm(), h0.norm());
+    eprintln!(
+        "free flight 1 s: |ΔP| {dp:.2e} (|P| {:.2}), |ΔH_o| {dh:.2e} (|H| {:.2}), |ΔH_com| {dhc:.2e}, COM off its straight line {moved:.2e} m",
+        p0.norm(),
+        h0.norm()
+    );
     assert!(dp < 1e-9 * (1.0 + p0.norm()));
     assert!(dh < 1e-7 * (1.0 + h0.norm()));
     assert!(dhc < 1e-7 * (1.0 + hc0.norm()));

@@ -4,7 +4,7 @@
 #[path = "dynamics_support/mod.rs"]
 mod support;
 
-use gaitlab::dynamics::{planar_axes, Dynamics, DynamicsError, JointType};
+use gaitlab::dynamics::{Dynamics, DynamicsError, JointType, planar_axes};
 use nalgebra::{DVector, Point3, UnitQuaternion, Vector3};
 use support::*;
 

@@ -151,10 +151,9 @@ fn gravity_forces_are_the_gradient_of_potential_energy() {
 #[test]
 fn velocity_terms_match_lagrange_equations_where_v_is_qdot() {
     // C − G = Ṁ v − ½ ∂(vᵀ M v)/∂q, by finite differences of M (coordinates with v = q̇).
-    for (name, d) in [
-        ("double_pendulum_3d", Dynamics::new(&double_pendulum_3d(0.0)).unwrap()),
-        ("biped7", Dynamics::new(&biped7()).unwrap()),
-    ] {
+    for (name, d) in
+        [("double_pendulum_3d", Dynamics::new(&double_pendulum_3d(0.0)).unwrap()), ("biped7", Dynamics::new(&biped7()).unwrap())]
+    {
         let (q, v) = random_state(&d, 51, 2.0);
         let h = 1e-6;
         let mdot_v = (d.mass_matrix(&(&q + &v * h)).unwrap() - d.mass_matrix(&(&q - &v * h)).unwrap()) * &v / (2.0 * h);
@@ -175,7 +174,12 @@ fn forward_and_inverse_dynamics_are_inverse() {
     for (name, d) in all_models() {
         let (q, v) = random_state(&d, 61, 1.0);
         let tau = Rng::new(62).vec(d.nv(), 5.0);
-        let w = [ExternalWrench { body: d.num_bodies() - 1, force: Vector3::new(3.0, -2.0, 8.0), torque: Vector3::new(0.2, 0.1, -0.3), point: Point3::new(0.3, 0.1, 0.5) }];
+        let w = [ExternalWrench {
+            body: d.num_bodies() - 1,
+            force: Vector3::new(3.0, -2.0, 8.0),
+            torque: Vector3::new(0.2, 0.1, -0.3),
+            point: Point3::new(0.3, 0.1, 0.5),
+        }];
         let a = d.forward_dynamics(&q, &v, &tau, &w).unwrap();
         let back = d.inverse_dynamics(&q, &v, &a, &w).unwrap();
         assert!((back - &tau).amax() < 1e-9, "{name}");

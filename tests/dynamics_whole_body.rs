@@ -5,8 +5,8 @@
 mod support;
 
 use gaitlab::dynamics::{
-    angular_momentum_about, kinetic_energy, planar_average_angular_speed, planar_inertia_about_com, potential_energy,
-    Dynamics, DynamicsError, SegmentState, WholeBody,
+    Dynamics, DynamicsError, SegmentState, WholeBody, angular_momentum_about, kinetic_energy, planar_average_angular_speed,
+    planar_inertia_about_com, potential_energy,
 };
 use nalgebra::{DVector, Matrix3, Point3, Vector3};
 use support::*;

@@ -14,10 +14,13 @@ fn table() -> Vec<[f64; 3]> {
     let header: Vec<&str> = lines.next().unwrap().split('\t').map(str::trim).collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (t, l, r) = (col("time"), col("ground_force_l_vy"), col("ground_force_r_vy"));
-    lines.filter(|l| !l.trim().is_empty()).map(|line| {
-        let cells: Vec<f64> = line.split('\t').filter(|c| !c.trim().is_empty()).map(|c| c.trim().parse().unwrap()).collect();
-        [cells[t], cells[l], cells[r]]
-    }).collect()
+    lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|line| {
+            let cells: Vec<f64> = line.split('\t').filter(|c| !c.trim().is_empty()).map(|c| c.trim().parse().unwrap()).collect();
+            [cells[t], cells[l], cells[r]]
+        })
+        .collect()
 }
 
 #[test]
@@ -56,10 +59,19 @@ fn the_measured_half_cycle_is_one_stance_with_two_humps() {
 fn analytic_walk(w: f64) -> (Vec<f64>, Vec<f64>) {
     let bump = |s: f64| (std::f64::consts::PI * s).sin() + 0.3 * (3.0 * std::f64::consts::PI * s).sin();
     let t: Vec<f64> = (0..3000).map(|i| i as f64 * 1e-3).collect();
-    let f = t.iter().map(|&t| {
-        let stance = |t0: f64| ((t - t0) / 0.7).clamp(0.0, 1.0);
-        if (0.5..1.2).contains(&t) { w * bump(stance(0.5)) } else if (1.9..2.6).contains(&t) { w * bump(stance(1.9)) } else { 0.0 }
-    }).collect();
+    let f = t
+        .iter()
+        .map(|&t| {
+            let stance = |t0: f64| ((t - t0) / 0.7).clamp(0.0, 1.0);
+            if (0.5..1.2).contains(&t) {
+                w * bump(stance(0.5))
+            } else if (1.9..2.6).contains(&t) {
+                w * bump(stance(1.9))
+            } else {
+                0.0
+            }
+        })
+        .collect();
     (t, f)
 }
 
@@ -117,7 +129,11 @@ fn bad_grf_files_are_refused_by_name_line_and_column() {
     let cases = [
         ("no_header.sto", "time\tground_force_r_vy\n0\t1\n".to_string(), vec!["no_header.sto", "endheader"]),
         ("no_column.sto", "endheader\ntime\tground_force_r_vy\n0\t1\n".to_string(), vec!["no_column.sto", "ground_force_l_vy"]),
-        ("bad_number.sto", format!("{header}0\t1\t2\n0.01\tx\t2\n0.02\t1\t2\n"), vec!["bad_number.sto", "line 5", "ground_force_r_vy", "`x`"]),
+        (
+            "bad_number.sto",
+            format!("{header}0\t1\t2\n0.01\tx\t2\n0.02\t1\t2\n"),
+            vec!["bad_number.sto", "line 5", "ground_force_r_vy", "`x`"],
+        ),
         ("backwards.sto", format!("{header}0\t1\t2\n0.02\t1\t2\n0.01\t1\t2\n"), vec!["backwards.sto", "line 6", "does not increase"]),
     ];
     for (name, text, expect) in cases {

@@ -29,8 +29,7 @@ impl Rng {
     }
 }
 
-const HOSTILE_NUMBERS: [&str; 14] =
-    ["1e308", "-1e308", "nan", "inf", "-inf", "0", "-0", "1e-320", "", "abc", "1e6", "-1", "3 4", "0x10"];
+const HOSTILE_NUMBERS: [&str; 14] = ["1e308", "-1e308", "nan", "inf", "-inf", "0", "-0", "1e-320", "", "abc", "1e6", "-1", "3 4", "0x10"];
 
 /// Spans of the numbers in `text` (runs of digits, signs, points and exponents).
 fn numbers(text: &str) -> Vec<(usize, usize)> {

@@ -24,7 +24,9 @@ fn link(name: &str) -> String {
 }
 
 fn joint(name: &str, kind: &str, parent: &str, child: &str) -> String {
-    format!("<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>")
+    format!(
+        "<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"
+    )
 }
 
 fn robot(body: &str) -> String {
@@ -42,7 +44,10 @@ fn malformed_xml() {
 #[test]
 fn missing_parent_and_child_links() {
     let (e, msg) = err(&robot(&format!("{}{}", link("a"), joint("j", "revolute", "ghost", "a"))));
-    assert!(matches!(e, ModelError::MissingLink { ref role, ref link, ref joint, .. } if role == "parent" && link == "ghost" && joint == "j"), "{msg}");
+    assert!(
+        matches!(e, ModelError::MissingLink { ref role, ref link, ref joint, .. } if role == "parent" && link == "ghost" && joint == "j"),
+        "{msg}"
+    );
     assert!(msg.contains("'ghost'") && msg.contains("'j'"));
     let (e, _) = err(&robot(&format!("{}{}", link("a"), joint("j", "revolute", "a", "nobody"))));
     assert!(matches!(e, ModelError::MissingLink { ref role, ref link, .. } if role == "child" && link == "nobody"));
@@ -51,7 +56,15 @@ fn missing_parent_and_child_links() {
 #[test]
 fn cycles() {
     // Every link has a parent: no root at all.
-    let body = format!("{}{}{}{}{}{}", link("a"), link("b"), link("c"), joint("ab", "revolute", "a", "b"), joint("bc", "revolute", "b", "c"), joint("ca", "revolute", "c", "a"));
+    let body = format!(
+        "{}{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("ab", "revolute", "a", "b"),
+        joint("bc", "revolute", "b", "c"),
+        joint("ca", "revolute", "c", "a")
+    );
     let (e, msg) = err(&robot(&body));
     assert!(matches!(e, ModelError::Cycle { ref links, .. } if links.len() == 3), "{msg}");
     // A root plus a detached loop.
@@ -88,7 +101,13 @@ fn bad_masses() {
     let (e, msg) = err_with(&robot(&body), &LoadOptions { weld_massless_leaves: false, ..opts() });
     assert!(matches!(e, ModelError::MasslessMovingLink { ref link, ref joint, .. } if link == "tip" && joint == "j"), "{msg}");
     // A massless intermediate link is fine: its child has mass.
-    let body = format!("{}<link name=\"mid\"/>{}{}{}", link("a"), link("c"), joint("j1", "revolute", "a", "mid"), joint("j2", "revolute", "mid", "c"));
+    let body = format!(
+        "{}<link name=\"mid\"/>{}{}{}",
+        link("a"),
+        link("c"),
+        joint("j1", "revolute", "a", "mid"),
+        joint("j2", "revolute", "mid", "c")
+    );
     let m = load_str(&robot(&body), &opts()).unwrap();
     assert_eq!(m.bodies.len(), 3);
     // An entirely massless robot.
@@ -99,7 +118,10 @@ fn bad_masses() {
 #[test]
 fn bad_inertias() {
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="1"/><inertia ixx="-0.1" iyy="1" izz="1"/></inertial></link>"#));
-    assert!(matches!(e, ModelError::BadInertia { ref link, ref reason, .. } if link == "a" && reason.contains("positive definite")), "{msg}");
+    assert!(
+        matches!(e, ModelError::BadInertia { ref link, ref reason, .. } if link == "a" && reason.contains("positive definite")),
+        "{msg}"
+    );
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="3"/></inertial></link>"#));
     assert!(matches!(e, ModelError::BadInertia { ref reason, .. } if reason.contains("triangle")), "{msg}");
     // Off-diagonal terms so large the tensor is indefinite.
@@ -120,24 +142,47 @@ fn unsupported_joint_type() {
 #[test]
 fn bad_values_name_element_and_value() {
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="heavy"/></inertial></link>"#));
-    assert!(matches!(e, ModelError::InvalidValue { ref element, ref value, .. } if element.contains("link 'a'") && element.contains("mass") && value == "heavy"), "{msg}");
+    assert!(
+        matches!(e, ModelError::InvalidValue { ref element, ref value, .. } if element.contains("link 'a'") && element.contains("mass") && value == "heavy"),
+        "{msg}"
+    );
     let (e, _) = err(&robot(r#"<link name="a"><inertial><mass value="NaN"/></inertial></link>"#));
     assert!(matches!(e, ModelError::InvalidValue { .. }));
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass/></inertial></link>"#));
     assert!(matches!(e, ModelError::MissingAttribute { ref attribute, .. } if attribute == "value"), "{msg}");
-    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"inf\" upper=\"1\"/></joint>", link("a"), link("b"))));
-    assert!(matches!(e, ModelError::InvalidValue { ref element, ref attribute, .. } if element == "joint 'j' > limit" && attribute == "lower"));
-    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 2\"/></joint>", link("a"), link("b"))));
+    let (e, _) = err(&robot(&format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"inf\" upper=\"1\"/></joint>",
+        link("a"),
+        link("b")
+    )));
+    assert!(
+        matches!(e, ModelError::InvalidValue { ref element, ref attribute, .. } if element == "joint 'j' > limit" && attribute == "lower")
+    );
+    let (e, _) = err(&robot(&format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 2\"/></joint>",
+        link("a"),
+        link("b")
+    )));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"));
     let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/></joint>", link("a"), link("b"))));
     assert!(matches!(e, ModelError::MissingElement { ref child, .. } if child == "child"));
     let (e, _) = err(&robot(&format!("{}{}", link("a"), link("a"))));
     assert!(matches!(e, ModelError::Duplicate { ref name, .. } if name == "a"));
-    let (e, _) = err(&robot(r#"<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial><collision><geometry><sphere radius="-1"/></geometry></collision></link>"#));
+    let (e, _) = err(&robot(
+        r#"<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial><collision><geometry><sphere radius="-1"/></geometry></collision></link>"#,
+    ));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "radius"));
-    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit effort=\"-5\" velocity=\"1\"/></joint>", link("a"), link("b"))));
+    let (e, _) = err(&robot(&format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit effort=\"-5\" velocity=\"1\"/></joint>",
+        link("a"),
+        link("b")
+    )));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "effort"));
-    let (e, _) = err(&robot(&format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><mimic joint=\"nope\"/></joint>", link("a"), link("b"))));
+    let (e, _) = err(&robot(&format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><mimic joint=\"nope\"/></joint>",
+        link("a"),
+        link("b")
+    )));
     assert!(matches!(e, ModelError::InvalidValue { ref value, .. } if value == "nope"));
     let (e, _) = err("<robot name=\"r\"></robot>");
     assert!(matches!(e, ModelError::Empty { .. }));
@@ -168,7 +213,11 @@ fn start_pose_is_checked() {
 #[test]
 fn real_world_quirks_load_with_a_warning() {
     // Zero mass with an inertia (a foot frame): a massless body has no rotational inertia.
-    let body = format!("{}<link name=\"frame\"><inertial><mass value=\"0\"/><inertia ixx=\"1e-3\" iyy=\"1e-3\" izz=\"1e-3\"/></inertial></link>{}", link("a"), joint("j", "fixed", "a", "frame"));
+    let body = format!(
+        "{}<link name=\"frame\"><inertial><mass value=\"0\"/><inertia ixx=\"1e-3\" iyy=\"1e-3\" izz=\"1e-3\"/></inertial></link>{}",
+        link("a"),
+        joint("j", "fixed", "a", "frame")
+    );
     let m = load_str(&robot(&body), &opts()).unwrap();
     assert_eq!(m.bodies[0].inertia.inertia_com, load_str(&robot(&link("a")), &opts()).unwrap().bodies[0].inertia.inertia_com);
     assert!(m.warnings.iter().any(|w| w.contains("'frame'") && w.contains("zero mass")), "{:?}", m.warnings);
@@ -178,7 +227,11 @@ fn real_world_quirks_load_with_a_warning() {
     assert_eq!(m.bodies[0].inertia.inertia_com, nalgebra::Matrix3::zeros());
     assert!(m.warnings.iter().any(|w| w.contains("rounding")), "{:?}", m.warnings);
     // pybullet's lower > upper: no limit.
-    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\" effort=\"5\"/></joint>", link("a"), link("b"));
+    let body = format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\" effort=\"5\"/></joint>",
+        link("a"),
+        link("b")
+    );
     let m = load_str(&robot(&body), &opts()).unwrap();
     assert_eq!(m.bodies[1].joint.limits, None);
     assert_eq!(m.bodies[1].joint.effort, Some(5.0));
@@ -191,18 +244,32 @@ fn overflowing_values_are_refused_at_load() {
     let (e, msg) = err(&robot(r#"<link name="a"><inertial><mass value="1e308"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, ref value, .. } if attribute == "value" && value == "1e308"), "{msg}");
     assert!(msg.contains("link 'a' > inertial > mass"), "{msg}");
-    let (e, msg) = err(&robot(r#"<link name="a"><inertial><origin xyz="1e308 0 0"/><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#));
+    let (e, msg) = err(&robot(
+        r#"<link name="a"><inertial><origin xyz="1e308 0 0"/><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>"#,
+    ));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"), "{msg}");
     for bound in ["1e308", "inf", "-inf"] {
-        let body = format!("{}{}<joint name=\"j\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"{bound}\" effort=\"1\" velocity=\"1\"/></joint>", link("a"), link("b"));
+        let body = format!(
+            "{}{}<joint name=\"j\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"-1\" upper=\"{bound}\" effort=\"1\" velocity=\"1\"/></joint>",
+            link("a"),
+            link("b")
+        );
         let (e, msg) = err(&robot(&body));
         assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "upper"), "{bound}: {msg}");
     }
     // A huge axis is a direction: normalised without overflow.
-    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1e300 1e300 1e300\"/></joint>", link("a"), link("b"));
+    let body = format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1e300 1e300 1e300\"/></joint>",
+        link("a"),
+        link("b")
+    );
     let (e, msg) = err(&robot(&body));
     assert!(matches!(e, ModelError::InvalidValue { ref attribute, .. } if attribute == "xyz"), "{msg}");
-    let body = format!("{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"3e5 3e5 3e5\"/></joint>", link("a"), link("b"));
+    let body = format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"3e5 3e5 3e5\"/></joint>",
+        link("a"),
+        link("b")
+    );
     let m = load_str(&robot(&body), &opts()).unwrap();
     let JointKind::Revolute { axis } = &m.bodies[1].joint.kind else { panic!() };
     assert!((axis.into_inner() - nalgebra::Vector3::repeat(1.0 / 3f64.sqrt())).norm() < 1e-12);

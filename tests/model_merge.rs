@@ -61,10 +61,9 @@ fn merged_body_has_the_momentum_of_its_links() {
 
     // Rigid motion with angular velocity w and origin velocity v: the linear and angular
     // momentum about the arm origin, link by link, must equal the merged body's.
-    for (w, v) in [
-        (Vector3::new(0.3, -1.2, 0.8), Vector3::new(0.5, 0.1, -0.2)),
-        (Vector3::new(-2.0, 0.4, 0.1), Vector3::new(0.0, -1.0, 0.7)),
-    ] {
+    for (w, v) in
+        [(Vector3::new(0.3, -1.2, 0.8), Vector3::new(0.5, 0.1, -0.2)), (Vector3::new(-2.0, 0.4, 0.1), Vector3::new(0.0, -1.0, 0.7))]
+    {
         let mut p_links = Vector3::zeros();
         let mut h_links = Vector3::zeros();
         for (mass, frame, i_local) in &links {

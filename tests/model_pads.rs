@@ -43,7 +43,10 @@ fn pad_declarations() {
     let heel = pad("pad_heel");
     assert_eq!(heel.radius, 0.04);
     assert_eq!(heel.center, Point3::new(-0.05, 0.0, -0.04));
-    assert_eq!((heel.stiffness, heel.damping, heel.mu_static, heel.mu_dynamic, heel.v_static, heel.v_dynamic), (3.72e7, 0.0648, 0.6, 0.5, 0.005, 0.01));
+    assert_eq!(
+        (heel.stiffness, heel.damping, heel.mu_static, heel.mu_dynamic, heel.v_static, heel.v_dynamic),
+        (3.72e7, 0.0648, 0.6, 0.5, 0.005, 0.01)
+    );
     // Named by the extension: forefoot preset, with overrides.
     let toe = pad("toe");
     assert_eq!((toe.stiffness, toe.damping, toe.mu_static, toe.mu_dynamic), (5e8, 4.12e-3, 0.9, 0.5));
@@ -62,7 +65,10 @@ fn pad_declarations() {
     assert_eq!(foot.shapes[0].name.as_deref(), Some("sole"));
     // Joint extras.
     let j = &foot.joint;
-    assert_eq!((j.damping, j.friction, j.stiffness, j.effort, j.velocity, j.limits), (0.5, 0.1, 20.0, Some(150.0), Some(10.0), Some((-0.8, 0.5))));
+    assert_eq!(
+        (j.damping, j.friction, j.stiffness, j.effort, j.velocity, j.limits),
+        (0.5, 0.1, 20.0, Some(150.0), Some(10.0), Some((-0.8, 0.5)))
+    );
     // A standard reader (urdf-rs) still parses the file and sees the pad spheres.
     let robot = urdf_rs::read_from_string(&base(FOOT, FOOT_JOINTS)).unwrap();
     let f = robot.links.iter().find(|l| l.name == "foot").unwrap();
@@ -93,7 +99,8 @@ fn bad_pads_are_errors() {
     ];
     for (k, l) in bad.iter().enumerate() {
         let text = base(l, r#"<joint name="j" type="fixed"><parent link="leg"/><child link="f"/></joint>"#);
-        let e = load_str(&text, &LoadOptions { source_name: Some("pads.urdf".into()), ..LoadOptions::default() }).expect_err(&format!("case {k}"));
+        let e = load_str(&text, &LoadOptions { source_name: Some("pads.urdf".into()), ..LoadOptions::default() })
+            .expect_err(&format!("case {k}"));
         assert!(matches!(e, ModelError::InvalidValue { ref element, .. } if element.contains("link 'f'")), "case {k}: {e}");
     }
 }
@@ -118,7 +125,10 @@ fn meshes_resolve_through_search_paths_and_missing_ones_are_skipped() {
     std::fs::create_dir_all(&meshes).unwrap();
     // A unit tetrahedron, ASCII STL and OBJ.
     let tri = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
-        format!("facet normal 0 0 0\nouter loop\nvertex {} {} {}\nvertex {} {} {}\nvertex {} {} {}\nendloop\nendfacet\n", a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2])
+        format!(
+            "facet normal 0 0 0\nouter loop\nvertex {} {} {}\nvertex {} {} {}\nvertex {} {} {}\nendloop\nendfacet\n",
+            a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]
+        )
     };
     let (o, x, y, z) = ([0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
     let stl = format!("solid t\n{}{}{}{}endsolid t\n", tri(o, y, x), tri(o, x, z), tri(o, z, y), tri(x, y, z));
@@ -148,7 +158,9 @@ fn meshes_resolve_through_search_paths_and_missing_ones_are_skipped() {
 
 #[test]
 fn other_joint_kinds_and_mimic() {
-    let l = |n: &str| format!("<link name=\"{n}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>");
+    let l = |n: &str| {
+        format!("<link name=\"{n}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>")
+    };
     let text = format!(
         r#"<robot name="k">{}{}{}{}{}{}
         <joint name="ball" type="spherical"><parent link="a"/><child link="b"/></joint>
@@ -157,7 +169,12 @@ fn other_joint_kinds_and_mimic() {
         <joint name="spin" type="continuous"><parent link="d"/><child link="e"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="3" velocity="1"/></joint>
         <joint name="follow" type="prismatic"><parent link="e"/><child link="f"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="5" velocity="1"/><mimic joint="spin" multiplier="0.5" offset="0.01"/></joint>
         </robot>"#,
-        l("a"), l("b"), l("c"), l("d"), l("e"), l("f")
+        l("a"),
+        l("b"),
+        l("c"),
+        l("d"),
+        l("e"),
+        l("f")
     );
     let m = load_str(&text, &LoadOptions::default()).unwrap();
     let kinds: Vec<usize> = m.bodies.iter().map(|b| b.joint.kind.dofs()).collect();

@@ -62,12 +62,8 @@ fn independent(robot: &urdf_rs::Robot) -> (f64, Point3<f64>, Matrix3<f64>) {
 fn merged(model: &Model) -> (f64, Point3<f64>, Matrix3<f64>) {
     let poses = zero_poses(model);
     let root_inv = poses[0].inverse();
-    let parts: Vec<SpatialInertia> = model
-        .bodies
-        .iter()
-        .zip(&poses)
-        .map(|(b, p)| mass::transform_inertia(&(root_inv * p), &b.inertia))
-        .collect();
+    let parts: Vec<SpatialInertia> =
+        model.bodies.iter().zip(&poses).map(|(b, p)| mass::transform_inertia(&(root_inv * p), &b.inertia)).collect();
     let all = mass::combine(&parts);
     (all.mass, all.com, all.inertia_com)
 }
@@ -108,10 +104,7 @@ fn unitree_h1_counts_mass_and_merging() {
 
 #[test]
 fn atlas_counts_mass_merging_and_point_pads() {
-    let opts = LoadOptions {
-        points_to_pads: Some(PointPadRule { radius: 0.01, ..PointPadRule::default() }),
-        ..LoadOptions::default()
-    };
+    let opts = LoadOptions { points_to_pads: Some(PointPadRule { radius: 0.01, ..PointPadRule::default() }), ..LoadOptions::default() };
     let m = load("atlas_minimal_contact.urdf", &opts);
     // README: 60 links (17 massless), 30 revolute + 29 fixed joints, 175.1 kg.
     assert_eq!(m.bodies.len(), 60 - 29);
@@ -190,7 +183,11 @@ fn planar_check_names_the_first_out_of_plane_joint() {
 #[test]
 fn h1_foot_boxes_become_corner_pads() {
     let opts = LoadOptions {
-        boxes_to_pads: Some(BoxPadRule { links: vec!["left_ankle_link".into(), "right_ankle_link".into()], radius: 0.005, params: PadParams::HEEL }),
+        boxes_to_pads: Some(BoxPadRule {
+            links: vec!["left_ankle_link".into(), "right_ankle_link".into()],
+            radius: 0.005,
+            params: PadParams::HEEL,
+        }),
         ..LoadOptions::default()
     };
     let m = load("unitree_h1.urdf", &opts);

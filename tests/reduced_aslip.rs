@@ -37,7 +37,8 @@ fn embedding_forces_equal_slip_forces_in_both_phases() {
     // torso must equal the SLIP spring forces and the net moment about the COM
     // must be J ν.
     let (ap, lc) = setup();
-    let tr = aslip::simulate(&ap, &lc.initial_state(), AslipOffset { theta: 0.05, omega: -0.3, ..AslipOffset::ZERO }, Stop::MidStances(2)).unwrap();
+    let tr = aslip::simulate(&ap, &lc.initial_state(), AslipOffset { theta: 0.05, omega: -0.3, ..AslipOffset::ZERO }, Stop::MidStances(2))
+        .unwrap();
     let mut checked = [0, 0];
     for i in 1..200 {
         let t = tr.t_end() * i as f64 / 200.0;

@@ -81,7 +81,14 @@ fn check_posture(lp: &LaslipParams, modes: [LegMode; 2], r: &[f64], a: &[f64], t
     }
     let m = s.mass;
     let pd = |k: usize| lp.aslip.com_kp * (r[k] - a[k]) + lp.aslip.com_kd * (r[k + 2] - a[k + 2]);
-    let n_unknown: usize = modes.iter().map(|m| match m.state { LegState::S => 0, LegState::F => 3, _ => 2 }).sum();
+    let n_unknown: usize = modes
+        .iter()
+        .map(|m| match m.state {
+            LegState::S => 0,
+            LegState::F => 3,
+            _ => 2,
+        })
+        .sum();
     let (px, py) = if n_unknown >= 4 { (pd(0), pd(1)) } else { (0.0, 0.0) };
     assert!((f[0] - m * (acc_s[0] + px)).abs() < 1e-8, "Fx {modes:?}");
     if track_y {

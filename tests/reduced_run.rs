@@ -9,8 +9,17 @@ fn run_summary_has_exactly_the_cli_keys() {
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|s| s.as_str()).collect();
     keys.sort();
     let mut want = vec![
-        "steps_completed", "limit_cycle_residual", "energy_drift_rel", "vertical_grf_humps", "mean_vertical_grf_over_weight",
-        "max_com_error_m", "max_torso_error_rad", "step_length_m", "period_s", "speed_mps", "floquet_multipliers",
+        "steps_completed",
+        "limit_cycle_residual",
+        "energy_drift_rel",
+        "vertical_grf_humps",
+        "mean_vertical_grf_over_weight",
+        "max_com_error_m",
+        "max_torso_error_rad",
+        "step_length_m",
+        "period_s",
+        "speed_mps",
+        "floquet_multipliers",
     ];
     want.sort();
     assert_eq!(keys, want);

@@ -82,7 +82,8 @@ fn left_and_right_steps_are_symmetric() {
     let st0 = lo0[1] - td0[0];
     assert!((st1 - st0).abs() < 1e-8, "stance durations {st0} {st1}");
     // Foot spacing equals the step length on both sides.
-    let feet: Vec<f64> = traj.phases.iter().filter(|p| p.contact == [true, true]).map(|p| p.segment.y_end[4] - p.segment.y_end[5]).collect();
+    let feet: Vec<f64> =
+        traj.phases.iter().filter(|p| p.contact == [true, true]).map(|p| p.segment.y_end[4] - p.segment.y_end[5]).collect();
     assert!(feet.len() >= 4);
     for f in &feet {
         assert!((f.abs() - lc.step_length).abs() < 1e-8);

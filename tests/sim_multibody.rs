@@ -74,8 +74,8 @@ fn pose_error(dim: usize, a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
     if dim == 2 {
         let (ta, tb) = (a.translation.vector, b.translation.vector);
         let pitch = |r: &UnitQuaternion<f64>| r.scaled_axis().y;
-        let dp = (pitch(&a.rotation) - pitch(&b.rotation) + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-            - std::f64::consts::PI;
+        let dp =
+            (pitch(&a.rotation) - pitch(&b.rotation) + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
         (ta.x - tb.x).abs() + (ta.z - tb.z).abs() + dp.abs()
     } else {
         (a.translation.vector - b.translation.vector).norm() + a.rotation.angle_to(&b.rotation)
@@ -169,10 +169,8 @@ macro_rules! in_both_dims {
 #[test]
 fn every_urdf_spawns_in_3d_in_its_start_pose() {
     use gaitlab::sim::dim3 as sim;
-    let mut files: Vec<String> = ["unitree_h1.urdf", "atlas_minimal_contact.urdf", "compass_gait.urdf"]
-        .iter()
-        .map(|f| format!("{REAL_WORLD}/{f}"))
-        .collect();
+    let mut files: Vec<String> =
+        ["unitree_h1.urdf", "atlas_minimal_contact.urdf", "compass_gait.urdf"].iter().map(|f| format!("{REAL_WORLD}/{f}")).collect();
     for f in ["peasgood7.urdf", "sagittal11.urdf", "humanoid3d.urdf"] {
         files.push(format!("{}/{f}", urdf_dir()));
     }
@@ -192,11 +190,9 @@ fn every_urdf_spawns_in_3d_in_its_start_pose() {
 #[test]
 fn planar_models_spawn_in_2d_and_unitree_h1_names_an_out_of_plane_joint() {
     use gaitlab::sim::dim2 as sim;
-    for path in [
-        format!("{}/sagittal11.urdf", urdf_dir()),
-        format!("{}/peasgood7.urdf", urdf_dir()),
-        format!("{REAL_WORLD}/compass_gait.urdf"),
-    ] {
+    for path in
+        [format!("{}/sagittal11.urdf", urdf_dir()), format!("{}/peasgood7.urdf", urdf_dir()), format!("{REAL_WORLD}/compass_gait.urdf")]
+    {
         let model = load(&path);
         let start = busy_start(&model, Isometry3::identity());
         let mut world = sim::World::new(1e-3).unwrap();

@@ -89,10 +89,7 @@ fn capture_point_after_a_forward_push_is_eq_7_50() {
             tel.capture_point.x
         );
         // Front edge of the feet from the pad geometry.
-        let front = (0..2)
-            .flat_map(|i| h.pad_centers(&k1, i))
-            .map(|p| p.x)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let front = (0..2).flat_map(|i| h.pad_centers(&k1, i)).map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
         assert_eq!(predicted > front, !tel.capture_distance.is_sign_negative(), "{ns} N s: front {front}, cp {predicted}");
         if ns > 20.0 {
             assert!(tel.step_needed, "40 N s forward must call for a step: {tel:?}");

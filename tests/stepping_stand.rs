@@ -40,7 +40,12 @@ fn stands_three_seconds_with_its_weight_on_the_pads() {
     }
     let tel = last.unwrap();
     let n = n as f64;
-    eprintln!("drift {max_drift:.2e} m, pads/mg {:.4}, loads {:.0}/{:.0} N, torque ratio {max_torque_ratio:.3}", fz_sum / n / mg, load_l / n, load_r / n);
+    eprintln!(
+        "drift {max_drift:.2e} m, pads/mg {:.4}, loads {:.0}/{:.0} N, torque ratio {max_torque_ratio:.3}",
+        fz_sum / n / mg,
+        load_l / n,
+        load_r / n
+    );
     // COM drift over the last two seconds: below 2 mm.
     assert!(max_drift < 2e-3, "COM drifted {max_drift} m between 1 s and 3 s");
     // The pads carry the body weight (time average over the last 0.5 s), within 1 %.

@@ -47,13 +47,7 @@ pub fn error_budget(s: &Sensitivities, d: &AssumptionChanges) -> Result<ErrorBud
     let a_j = s.inertia * d.inertia;
     let a_tv = s.energy * d.energy;
     let a_hp = s.angular_momentum * d.angular_momentum;
-    Ok(ErrorBudget {
-        a_l,
-        a_j,
-        a_tv,
-        a_hp,
-        a_mse: (a_l * a_l + a_j * a_j + a_tv * a_tv + a_hp * a_hp).sqrt(),
-    })
+    Ok(ErrorBudget { a_l, a_j, a_tv, a_hp, a_mse: (a_l * a_l + a_j * a_j + a_tv * a_tv + a_hp * a_hp).sqrt() })
 }
 
 fn check_series(name: &str, samples: &[f64]) -> Result<()> {
@@ -79,24 +73,14 @@ pub fn range_change(samples: &[f64]) -> Result<f64> {
 pub fn change_from_onset(samples: &[f64]) -> Result<f64> {
     check_series("samples", samples)?;
     let h0 = samples[0];
-    Ok(samples
-        .iter()
-        .map(|x| x - h0)
-        .fold(0.0, |best, d| if d.abs() > best.abs() { d } else { best }))
+    Ok(samples.iter().map(|x| x - h0).fold(0.0, |best, d| if d.abs() > best.abs() { d } else { best }))
 }
 
 /// Orbital energy of the linear inverted pendulum, Eq. 7.61:
 /// `E = ½ |v_h|² − g/(2 z) |r_s,h|²`, with `r_s = r_COM − r_COP` (7.54) split along the unit
 /// `up` into height `z` and horizontal part `r_s,h`; `v_h` is the horizontal COM velocity.
 /// Pass `direction = Some(û)` to use only the components along `û` (the projection plane).
-pub fn orbital_energy(
-    com: &V3,
-    com_velocity: &V3,
-    cop: &V3,
-    up: &V3,
-    gravity: f64,
-    direction: Option<&V3>,
-) -> Result<f64> {
+pub fn orbital_energy(com: &V3, com_velocity: &V3, cop: &V3, up: &V3, gravity: f64, direction: Option<&V3>) -> Result<f64> {
     check_positive("gravity", gravity)?;
     let k = unit("up", up)?;
     let rs = com - cop;
@@ -119,9 +103,7 @@ pub fn orbital_energy_change(e_heel_strike: f64, e_mid_step: f64) -> Result<f64>
     check_finite("E_orb at heel strike", e_heel_strike)?;
     check_finite("E_orb at mid-step", e_mid_step)?;
     if e_heel_strike == 0.0 {
-        return Err(BalanceError::ZeroDenominator {
-            name: "E_orb at heel strike".into(),
-        });
+        return Err(BalanceError::ZeroDenominator { name: "E_orb at heel strike".into() });
     }
     Ok((e_mid_step - e_heel_strike) / e_heel_strike)
 }
@@ -164,33 +146,21 @@ pub fn leg_stiffness(sample: &LegSample, rest_length: f64) -> Option<f64> {
 /// Leg stiffness over a stance; `L_0` is the largest leg length observed (Sec. 7.5).
 pub fn leg_stiffness_series(samples: &[LegSample]) -> Result<LegStiffness> {
     if samples.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "leg samples".into(),
-        });
+        return Err(BalanceError::Empty { name: "leg samples".into() });
     }
     for (i, s) in samples.iter().enumerate() {
         super::check_vec(&format!("samples[{i}].com"), &s.com)?;
         super::check_vec(&format!("samples[{i}].cop"), &s.cop)?;
         super::check_vec(&format!("samples[{i}].grf"), &s.grf)?;
     }
-    let l0 = samples
-        .iter()
-        .map(|s| (s.com - s.cop).norm())
-        .fold(0.0, f64::max);
+    let l0 = samples.iter().map(|s| (s.com - s.cop).norm()).fold(0.0, f64::max);
     let k: Vec<Option<f64>> = samples.iter().map(|s| leg_stiffness(s, l0)).collect();
     let defined: Vec<f64> = k.iter().flatten().cloned().collect();
     if defined.is_empty() {
-        return Err(BalanceError::Invalid(
-            "leg never compresses: stiffness undefined".into(),
-        ));
+        return Err(BalanceError::Invalid("leg never compresses: stiffness undefined".into()));
     }
     let n = defined.len() as f64;
     let mean = defined.iter().sum::<f64>() / n;
     let var = defined.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-    Ok(LegStiffness {
-        rest_length: l0,
-        stiffness: k,
-        mean,
-        std_dev: var.sqrt(),
-    })
+    Ok(LegStiffness { rest_length: l0, stiffness: k, mean, std_dev: var.sqrt() })
 }

@@ -16,8 +16,8 @@
 //! inertial `ω̇` of C.11 is used with `dH/dt = J ω̇ + (J1 − J2) β̇ (ω₁₂₃ × 1̂)`.)
 
 use super::fpe3d::{BodyState, GroundPlane};
-use crate::reduced::ode::{ErrorNorm, Work, next_h, try_step};
 use super::{BalanceError, M3, Result, V3, check_finite, check_positive};
+use crate::reduced::ode::{ErrorNorm, Work, next_h, try_step};
 
 /// Model parameters (immutable).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -46,26 +46,12 @@ impl EulerParams {
     /// Fig. 7.5: m = 75 kg, J1 = 12, J2 = 13 kg m², c = 1.0 m, a = 0.10 m, κ = 0.001,
     /// μ_S = 0.01 (g = 9.81, δ = 1e-6).
     pub fn fig_7_5() -> EulerParams {
-        EulerParams {
-            mass: 75.0,
-            j1: 12.0,
-            j2: 13.0,
-            c: 1.0,
-            a: 0.10,
-            gravity: 9.81,
-            kappa: 0.001,
-            mu_s: 0.01,
-            delta: 1e-6,
-        }
+        EulerParams { mass: 75.0, j1: 12.0, j2: 13.0, c: 1.0, a: 0.10, gravity: 9.81, kappa: 0.001, mu_s: 0.01, delta: 1e-6 }
     }
 
     /// The same body without rolling resistance or spin friction (conservative).
     pub fn frictionless(&self) -> EulerParams {
-        EulerParams {
-            kappa: 0.0,
-            mu_s: 0.0,
-            ..*self
-        }
+        EulerParams { kappa: 0.0, mu_s: 0.0, ..*self }
     }
 
     /// Checks every parameter; errors name the bad one.
@@ -76,11 +62,7 @@ impl EulerParams {
         check_positive("c", self.c)?;
         check_positive("a", self.a)?;
         check_positive("gravity", self.gravity)?;
-        for (n, v) in [
-            ("kappa", self.kappa),
-            ("mu_s", self.mu_s),
-            ("delta", self.delta),
-        ] {
+        for (n, v) in [("kappa", self.kappa), ("mu_s", self.mu_s), ("delta", self.delta)] {
             check_finite(n, v)?;
             if v < 0.0 {
                 return Err(BalanceError::Invalid(format!("{n} must be >= 0, got {v}")));
@@ -124,24 +106,10 @@ pub struct EulerState {
 
 impl EulerState {
     fn to_array(self) -> [f64; 6] {
-        [
-            self.beta,
-            self.alpha,
-            self.theta,
-            self.beta_dot,
-            self.alpha_dot,
-            self.theta_dot,
-        ]
+        [self.beta, self.alpha, self.theta, self.beta_dot, self.alpha_dot, self.theta_dot]
     }
     fn from_array(y: &[f64; 6]) -> EulerState {
-        EulerState {
-            beta: y[0],
-            alpha: y[1],
-            theta: y[2],
-            beta_dot: y[3],
-            alpha_dot: y[4],
-            theta_dot: y[5],
-        }
+        EulerState { beta: y[0], alpha: y[1], theta: y[2], beta_dot: y[3], alpha_dot: y[4], theta_dot: y[5] }
     }
     fn validate(&self) -> Result<()> {
         for (n, v) in [
@@ -155,10 +123,7 @@ impl EulerState {
             check_finite(n, v)?;
         }
         if self.alpha < 0.0 {
-            return Err(BalanceError::Invalid(format!(
-                "alpha must be >= 0, got {}",
-                self.alpha
-            )));
+            return Err(BalanceError::Invalid(format!("alpha must be >= 0, got {}", self.alpha)));
         }
         Ok(())
     }
@@ -192,9 +157,7 @@ fn inertia(p: &EulerParams) -> M3 {
 pub fn energy(p: &EulerParams, s: &EulerState) -> f64 {
     let w = angular_velocity(s);
     let v = com_velocity(p, s);
-    0.5 * p.mass * v.norm_squared()
-        + 0.5 * w.dot(&(inertia(p) * w))
-        + p.mass * p.gravity * (p.a * s.alpha.sin() + p.c * s.alpha.cos())
+    0.5 * p.mass * v.norm_squared() + 0.5 * w.dot(&(inertia(p) * w)) + p.mass * p.gravity * (p.a * s.alpha.sin() + p.c * s.alpha.cos())
 }
 
 /// Accelerations and contact loads while rolling without slipping.
@@ -237,11 +200,7 @@ pub fn dynamics(p: &EulerParams, s: &EulerState) -> Result<EulerDynamics> {
     let j = inertia(p);
     // C.11: ω̇ = β̈ 1̂ + α̈ 2̂ − (sα θ̈) 3̂ + w0. The third unknown is y = sα θ̈ so the system
     // stays regular as α → 0.
-    let w0 = V3::new(
-        0.0,
-        -bd * td * sa - td * td * sa * ca,
-        -2.0 * ad * td * ca - bd * ad,
-    );
+    let w0 = V3::new(0.0, -bd * td * sa - td * td * sa * ca, -2.0 * ad * td * ca - bd * ad);
     let wcols = [V3::x(), V3::y(), -V3::z()];
     // C.13: a_q = −ω̇ × ρ − ω × (ω₁₂₃ × ρ) = Σ (ρ × W_i) q̈_i + a0.
     let acols = wcols.map(|c| rho.cross(&c));
@@ -259,11 +218,8 @@ pub fn dynamics(p: &EulerParams, s: &EulerState) -> Result<EulerDynamics> {
         let col = j * wcols[i] - rho.cross(&acols[i]) * m + d * (m * z.dot(&acols[i]));
         mat.set_column(i, &col);
     }
-    let rhs =
-        -(j * w0) - g0 + rho.cross(&(a0 + z * p.gravity)) * m - d * (m * (a0.dot(&z) + p.gravity));
-    let x = mat.lu().solve(&rhs).ok_or_else(|| {
-        BalanceError::Invalid(format!("Euler pendulum dynamics singular at {s:?}"))
-    })?;
+    let rhs = -(j * w0) - g0 + rho.cross(&(a0 + z * p.gravity)) * m - d * (m * (a0.dot(&z) + p.gravity));
+    let x = mat.lu().solve(&rhs).ok_or_else(|| BalanceError::Invalid(format!("Euler pendulum dynamics singular at {s:?}")))?;
     let acc = acols[0] * x[0] + acols[1] * x[1] + acols[2] * x[2] + a0;
     let f = acc * m + z * (m * p.gravity);
     let fz = f.dot(&z);
@@ -302,9 +258,7 @@ pub fn planar_alpha_dd(p: &EulerParams, alpha: f64) -> f64 {
 /// Eq. 7.41 (planar form): normal force `(a cα − c sα) m α̈ − (c cα + a sα) m α̇² + m g`.
 pub fn planar_normal_force(p: &EulerParams, alpha: f64, alpha_dot: f64, alpha_dd: f64) -> f64 {
     let (sa, ca) = alpha.sin_cos();
-    (p.a * ca - p.c * sa) * p.mass * alpha_dd
-        - (p.c * ca + p.a * sa) * p.mass * alpha_dot * alpha_dot
-        + p.mass * p.gravity
+    (p.a * ca - p.c * sa) * p.mass * alpha_dd - (p.c * ca + p.a * sa) * p.mass * alpha_dot * alpha_dot + p.mass * p.gravity
 }
 
 /// Ratio of post- to pre-impact `α̇` in the rocking impact, Eq. 7.13:
@@ -315,8 +269,7 @@ pub fn rocking_ratio(p: &EulerParams) -> f64 {
 
 /// Energy change of one rocking impact, Eq. 7.18: `−2 α̇² m a² (J2 + m c²)/(J2 + m(a²+c²))`.
 pub fn rocking_energy_loss(p: &EulerParams, alpha_dot: f64) -> f64 {
-    -2.0 * alpha_dot * alpha_dot * p.mass * p.a * p.a * (p.j2 + p.mass * p.c * p.c)
-        / p.pivot_inertia()
+    -2.0 * alpha_dot * alpha_dot * p.mass * p.a * p.a * (p.j2 + p.mass * p.c * p.c) / p.pivot_inertia()
 }
 
 /// Rocking impact (Sec. 7.1.2, Eqs. 7.6–7.13) at `α = 0`: plastic, momentum-conserving about
@@ -333,18 +286,8 @@ pub fn rocking_impact(p: &EulerParams, s: &EulerState) -> Result<EulerState> {
     let j = inertia(p);
     let h = j * w1 + r.cross(&(v1 * p.mass));
     let k = j + (M3::identity() * r.norm_squared() - r * r.transpose()) * p.mass;
-    let w2 = k
-        .lu()
-        .solve(&h)
-        .ok_or_else(|| BalanceError::Invalid("rocking impact: singular inertia".into()))?;
-    Ok(EulerState {
-        beta: s.beta,
-        alpha: 0.0,
-        theta: s.theta + std::f64::consts::PI,
-        beta_dot: w2.x,
-        alpha_dot: -w2.y,
-        theta_dot: 0.0,
-    })
+    let w2 = k.lu().solve(&h).ok_or_else(|| BalanceError::Invalid("rocking impact: singular inertia".into()))?;
+    Ok(EulerState { beta: s.beta, alpha: 0.0, theta: s.theta + std::f64::consts::PI, beta_dot: w2.x, alpha_dot: -w2.y, theta_dot: 0.0 })
 }
 
 /// Margin of stable region 1, Eq. 7.21 (left side minus right side); region 1 holds when it
@@ -367,8 +310,7 @@ pub fn region2_alpha_dot_sq(p: &EulerParams, alpha: f64) -> f64 {
     let ip = p.pivot_inertia();
     let n = p.j2 + m * (p.c * p.c - p.a * p.a);
     let l = (p.a * p.a + p.c * p.c).sqrt();
-    2.0 * m * p.gravity * (l - p.c) * ip / (n * n)
-        - 2.0 * m * p.gravity * (p.a * sa + p.c * (ca - 1.0)) / ip
+    2.0 * m * p.gravity * (l - p.c) * ip / (n * n) - 2.0 * m * p.gravity * (p.a * sa + p.c * (ca - 1.0)) / ip
 }
 
 /// Lower bound on `α̇₀²` of stable region 3, Eq. 7.32 (energy just enough to reach the top).
@@ -419,14 +361,7 @@ pub struct SimOptions {
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions {
-            t_max: 20.0,
-            rtol: 1e-9,
-            atol: 1e-11,
-            alpha_fall: std::f64::consts::FRAC_PI_4,
-            max_steps: 200_000,
-            record: false,
-        }
+        SimOptions { t_max: 20.0, rtol: 1e-9, atol: 1e-11, alpha_fall: std::f64::consts::FRAC_PI_4, max_steps: 200_000, record: false }
     }
 }
 
@@ -470,35 +405,14 @@ fn rhs(p: &EulerParams, y: &[f64; 6]) -> Option<[f64; 6]> {
     if s.alpha <= 0.0 {
         // Below the flat disc the rolling equations do not apply; the event logic stops
         // before this is used, so extend smoothly with the α = 0⁺ limit of the planar terms.
-        let d = dynamics(
-            p,
-            &EulerState {
-                alpha: 1e-300_f64.max(s.alpha.abs()),
-                ..s
-            },
-        )
-        .ok()?;
-        return Some([
-            s.beta_dot,
-            s.alpha_dot,
-            s.theta_dot,
-            d.beta_dd,
-            d.alpha_dd,
-            0.0,
-        ]);
+        let d = dynamics(p, &EulerState { alpha: 1e-300_f64.max(s.alpha.abs()), ..s }).ok()?;
+        return Some([s.beta_dot, s.alpha_dot, s.theta_dot, d.beta_dd, d.alpha_dd, 0.0]);
     }
     let d = dynamics(p, &s).ok()?;
     if !(d.beta_dd.is_finite() && d.alpha_dd.is_finite() && d.theta_dd.is_finite()) {
         return None;
     }
-    Some([
-        s.beta_dot,
-        s.alpha_dot,
-        s.theta_dot,
-        d.beta_dd,
-        d.alpha_dd,
-        d.theta_dd,
-    ])
+    Some([s.beta_dot, s.alpha_dot, s.theta_dot, d.beta_dd, d.alpha_dd, d.theta_dd])
 }
 
 /// Simulates from `s0` until it is provably stable, falls, lifts off or runs out of time,
@@ -537,66 +451,26 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
             samples.push((t, s, u));
         }
         if s.alpha >= opts.alpha_fall {
-            return Ok(finish(
-                Termination::Fallen,
-                t,
-                &y,
-                impacts,
-                min_fz,
-                max_slip,
-                samples,
-            ));
+            return Ok(finish(Termination::Fallen, t, &y, impacts, min_fz, max_slip, samples));
         }
         if s.alpha > 0.0 {
             if let Ok(d) = dynamics(p, &s) {
                 min_fz = min_fz.min(d.normal_force);
                 max_slip = max_slip.max(d.slip_ratio());
                 if d.normal_force <= 0.0 {
-                    return Ok(finish(
-                        Termination::LiftOff,
-                        t,
-                        &y,
-                        impacts,
-                        min_fz,
-                        max_slip,
-                        samples,
-                    ));
+                    return Ok(finish(Termination::LiftOff, t, &y, impacts, min_fz, max_slip, samples));
                 }
             }
         }
         if s.alpha < alpha_peak && u < peak * (1.0 - 1e-12) {
-            return Ok(finish(
-                Termination::Stable,
-                t,
-                &y,
-                impacts,
-                min_fz,
-                max_slip,
-                samples,
-            ));
+            return Ok(finish(Termination::Stable, t, &y, impacts, min_fz, max_slip, samples));
         }
         // Past the peak with less energy than it: it cannot come back (α ≥ α_fall returned above).
         if s.alpha > alpha_peak && u < peak * (1.0 - 1e-12) {
-            return Ok(finish(
-                Termination::Fallen,
-                t,
-                &y,
-                impacts,
-                min_fz,
-                max_slip,
-                samples,
-            ));
+            return Ok(finish(Termination::Fallen, t, &y, impacts, min_fz, max_slip, samples));
         }
         if t >= opts.t_max || steps >= opts.max_steps {
-            return Ok(finish(
-                Termination::Undecided,
-                t,
-                &y,
-                impacts,
-                min_fz,
-                max_slip,
-                samples,
-            ));
+            return Ok(finish(Termination::Undecided, t, &y, impacts, min_fz, max_slip, samples));
         }
         steps += 1;
         // Flat disc, moving down: rock onto the opposite edge.
@@ -608,15 +482,7 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
         let k1 = match f(&y) {
             Some(k) => k,
             None => {
-                return Ok(finish(
-                    Termination::Undecided,
-                    t,
-                    &y,
-                    impacts,
-                    min_fz,
-                    max_slip,
-                    samples,
-                ));
+                return Ok(finish(Termination::Undecided, t, &y, impacts, min_fz, max_slip, samples));
             }
         };
         h = h.min(opts.t_max - t).max(1e-12);
@@ -632,15 +498,7 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
                 None => h *= 0.25,
             }
             if h < 1e-14 {
-                return Ok(finish(
-                    Termination::Undecided,
-                    t,
-                    &y,
-                    impacts,
-                    min_fz,
-                    max_slip,
-                    samples,
-                ));
+                return Ok(finish(Termination::Undecided, t, &y, impacts, min_fz, max_slip, samples));
             }
         };
         if ynew[1] < 0.0 && y[1] > 0.0 {

@@ -37,24 +37,8 @@ pub struct PlanarState {
 
 impl PlanarState {
     /// State from the angular speed `θ̇_1` (Eq. 6.3) instead of the spin momentum.
-    pub fn from_angular_speed(
-        mass: f64,
-        inertia: f64,
-        height: f64,
-        vx: f64,
-        vz: f64,
-        theta_dot: f64,
-        gravity: f64,
-    ) -> PlanarState {
-        PlanarState {
-            mass,
-            inertia,
-            height,
-            vx,
-            vz,
-            spin: inertia * theta_dot,
-            gravity,
-        }
+    pub fn from_angular_speed(mass: f64, inertia: f64, height: f64, vx: f64, vz: f64, theta_dot: f64, gravity: f64) -> PlanarState {
+        PlanarState { mass, inertia, height, vx, vz, spin: inertia * theta_dot, gravity }
     }
 
     /// Checks every field; errors name the bad one.
@@ -148,13 +132,7 @@ pub enum PlaneSpin {
 
 impl Default for FpeOptions {
     fn default() -> Self {
-        FpeOptions {
-            phi_max: 1.4,
-            grid: 64,
-            tolerance: 1e-13,
-            require_compressive_impact: false,
-            plane_spin: PlaneSpin::default(),
-        }
+        FpeOptions { phi_max: 1.4, grid: 64, tolerance: 1e-13, require_compressive_impact: false, plane_spin: PlaneSpin::default() }
     }
 }
 
@@ -204,10 +182,9 @@ impl std::fmt::Display for NoStepReason {
             NoStepReason::NoRootWithinReach { phi_max } => {
                 write!(f, "no step within |phi| <= {phi_max} rad stops the body")
             }
-            NoStepReason::TensileContact { phi } => write!(
-                f,
-                "the only stopping step (phi = {phi} rad) needs a pulling contact: the COM moves away from the foot"
-            ),
+            NoStepReason::TensileContact { phi } => {
+                write!(f, "the only stopping step (phi = {phi} rad) needs a pulling contact: the COM moves away from the foot")
+            }
         }
     }
 }
@@ -289,11 +266,7 @@ fn signed(s: &PlanarState, p: &Perturbation, phi: f64, side: f64) -> (f64, f64) 
     let da = side * (t.dh / root2i - t.h_post * t.di / (2.0 * t.i_post).powf(1.5));
     let sw = t.w.abs().sqrt();
     let b = t.w.signum() * sw;
-    let db = if sw > 0.0 {
-        t.dw / (2.0 * sw)
-    } else {
-        f64::INFINITY
-    };
+    let db = if sw > 0.0 { t.dw / (2.0 * sw) } else { f64::INFINITY };
     (a - b, da - db)
 }
 
@@ -312,11 +285,7 @@ fn refine(f: &dyn Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64, mut flo: f64,
             hi = x;
         }
         let newton = x - fx / dfx;
-        let next = if newton.is_finite() && newton > lo.min(hi) && newton < lo.max(hi) {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
+        let next = if newton.is_finite() && newton > lo.min(hi) && newton < lo.max(hi) { newton } else { 0.5 * (lo + hi) };
         if (next - x).abs() < tol || (hi - lo).abs() < tol {
             return next;
         }
@@ -332,21 +301,14 @@ pub fn solve_planar_fpe(s: &PlanarState, opts: &FpeOptions) -> Result<FpeOutcome
 
 /// Solves the FPE with assumption violations `p` (used by the finite-difference
 /// sensitivities of Eqs. 6.17–6.20).
-pub fn solve_planar_fpe_perturbed(
-    s: &PlanarState,
-    p: &Perturbation,
-    opts: &FpeOptions,
-) -> Result<FpeOutcome> {
+pub fn solve_planar_fpe_perturbed(s: &PlanarState, p: &Perturbation, opts: &FpeOptions) -> Result<FpeOutcome> {
     s.validate()?;
     check_finite("perturbation.d_momentum", p.d_momentum)?;
     check_finite("perturbation.d_inertia", p.d_inertia)?;
     check_finite("perturbation.d_leg_length", p.d_leg_length)?;
     check_finite("perturbation.d_energy", p.d_energy)?;
     if !(opts.phi_max > 0.0 && opts.phi_max < std::f64::consts::FRAC_PI_2) {
-        return Err(BalanceError::Invalid(format!(
-            "FpeOptions.phi_max must lie in (0, pi/2), got {}",
-            opts.phi_max
-        )));
+        return Err(BalanceError::Invalid(format!("FpeOptions.phi_max must lie in (0, pi/2), got {}", opts.phi_max)));
     }
     if opts.grid == 0 || !(opts.tolerance > 0.0) {
         return Err(BalanceError::Invalid(format!(
@@ -388,18 +350,14 @@ pub fn solve_planar_fpe_perturbed(
     let mut tensile = None;
     for phi in roots {
         let sol = evaluate(s, p, phi);
-        if !opts.require_compressive_impact
-            || sol.impulse_along_leg >= -1e-12 * s.mass * (s.gravity * s.height).sqrt()
-        {
+        if !opts.require_compressive_impact || sol.impulse_along_leg >= -1e-12 * s.mass * (s.gravity * s.height).sqrt() {
             return Ok(FpeOutcome::Step(sol));
         }
         tensile.get_or_insert(phi);
     }
     Ok(FpeOutcome::NoStep(match tensile {
         Some(phi) => NoStepReason::TensileContact { phi },
-        None => NoStepReason::NoRootWithinReach {
-            phi_max: opts.phi_max,
-        },
+        None => NoStepReason::NoRootWithinReach { phi_max: opts.phi_max },
     }))
 }
 
@@ -417,8 +375,7 @@ fn evaluate(s: &PlanarState, p: &Perturbation, phi: f64) -> PlanarFpe {
         leg_length: l,
         momentum_about_foot: t.h_post,
         theta_dot_after,
-        energy_after: 0.5 * t.i_post * theta_dot_after * theta_dot_after
-            + s.mass * s.gravity * s.height,
+        energy_after: 0.5 * t.i_post * theta_dot_after * theta_dot_after + s.mass * s.gravity * s.height,
         impulse_along_leg: -s.mass * v_along,
         normal_force_ratio: cp - l * theta_dot_after * theta_dot_after / s.gravity,
     }
@@ -429,9 +386,7 @@ fn evaluate(s: &PlanarState, p: &Perturbation, phi: f64) -> PlanarFpe {
 /// `R = ½ (H_o+ΔH)²/(J+ΔJ+mL²) − m g (L + ΔL − h) + Δ(T+V)`.
 pub fn sensitivities(s: &PlanarState, sol: &PlanarFpe) -> Sensitivities {
     let t = terms(s, &Perturbation::default(), sol.phi);
-    let r_phi = t.h_post * t.dh / t.i_post
-        - 0.5 * t.h_post * t.h_post * t.di / (t.i_post * t.i_post)
-        - t.dw;
+    let r_phi = t.h_post * t.dh / t.i_post - 0.5 * t.h_post * t.h_post * t.di / (t.i_post * t.i_post) - t.dw;
     let c = sol.phi.cos();
     let dx_dphi = s.height / (c * c);
     let k = -dx_dphi / r_phi;
@@ -446,29 +401,18 @@ pub fn sensitivities(s: &PlanarState, sol: &PlanarFpe) -> Sensitivities {
 /// Forward finite-difference sensitivities exactly as Eqs. 6.17–6.20: each assumed-constant
 /// quantity `W ∈ {H_o, J_com, L, T+V}` is scaled by `(1 + δ)` after contact and the FPE
 /// re-solved; `∂X/∂W ≈ (X(W(1+δ)) − X(W)) / (δ W)`.
-pub fn finite_difference_sensitivities(
-    s: &PlanarState,
-    opts: &FpeOptions,
-    delta: f64,
-) -> Result<Sensitivities> {
+pub fn finite_difference_sensitivities(s: &PlanarState, opts: &FpeOptions, delta: f64) -> Result<Sensitivities> {
     check_positive("delta", delta)?;
     let base = match solve_planar_fpe(s, opts)? {
         FpeOutcome::Step(b) => b,
         FpeOutcome::NoStep(r) => return Err(BalanceError::Invalid(format!("no FPE: {r}"))),
     };
-    let quantities = [
-        base.momentum_about_foot,
-        s.inertia,
-        base.leg_length,
-        base.energy_after,
-    ];
+    let quantities = [base.momentum_about_foot, s.inertia, base.leg_length, base.energy_after];
     let mut out = [0.0; 4];
     for (i, q) in quantities.iter().enumerate() {
         let dq = delta * q;
         if dq == 0.0 {
-            return Err(BalanceError::ZeroDenominator {
-                name: format!("quantity {i} of 6.17-6.20"),
-            });
+            return Err(BalanceError::ZeroDenominator { name: format!("quantity {i} of 6.17-6.20") });
         }
         let mut p = Perturbation::default();
         match i {
@@ -485,12 +429,7 @@ pub fn finite_difference_sensitivities(
         };
         out[i] = (x - base.x) / dq;
     }
-    Ok(Sensitivities {
-        angular_momentum: out[0],
-        inertia: out[1],
-        leg_length: out[2],
-        energy: out[3],
-    })
+    Ok(Sensitivities { angular_momentum: out[0], inertia: out[1], leg_length: out[2], energy: out[3] })
 }
 
 /// Residual of Eq. 6.7 (energy form) with perturbation, exposed for tests of the solver.

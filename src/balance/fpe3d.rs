@@ -10,10 +10,7 @@
 //! toward; Eq. 7.43 with the handedness fixed so that `u` points forward), plane normal
 //! `w = k × u`, along which `H_GP` points.
 
-use super::fpe::{
-    FpeOptions, FpeOutcome, PlanarFpe, PlanarState, PlaneSpin, Sensitivities, sensitivities,
-    solve_planar_fpe,
-};
+use super::fpe::{FpeOptions, FpeOutcome, PlanarFpe, PlanarState, PlaneSpin, Sensitivities, sensitivities, solve_planar_fpe};
 use super::{BalanceError, M3, Result, V3, check_inertia, check_positive, check_vec, unit};
 
 /// A ground plane through `point` with upward unit `normal`.
@@ -35,10 +32,7 @@ impl GroundPlane {
 
     /// The level plane `z = 0` with `+z` up.
     pub fn z_up() -> GroundPlane {
-        GroundPlane {
-            point: V3::zeros(),
-            normal: V3::z(),
-        }
+        GroundPlane { point: V3::zeros(), normal: V3::z() }
     }
 
     /// Height of `p` above the plane.
@@ -69,20 +63,8 @@ pub struct BodyState {
 
 impl BodyState {
     /// State from an angular velocity instead of the angular momentum (`H = J ω`).
-    pub fn from_angular_velocity(
-        mass: f64,
-        com: V3,
-        com_velocity: V3,
-        inertia_about_com: M3,
-        angular_velocity: V3,
-    ) -> BodyState {
-        BodyState {
-            mass,
-            com,
-            com_velocity,
-            inertia_about_com,
-            angular_momentum_about_com: inertia_about_com * angular_velocity,
-        }
+    pub fn from_angular_velocity(mass: f64, com: V3, com_velocity: V3, inertia_about_com: M3, angular_velocity: V3) -> BodyState {
+        BodyState { mass, com, com_velocity, inertia_about_com, angular_momentum_about_com: inertia_about_com * angular_velocity }
     }
 
     /// Checks every field; errors name the bad one.
@@ -90,19 +72,13 @@ impl BodyState {
         check_positive("mass", self.mass)?;
         check_vec("com", &self.com)?;
         check_vec("com_velocity", &self.com_velocity)?;
-        check_vec(
-            "angular_momentum_about_com",
-            &self.angular_momentum_about_com,
-        )?;
+        check_vec("angular_momentum_about_com", &self.angular_momentum_about_com)?;
         check_inertia("inertia_about_com", &self.inertia_about_com)
     }
 
     /// Average angular velocity `ω = J⁻¹ H` (Eq. C.36).
     pub fn angular_velocity(&self) -> V3 {
-        self.inertia_about_com
-            .cholesky()
-            .map(|c| c.solve(&self.angular_momentum_about_com))
-            .unwrap_or_else(V3::zeros)
+        self.inertia_about_com.cholesky().map(|c| c.solve(&self.angular_momentum_about_com)).unwrap_or_else(V3::zeros)
     }
 
     /// Angular momentum about a fixed point: `H_com + (r_com − p) × m v`.
@@ -113,10 +89,7 @@ impl BodyState {
     /// System energy `T + V` measured from `ground` (Eq. 6.15 for one body).
     pub fn energy(&self, ground: &GroundPlane, gravity: f64) -> f64 {
         0.5 * self.mass * self.com_velocity.norm_squared()
-            + 0.5
-                * self
-                    .angular_momentum_about_com
-                    .dot(&self.angular_velocity())
+            + 0.5 * self.angular_momentum_about_com.dot(&self.angular_velocity())
             + self.mass * gravity * ground.height(&self.com)
     }
 }
@@ -191,10 +164,7 @@ fn project(s: &BodyState, ground: &GroundPlane, gravity: f64, spin: PlaneSpin) -
     check_positive("gravity", gravity)?;
     check_vec("ground_point", &ground.point)?;
     let k = unit("ground_normal", &ground.normal)?;
-    let ground = GroundPlane {
-        point: ground.point,
-        normal: k,
-    };
+    let ground = GroundPlane { point: ground.point, normal: k };
     let h = ground.height(&s.com);
     if !(h > 0.0) {
         return Err(BalanceError::ComNotAboveGround { height: h });
@@ -209,69 +179,31 @@ fn project(s: &BodyState, ground: &GroundPlane, gravity: f64, spin: PlaneSpin) -
         hh.cross(&k).normalize()
     } else {
         let vh = v - k * v.dot(&k);
-        if vh.norm() > 1e-14 * (gravity * h).sqrt() {
-            vh.normalize()
-        } else {
-            tangent(&k)
-        }
+        if vh.norm() > 1e-14 * (gravity * h).sqrt() { vh.normalize() } else { tangent(&k) }
     };
     let w = k.cross(&u);
-    let (eps, sin) = if hgp.norm() > 0.0 {
-        (1.0 - hgp.dot(&w) / hgp.norm(), hgp.cross(&w).norm() / hgp.norm())
-    } else {
-        (0.0, 0.0)
-    };
+    let (eps, sin) = if hgp.norm() > 0.0 { (1.0 - hgp.dot(&w) / hgp.norm(), hgp.cross(&w).norm() / hgp.norm()) } else { (0.0, 0.0) };
     let j_perp = w.dot(&(s.inertia_about_com * w));
     let omega_perp = s.angular_velocity().dot(&w);
     let spin = match spin {
         PlaneSpin::Eq748 => j_perp * omega_perp,
         PlaneSpin::ComMomentum => s.angular_momentum_about_com.dot(&w),
     };
-    let planar = PlanarState {
-        mass: m,
-        inertia: j_perp,
-        height: h,
-        vx: v.dot(&u),
-        vz: v.dot(&k),
-        spin,
-        gravity,
-    };
-    Ok(Projection {
-        h,
-        gp,
-        hgp,
-        u,
-        w,
-        eps,
-        sin,
-        planar,
-        omega_perp,
-    })
+    let planar = PlanarState { mass: m, inertia: j_perp, height: h, vx: v.dot(&u), vz: v.dot(&k), spin, gravity };
+    Ok(Projection { h, gp, hgp, u, w, eps, sin, planar, omega_perp })
 }
 
 /// 3DFPE and capture point of `state` over `ground` (Sec. 7.4).
-pub fn fpe_3d(
-    state: &BodyState,
-    ground: &GroundPlane,
-    gravity: f64,
-    opts: &FpeOptions,
-) -> Result<Fpe3d> {
+pub fn fpe_3d(state: &BodyState, ground: &GroundPlane, gravity: f64, opts: &FpeOptions) -> Result<Fpe3d> {
     let p = project(state, ground, gravity, opts.plane_spin)?;
     let outcome = solve_planar_fpe(&p.planar, opts)?;
     let k = p.u.cross(&p.w);
     let fpe = outcome.step().map(|st| p.gp + p.u * st.x);
     let projection_error_at_contact = fpe.map(|f| {
         let hp = state.angular_momentum_about(&f);
-        if hp.norm() > 0.0 {
-            1.0 - hp.dot(&p.w) / hp.norm()
-        } else {
-            0.0
-        }
+        if hp.norm() > 0.0 { 1.0 - hp.dot(&p.w) / hp.norm() } else { 0.0 }
     });
-    let ground_n = GroundPlane {
-        point: ground.point,
-        normal: k,
-    };
+    let ground_n = GroundPlane { point: ground.point, normal: k };
     Ok(Fpe3d {
         height: p.h,
         ground_projection: p.gp,

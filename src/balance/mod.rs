@@ -60,12 +60,7 @@ pub enum BalanceError {
     BadInertia { name: String, detail: String },
     /// A direction vector of zero (or non-finite) length.
     #[error("{name} must be a non-zero finite vector, got [{x}, {y}, {z}]")]
-    ZeroVector {
-        name: String,
-        x: f64,
-        y: f64,
-        z: f64,
-    },
+    ZeroVector { name: String, x: f64, y: f64, z: f64 },
     /// The COM must be strictly above the ground plane for any FPE to exist.
     #[error("COM height above the ground plane must be > 0, got {height}")]
     ComNotAboveGround { height: f64 },
@@ -93,34 +88,17 @@ pub enum BalanceError {
 pub type Result<T> = std::result::Result<T, BalanceError>;
 
 pub(crate) fn check_positive(name: &str, value: f64) -> Result<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(BalanceError::NonPositive {
-            name: name.to_string(),
-            value,
-        })
-    }
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(BalanceError::NonPositive { name: name.to_string(), value }) }
 }
 
 pub(crate) fn check_finite(name: &str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(BalanceError::NonFinite {
-            name: name.to_string(),
-            value,
-        })
-    }
+    if value.is_finite() { Ok(value) } else { Err(BalanceError::NonFinite { name: name.to_string(), value }) }
 }
 
 pub(crate) fn check_vec(name: &str, v: &V3) -> Result<()> {
     for (i, x) in v.iter().enumerate() {
         if !x.is_finite() {
-            return Err(BalanceError::NonFinite {
-                name: format!("{name}[{i}]"),
-                value: *x,
-            });
+            return Err(BalanceError::NonFinite { name: format!("{name}[{i}]"), value: *x });
         }
     }
     Ok(())
@@ -128,16 +106,7 @@ pub(crate) fn check_vec(name: &str, v: &V3) -> Result<()> {
 
 pub(crate) fn unit(name: &str, v: &V3) -> Result<V3> {
     let n = v.norm();
-    if n.is_finite() && n > 0.0 {
-        Ok(v / n)
-    } else {
-        Err(BalanceError::ZeroVector {
-            name: name.to_string(),
-            x: v.x,
-            y: v.y,
-            z: v.z,
-        })
-    }
+    if n.is_finite() && n > 0.0 { Ok(v / n) } else { Err(BalanceError::ZeroVector { name: name.to_string(), x: v.x, y: v.y, z: v.z }) }
 }
 
 /// Checks that `j` is finite, symmetric (to a relative 1e-9), physical by the URDF
@@ -146,29 +115,20 @@ pub(crate) fn unit(name: &str, v: &V3) -> Result<V3> {
 pub(crate) fn check_inertia(name: &str, j: &M3) -> Result<()> {
     for (i, x) in j.iter().enumerate() {
         if !x.is_finite() {
-            return Err(BalanceError::BadInertia {
-                name: name.to_string(),
-                detail: format!("entry {} is {x}", i),
-            });
+            return Err(BalanceError::BadInertia { name: name.to_string(), detail: format!("entry {} is {x}", i) });
         }
     }
     let scale = j.abs().max().max(f64::MIN_POSITIVE);
     let asym = (j - j.transpose()).abs().max();
     if asym > 1e-9 * scale {
-        return Err(BalanceError::BadInertia {
-            name: name.to_string(),
-            detail: format!("asymmetric by {asym:e}"),
-        });
+        return Err(BalanceError::BadInertia { name: name.to_string(), detail: format!("asymmetric by {asym:e}") });
     }
     let sym = (j + j.transpose()) * 0.5;
     if let Some(detail) = crate::model::mass::inertia_problem(&sym, 1e-6) {
         return Err(BalanceError::BadInertia { name: name.to_string(), detail });
     }
     if nalgebra::Cholesky::new(*j).is_none() {
-        return Err(BalanceError::BadInertia {
-            name: name.to_string(),
-            detail: "not positive definite".to_string(),
-        });
+        return Err(BalanceError::BadInertia { name: name.to_string(), detail: "not positive definite".to_string() });
     }
     Ok(())
 }

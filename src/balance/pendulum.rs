@@ -34,37 +34,18 @@ impl From<&crate::dynamics::SegmentState> for Segment {
 impl Segment {
     /// Builds a segment from a body-frame inertia and the body-to-world rotation `rotation`
     /// (the `[R_0,i][J_i]` of Eq. C.35 is applied as the tensor rotation `R J Rᵀ`).
-    pub fn from_body_frame(
-        mass: f64,
-        com: V3,
-        rotation: &M3,
-        inertia_body: &M3,
-        velocity: V3,
-        angular_velocity: V3,
-    ) -> Segment {
-        Segment {
-            mass,
-            com,
-            inertia: rotation * inertia_body * rotation.transpose(),
-            velocity,
-            angular_velocity,
-        }
+    pub fn from_body_frame(mass: f64, com: V3, rotation: &M3, inertia_body: &M3, velocity: V3, angular_velocity: V3) -> Segment {
+        Segment { mass, com, inertia: rotation * inertia_body * rotation.transpose(), velocity, angular_velocity }
     }
 
     fn validate(&self, i: usize) -> Result<()> {
         // Cheap screen first; the named checks (which format field names) only on failure.
-        let finite = self
-            .com
-            .iter()
-            .chain(self.velocity.iter())
-            .chain(self.angular_velocity.iter())
-            .all(|x| x.is_finite());
+        let finite = self.com.iter().chain(self.velocity.iter()).chain(self.angular_velocity.iter()).all(|x| x.is_finite());
         if finite
             && self.mass.is_finite()
             && self.mass >= 0.0
             && nalgebra::Cholesky::new(self.inertia + M3::identity() * 1e-12).is_some()
-            && (self.inertia - self.inertia.transpose()).abs().max()
-                <= 1e-9 * self.inertia.abs().max().max(f64::MIN_POSITIVE)
+            && (self.inertia - self.inertia.transpose()).abs().max() <= 1e-9 * self.inertia.abs().max().max(f64::MIN_POSITIVE)
         {
             return Ok(());
         }
@@ -74,15 +55,9 @@ impl Segment {
         }
         check_vec(&format!("segments[{i}].com"), &self.com)?;
         check_vec(&format!("segments[{i}].velocity"), &self.velocity)?;
-        check_vec(
-            &format!("segments[{i}].angular_velocity"),
-            &self.angular_velocity,
-        )?;
+        check_vec(&format!("segments[{i}].angular_velocity"), &self.angular_velocity)?;
         // Thin segments may have a zero principal moment; accept positive semi-definite.
-        check_inertia(
-            &format!("segments[{i}].inertia"),
-            &(self.inertia + M3::identity() * 1e-12),
-        )
+        check_inertia(&format!("segments[{i}].inertia"), &(self.inertia + M3::identity() * 1e-12))
     }
 }
 
@@ -122,9 +97,7 @@ impl EquivalentPendulum {
 /// tensor form `J_i + m_i(|d|² I − d dᵀ)` is used here.
 pub fn equivalent_pendulum(segments: &[Segment]) -> Result<EquivalentPendulum> {
     if segments.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "segments".into(),
-        });
+        return Err(BalanceError::Empty { name: "segments".into() });
     }
     for (i, s) in segments.iter().enumerate() {
         s.validate(i)?;
@@ -139,31 +112,17 @@ pub fn equivalent_pendulum(segments: &[Segment]) -> Result<EquivalentPendulum> {
         inertia += s.inertia + (M3::identity() * d.norm_squared() - d * d.transpose()) * s.mass;
         h += s.inertia * s.angular_velocity + d.cross(&((s.velocity - com_velocity) * s.mass));
     }
-    let average_angular_velocity =
-        inertia
-            .try_inverse()
-            .map(|inv| inv * h)
-            .ok_or_else(|| BalanceError::BadInertia {
-                name: "whole-body inertia".into(),
-                detail: "singular".into(),
-            })?;
-    Ok(EquivalentPendulum {
-        mass,
-        com,
-        com_velocity,
-        inertia_about_com: inertia,
-        angular_momentum_about_com: h,
-        average_angular_velocity,
-    })
+    let average_angular_velocity = inertia
+        .try_inverse()
+        .map(|inv| inv * h)
+        .ok_or_else(|| BalanceError::BadInertia { name: "whole-body inertia".into(), detail: "singular".into() })?;
+    Ok(EquivalentPendulum { mass, com, com_velocity, inertia_about_com: inertia, angular_momentum_about_com: h, average_angular_velocity })
 }
 
 /// Whole-body angular momentum about a fixed point `point`, Eq. 6.12 (in 3D):
 /// `Σ J_i ω_i + (r_i − r_ref) × m_i v_i`.
 pub fn angular_momentum_about(segments: &[Segment], point: &V3) -> V3 {
-    segments
-        .iter()
-        .map(|s| s.inertia * s.angular_velocity + (s.com - point).cross(&(s.velocity * s.mass)))
-        .sum()
+    segments.iter().map(|s| s.inertia * s.angular_velocity + (s.com - point).cross(&(s.velocity * s.mass))).sum()
 }
 
 /// System energy `T + V`, Eq. 6.15 (3D rotational term `½ ωᵀ J ω`). Heights are measured
@@ -188,9 +147,7 @@ pub fn leg_length(com: &V3, foot: &V3) -> f64 {
 /// `(J_i, θ̇_i)` pairs.
 pub fn planar_average_angular_speed(segments: &[(f64, f64)]) -> Result<f64> {
     if segments.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "segments".into(),
-        });
+        return Err(BalanceError::Empty { name: "segments".into() });
     }
     let mut num = 0.0;
     let mut den = 0.0;
@@ -207,16 +164,11 @@ pub fn planar_average_angular_speed(segments: &[(f64, f64)]) -> Result<f64> {
 /// `(m_i, J_i, r_i)` with `r_i` 2-D positions `[x, y]`.
 pub fn planar_inertia_about_com(segments: &[(f64, f64, [f64; 2])]) -> Result<f64> {
     if segments.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "segments".into(),
-        });
+        return Err(BalanceError::Empty { name: "segments".into() });
     }
     let m: f64 = segments.iter().map(|s| s.0).sum();
     check_positive("total mass", m)?;
     let cx = segments.iter().map(|s| s.0 * s.2[0]).sum::<f64>() / m;
     let cy = segments.iter().map(|s| s.0 * s.2[1]).sum::<f64>() / m;
-    Ok(segments
-        .iter()
-        .map(|(mi, ji, r)| ji + mi * ((r[0] - cx).powi(2) + (r[1] - cy).powi(2)))
-        .sum())
+    Ok(segments.iter().map(|(mi, ji, r)| ji + mi * ((r[0] - cx).powi(2) + (r[1] - cy).powi(2))).sum())
 }

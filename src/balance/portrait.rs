@@ -21,8 +21,8 @@
 use std::path::Path;
 
 use super::euler::{
-    EulerParams, EulerState, SimOptions, Termination, region1_margin, region2_alpha_dot_sq,
-    region3_lower_alpha_dot_sq, simulate, to_body_state,
+    EulerParams, EulerState, SimOptions, Termination, region1_margin, region2_alpha_dot_sq, region3_lower_alpha_dot_sq, simulate,
+    to_body_state,
 };
 use super::fpe::FpeOptions;
 use super::fpe3d::fpe_3d;
@@ -107,15 +107,8 @@ impl PortraitSpec {
             alpha_dot_range: (-1.5, 0.5),
             n_alpha: 100,
             n_alpha_dot: 100,
-            sim: SimOptions {
-                t_max: 10.0,
-                rtol: 1e-8,
-                atol: 1e-10,
-                ..SimOptions::default()
-            },
-            threads: std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1),
+            sim: SimOptions { t_max: 10.0, rtol: 1e-8, atol: 1e-10, ..SimOptions::default() },
+            threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         }
     }
 
@@ -126,20 +119,13 @@ impl PortraitSpec {
         let (a0, a1) = self.alpha_range;
         let (d0, d1) = self.alpha_dot_range;
         if !(a0.is_finite() && a1.is_finite() && a0 >= 0.0 && a1 > a0) {
-            return Err(BalanceError::Invalid(format!(
-                "alpha_range must satisfy 0 <= lo < hi, got ({a0}, {a1})"
-            )));
+            return Err(BalanceError::Invalid(format!("alpha_range must satisfy 0 <= lo < hi, got ({a0}, {a1})")));
         }
         if !(d0.is_finite() && d1.is_finite() && d1 > d0) {
-            return Err(BalanceError::Invalid(format!(
-                "alpha_dot_range must satisfy lo < hi, got ({d0}, {d1})"
-            )));
+            return Err(BalanceError::Invalid(format!("alpha_dot_range must satisfy lo < hi, got ({d0}, {d1})")));
         }
         if self.n_alpha == 0 || self.n_alpha_dot == 0 {
-            return Err(BalanceError::Invalid(format!(
-                "grid must be at least 1x1, got {}x{}",
-                self.n_alpha, self.n_alpha_dot
-            )));
+            return Err(BalanceError::Invalid(format!("grid must be at least 1x1, got {}x{}", self.n_alpha, self.n_alpha_dot)));
         }
         Ok(())
     }
@@ -170,46 +156,17 @@ impl PhaseGrid {
 }
 
 /// Simulates and classifies one initial condition `(α, α̇)` at `θ̇`, `β̇`.
-pub fn classify_cell(
-    params: &EulerParams,
-    alpha: f64,
-    alpha_dot: f64,
-    theta_dot: f64,
-    beta_dot: f64,
-    sim: &SimOptions,
-) -> Result<Cell> {
-    let s0 = EulerState {
-        alpha,
-        alpha_dot,
-        theta_dot,
-        beta_dot,
-        ..EulerState::default()
-    };
-    let r = simulate(
-        params,
-        &s0,
-        &SimOptions {
-            record: false,
-            ..*sim
-        },
-    )?;
+pub fn classify_cell(params: &EulerParams, alpha: f64, alpha_dot: f64, theta_dot: f64, beta_dot: f64, sim: &SimOptions) -> Result<Cell> {
+    let s0 = EulerState { alpha, alpha_dot, theta_dot, beta_dot, ..EulerState::default() };
+    let r = simulate(params, &s0, &SimOptions { record: false, ..*sim })?;
     let class = match r.termination {
         Termination::Stable => CellClass::Stable,
         Termination::Fallen => CellClass::Fallen,
         Termination::LiftOff => CellClass::LiftOff,
-        Termination::Undecided if r.time >= sim.t_max && r.state.alpha < params.alpha_peak() => {
-            CellClass::NotFallen
-        }
+        Termination::Undecided if r.time >= sim.t_max && r.state.alpha < params.alpha_peak() => CellClass::NotFallen,
         Termination::Undecided => CellClass::Undecided,
     };
-    Ok(Cell {
-        alpha,
-        alpha_dot,
-        class,
-        impacts: r.impacts,
-        time: r.time,
-        max_slip_ratio: r.max_slip_ratio,
-    })
+    Ok(Cell { alpha, alpha_dot, class, impacts: r.impacts, time: r.time, max_slip_ratio: r.max_slip_ratio })
 }
 
 /// Analytic boundaries of stable regions 1–3 over `alphas` (Eqs. 7.21, 7.27/7.33, 7.32).
@@ -221,12 +178,7 @@ pub fn region_curves(p: &EulerParams, theta_dot: f64, beta_dot: f64, alphas: &[f
     let mut r3 = Vec::new();
     for &a in alphas {
         if a < ap {
-            let s = EulerState {
-                alpha: a,
-                theta_dot,
-                beta_dot,
-                ..EulerState::default()
-            };
+            let s = EulerState { alpha: a, theta_dot, beta_dot, ..EulerState::default() };
             let m0 = region1_margin(p, &s);
             if m0 >= 0.0 {
                 let ad = (m0 / p.pivot_inertia()).sqrt();
@@ -245,26 +197,10 @@ pub fn region_curves(p: &EulerParams, theta_dot: f64, beta_dot: f64, alphas: &[f
     r1_dn.reverse();
     r1_up.extend(r1_dn);
     vec![
-        Curve {
-            name: "region 1".into(),
-            equation: "7.21".into(),
-            points: r1_up,
-        },
-        Curve {
-            name: "region 2 / region 3 upper".into(),
-            equation: "7.27, 7.33".into(),
-            points: r2,
-        },
-        Curve {
-            name: "region 3 lower".into(),
-            equation: "7.32".into(),
-            points: r3,
-        },
-        Curve {
-            name: "alpha = atan(a/c)".into(),
-            equation: "7.19".into(),
-            points: vec![[ap, -1e3], [ap, 1e3]],
-        },
+        Curve { name: "region 1".into(), equation: "7.21".into(), points: r1_up },
+        Curve { name: "region 2 / region 3 upper".into(), equation: "7.27, 7.33".into(), points: r2 },
+        Curve { name: "region 3 lower".into(), equation: "7.32".into(), points: r3 },
+        Curve { name: "alpha = atan(a/c)".into(), equation: "7.19".into(), points: vec![[ap, -1e3], [ap, 1e3]] },
     ]
 }
 
@@ -277,24 +213,11 @@ fn fpe_offset(p: &EulerParams, s: &EulerState) -> Option<f64> {
 
 /// 3DFPE line: for each `α`, the `α̇` in `range` at which the 3DFPE of the pendulum's state
 /// lies on its current contact point (found by scanning `samples` values and bisection).
-pub fn fpe_line(
-    p: &EulerParams,
-    theta_dot: f64,
-    beta_dot: f64,
-    alphas: &[f64],
-    range: (f64, f64),
-    samples: usize,
-) -> Vec<[f64; 2]> {
+pub fn fpe_line(p: &EulerParams, theta_dot: f64, beta_dot: f64, alphas: &[f64], range: (f64, f64), samples: usize) -> Vec<[f64; 2]> {
     let mut out = Vec::new();
     let n = samples.max(2);
     for &a in alphas {
-        let st = |ad: f64| EulerState {
-            alpha: a,
-            alpha_dot: ad,
-            theta_dot,
-            beta_dot,
-            ..EulerState::default()
-        };
+        let st = |ad: f64| EulerState { alpha: a, alpha_dot: ad, theta_dot, beta_dot, ..EulerState::default() };
         let g = |ad: f64| fpe_offset(p, &st(ad));
         let mut prev: Option<(f64, f64)> = None;
         for k in 0..=n {
@@ -330,12 +253,8 @@ pub fn phase_portrait(spec: &PortraitSpec) -> Result<PhaseGrid> {
     let (d0, d1) = spec.alpha_dot_range;
     let na = spec.n_alpha;
     let nd = spec.n_alpha_dot;
-    let alpha: Vec<f64> = (0..na)
-        .map(|i| a0 + (a1 - a0) * (i as f64 + 0.5) / na as f64)
-        .collect();
-    let alpha_dot: Vec<f64> = (0..nd)
-        .map(|j| d0 + (d1 - d0) * (j as f64 + 0.5) / nd as f64)
-        .collect();
+    let alpha: Vec<f64> = (0..na).map(|i| a0 + (a1 - a0) * (i as f64 + 0.5) / na as f64).collect();
+    let alpha_dot: Vec<f64> = (0..nd).map(|j| d0 + (d1 - d0) * (j as f64 + 0.5) / nd as f64).collect();
     let total = na * nd;
     let threads = spec.threads.clamp(1, total.max(1));
     let chunk = total.div_ceil(threads);
@@ -343,14 +262,7 @@ pub fn phase_portrait(spec: &PortraitSpec) -> Result<PhaseGrid> {
         range
             .map(|idx| {
                 let (i, j) = (idx % na, idx / na);
-                classify_cell(
-                    &spec.params,
-                    alpha[i],
-                    alpha_dot[j],
-                    spec.theta_dot,
-                    spec.beta_dot,
-                    &spec.sim,
-                )
+                classify_cell(&spec.params, alpha[i], alpha_dot[j], spec.theta_dot, spec.beta_dot, &spec.sim)
             })
             .collect()
     };
@@ -367,11 +279,7 @@ pub fn phase_portrait(spec: &PortraitSpec) -> Result<PhaseGrid> {
                 .collect();
             handles
                 .into_iter()
-                .map(|h| {
-                    h.join().unwrap_or_else(|_| {
-                        Err(BalanceError::Invalid("portrait worker panicked".into()))
-                    })
-                })
+                .map(|h| h.join().unwrap_or_else(|_| Err(BalanceError::Invalid("portrait worker panicked".into()))))
                 .collect()
         });
         let mut v = Vec::with_capacity(total);
@@ -380,29 +288,11 @@ pub fn phase_portrait(spec: &PortraitSpec) -> Result<PhaseGrid> {
         }
         v
     };
-    let fine: Vec<f64> = (0..=400)
-        .map(|k| a0 + (a1 - a0) * k as f64 / 400.0)
-        .collect();
+    let fine: Vec<f64> = (0..=400).map(|k| a0 + (a1 - a0) * k as f64 / 400.0).collect();
     let curves = region_curves(&spec.params, spec.theta_dot, spec.beta_dot, &fine);
-    let line_alphas: Vec<f64> = (0..=120)
-        .map(|k| a0 + (a1 - a0) * k as f64 / 120.0)
-        .collect();
-    let fpe_line = fpe_line(
-        &spec.params,
-        spec.theta_dot,
-        spec.beta_dot,
-        &line_alphas,
-        (d0, d1),
-        200,
-    );
-    Ok(PhaseGrid {
-        spec: *spec,
-        alpha,
-        alpha_dot,
-        cells,
-        curves,
-        fpe_line,
-    })
+    let line_alphas: Vec<f64> = (0..=120).map(|k| a0 + (a1 - a0) * k as f64 / 120.0).collect();
+    let fpe_line = fpe_line(&spec.params, spec.theta_dot, spec.beta_dot, &line_alphas, (d0, d1), 200);
+    Ok(PhaseGrid { spec: *spec, alpha, alpha_dot, cells, curves, fpe_line })
 }
 
 /// Colour of a cell class, the one legend of the PNG and the Rerun points.
@@ -425,40 +315,26 @@ fn class_colour(c: CellClass) -> plotters::style::RGBColor {
 pub fn draw_png(grids: &[PhaseGrid], path: &Path, panel_px: (u32, u32)) -> Result<()> {
     use plotters::prelude::*;
     let pstr = path.display().to_string();
-    let err = |e: &dyn std::fmt::Display| BalanceError::Plot {
-        path: pstr.clone(),
-        message: e.to_string(),
-    };
+    let err = |e: &dyn std::fmt::Display| BalanceError::Plot { path: pstr.clone(), message: e.to_string() };
     if grids.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "phase grids".into(),
-        });
+        return Err(BalanceError::Empty { name: "phase grids".into() });
     }
     if panel_px.0 < 50 || panel_px.1 < 50 {
-        return Err(BalanceError::Invalid(format!(
-            "panel size must be >= 50x50 px, got {panel_px:?}"
-        )));
+        return Err(BalanceError::Invalid(format!("panel size must be >= 50x50 px, got {panel_px:?}")));
     }
-    let root =
-        BitMapBackend::new(path, (panel_px.0 * grids.len() as u32, panel_px.1)).into_drawing_area();
+    let root = BitMapBackend::new(path, (panel_px.0 * grids.len() as u32, panel_px.1)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let panels = root.split_evenly((1, grids.len()));
     for (area, g) in panels.iter().zip(grids) {
         let (a0, a1) = g.spec.alpha_range;
         let (d0, d1) = g.spec.alpha_dot_range;
-        let mut chart = ChartBuilder::on(area)
-            .margin(14)
-            .build_cartesian_2d(a0..a1, d0..d1)
-            .map_err(|e| err(&e))?;
+        let mut chart = ChartBuilder::on(area).margin(14).build_cartesian_2d(a0..a1, d0..d1).map_err(|e| err(&e))?;
         let da = (a1 - a0) / g.spec.n_alpha as f64;
         let dd = (d1 - d0) / g.spec.n_alpha_dot as f64;
         chart
             .draw_series(g.cells.iter().map(|c| {
                 Rectangle::new(
-                    [
-                        (c.alpha - 0.5 * da, c.alpha_dot - 0.5 * dd),
-                        (c.alpha + 0.5 * da, c.alpha_dot + 0.5 * dd),
-                    ],
+                    [(c.alpha - 0.5 * da, c.alpha_dot - 0.5 * dd), (c.alpha + 0.5 * da, c.alpha_dot + 0.5 * dd)],
                     class_colour(c.class).filled(),
                 )
             }))
@@ -467,55 +343,25 @@ pub fn draw_png(grids: &[PhaseGrid], path: &Path, panel_px: (u32, u32)) -> Resul
         let mut k = (a0 / 0.1).ceil() as i64;
         while (k as f64) * 0.1 <= a1 + 1e-12 {
             let x = k as f64 * 0.1;
-            chart
-                .draw_series(LineSeries::new(vec![(x, d0), (x, d1)], &grid_col))
-                .map_err(|e| err(&e))?;
+            chart.draw_series(LineSeries::new(vec![(x, d0), (x, d1)], &grid_col)).map_err(|e| err(&e))?;
             k += 1;
         }
         let mut k = (d0 / 0.5).ceil() as i64;
         while (k as f64) * 0.5 <= d1 + 1e-12 {
             let y = k as f64 * 0.5;
-            let col = if k == 0 {
-                RGBColor(60, 90, 160)
-            } else {
-                grid_col
-            };
-            chart
-                .draw_series(LineSeries::new(vec![(a0, y), (a1, y)], &col))
-                .map_err(|e| err(&e))?;
+            let col = if k == 0 { RGBColor(60, 90, 160) } else { grid_col };
+            chart.draw_series(LineSeries::new(vec![(a0, y), (a1, y)], &col)).map_err(|e| err(&e))?;
             k += 1;
         }
-        let colours = [
-            RGBColor(20, 60, 230),
-            RGBColor(20, 160, 40),
-            RGBColor(200, 0, 200),
-            RGBColor(255, 140, 0),
-        ];
+        let colours = [RGBColor(20, 60, 230), RGBColor(20, 160, 40), RGBColor(200, 0, 200), RGBColor(255, 140, 0)];
         for (curve, col) in g.curves.iter().zip(colours) {
-            let pts: Vec<(f64, f64)> = curve
-                .points
-                .iter()
-                .map(|p| (p[0], p[1].clamp(d0, d1)))
-                .filter(|p| p.0 >= a0 && p.0 <= a1)
-                .collect();
-            chart
-                .draw_series(LineSeries::new(pts, ShapeStyle::from(&col).stroke_width(2)))
-                .map_err(|e| err(&e))?;
+            let pts: Vec<(f64, f64)> = curve.points.iter().map(|p| (p[0], p[1].clamp(d0, d1))).filter(|p| p.0 >= a0 && p.0 <= a1).collect();
+            chart.draw_series(LineSeries::new(pts, ShapeStyle::from(&col).stroke_width(2))).map_err(|e| err(&e))?;
         }
         chart
-            .draw_series(
-                g.fpe_line
-                    .iter()
-                    .filter(|p| p[1] >= d0 && p[1] <= d1)
-                    .map(|p| Circle::new((p[0], p[1]), 2, BLACK.filled())),
-            )
+            .draw_series(g.fpe_line.iter().filter(|p| p[1] >= d0 && p[1] <= d1).map(|p| Circle::new((p[0], p[1]), 2, BLACK.filled())))
             .map_err(|e| err(&e))?;
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(a0, d0), (a1, d1)],
-                BLACK.stroke_width(1),
-            )))
-            .map_err(|e| err(&e))?;
+        chart.draw_series(std::iter::once(Rectangle::new([(a0, d0), (a1, d1)], BLACK.stroke_width(1)))).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
@@ -534,11 +380,7 @@ pub struct EulerPortraitOptions {
 
 impl Default for EulerPortraitOptions {
     fn default() -> Self {
-        EulerPortraitOptions {
-            spec: PortraitSpec::fig_7_5(0.0),
-            theta_dots: vec![0.0, 5.0],
-            panel_px: (500, 500),
-        }
+        EulerPortraitOptions { spec: PortraitSpec::fig_7_5(0.0), theta_dots: vec![0.0, 5.0], panel_px: (500, 500) }
     }
 }
 
@@ -589,16 +431,11 @@ pub struct EulerPortrait {
 /// Fig. 7.5: classify a portrait per `θ̇`, draw them into `png`, return the summary + grids.
 pub fn euler_portrait(png: &Path, opts: &EulerPortraitOptions) -> Result<EulerPortrait> {
     if opts.theta_dots.is_empty() {
-        return Err(BalanceError::Empty {
-            name: "theta_dots".into(),
-        });
+        return Err(BalanceError::Empty { name: "theta_dots".into() });
     }
     let mut grids = Vec::new();
     for &td in &opts.theta_dots {
-        grids.push(phase_portrait(&PortraitSpec {
-            theta_dot: td,
-            ..opts.spec
-        })?);
+        grids.push(phase_portrait(&PortraitSpec { theta_dot: td, ..opts.spec })?);
     }
     draw_png(&grids, png, opts.panel_px)?;
     let panels = grids

@@ -70,10 +70,7 @@ pub const RANGES: [(&str, f64, &str); 7] = [
 const MIN_GRAVITY: f64 = 1e-3;
 
 fn field_err(field: &str, message: impl Into<String>) -> BalanceError {
-    BalanceError::Field {
-        field: field.to_string(),
-        message: message.into(),
-    }
+    BalanceError::Field { field: field.to_string(), message: message.into() }
 }
 
 fn range(kind: &str) -> (f64, &'static str) {

@@ -26,11 +26,7 @@ fn cross2(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let d = [b[0] - a[0], b[1] - a[1]];
     let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if l2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0) } else { 0.0 };
     let q = [a[0] + t * d[0], a[1] + t * d[1]];
     ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt()
 }
@@ -39,9 +35,7 @@ impl SupportPolygon {
     /// Hull (Andrew's monotone chain) of `contacts` projected onto `ground`.
     pub fn new(contacts: &[V3], ground: &GroundPlane) -> Result<SupportPolygon> {
         if contacts.is_empty() {
-            return Err(BalanceError::Empty {
-                name: "contact points".into(),
-            });
+            return Err(BalanceError::Empty { name: "contact points".into() });
         }
         for (i, c) in contacts.iter().enumerate() {
             check_vec(&format!("contacts[{i}]"), c)?;
@@ -59,17 +53,8 @@ impl SupportPolygon {
             })
             .collect();
         let hull = convex_hull(&p);
-        let vertices = hull
-            .iter()
-            .map(|q| plane.point + e1 * q[0] + e2 * q[1])
-            .collect();
-        Ok(SupportPolygon {
-            vertices,
-            plane,
-            e1,
-            e2,
-            pts: hull,
-        })
+        let vertices = hull.iter().map(|q| plane.point + e1 * q[0] + e2 * q[1]).collect();
+        Ok(SupportPolygon { vertices, plane, e1, e2, pts: hull })
     }
 
     fn local(&self, p: &V3) -> [f64; 2] {

@@ -183,7 +183,15 @@ pub fn inspect(a: &InspectArgs) -> anyhow::Result<()> {
         }
         use std::fmt::Write;
         let mut text = String::new();
-        writeln!(text, "{}: {} links, {} bodies, {} dofs, {:.3} kg", a.file.display(), summary.links, summary.bodies.len(), summary.dofs, summary.total_mass_kg)?;
+        writeln!(
+            text,
+            "{}: {} links, {} bodies, {} dofs, {:.3} kg",
+            a.file.display(),
+            summary.links,
+            summary.bodies.len(),
+            summary.dofs,
+            summary.total_mass_kg
+        )?;
         writeln!(text, "COM at zero pose (world frame): [{:.4}, {:.4}, {:.4}] m", com.x, com.y, com.z)?;
         for b in &summary.bodies {
             writeln!(text, "  {:<28} <- {:<28} {:<10} {:>2} dof {:8.3} kg", b.name, b.joint, b.joint_type, b.dofs, b.mass_kg)?;

@@ -77,7 +77,12 @@ impl OutputArgs {
 
     /// The end of a successful run: the summary checked, the recording closed and every
     /// staged file given its name, then the summary printed.
-    pub fn finish<T: serde::Serialize>(&self, summary: &T, recording: Option<Recording>, files: impl IntoIterator<Item = Staged>) -> anyhow::Result<()> {
+    pub fn finish<T: serde::Serialize>(
+        &self,
+        summary: &T,
+        recording: Option<Recording>,
+        files: impl IntoIterator<Item = Staged>,
+    ) -> anyhow::Result<()> {
         check_finite(summary)?;
         if let Some(r) = recording {
             r.finish()?;
@@ -130,6 +135,8 @@ pub fn emit(text: &str) -> anyhow::Result<()> {
 pub fn progress(seconds: f64, dt: f64, json: bool) -> indicatif::ProgressBar {
     let steps = (seconds / dt).round() as u64;
     let bar = if json || seconds < 5.0 { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(steps) };
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed_precise} (eta {eta})").expect("valid template"),
+    );
     bar
 }

@@ -173,12 +173,17 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
                     anyhow::bail!("--change-steps {}: a change of speed takes 1 to {} steps", a.change_steps, walk::MAX_CHANGE_STEPS)
                 }
                 Some(speed) => {
-                    let slip = if a.start_on_default_slip { GaitSpec { torso_lean: spec.torso_lean, landing_toe_down: spec.landing_toe_down, ..GaitSpec::default() } } else { spec };
+                    let slip = if a.start_on_default_slip {
+                        GaitSpec { torso_lean: spec.torso_lean, landing_toe_down: spec.landing_toe_down, ..GaitSpec::default() }
+                    } else {
+                        spec
+                    };
                     Some(GaitChange { from: GaitSpec { speed, ..slip }, steps: a.change_steps })
                 }
             };
             // The gait's period comes from the model's HAT mass: the model first.
-            let mut model = WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), gait_change, ..WalkOptions::default() };
+            let mut model =
+                WalkOptions { urdf: a.model.clone().unwrap_or_else(|| WalkOptions::default().urdf), gait_change, ..WalkOptions::default() };
             match a.gait {
                 Some(GaitPreset::Fast) => model = model.on_the_way_to_fast(),
                 Some(GaitPreset::Brisk) => model.double_stance_forces = DoubleStanceForces::SlipLegs,
@@ -190,7 +195,9 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     };
     let slip_legs = a.double_stance_forces != DoubleStanceForces::Parallel;
     if (a.stop || a.from_standing || a.start_speed.is_some() || slip_legs || a.gait.is_some()) && a.steps < 2 {
-        anyhow::bail!("--stop, --from-standing, --start-speed, --double-stance-forces and --gait shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)");
+        anyhow::bail!(
+            "--stop, --from-standing, --start-speed, --double-stance-forces and --gait shape a walk: they need --steps 2 or more (--steps 1 starts from standing and stops)"
+        );
     }
     if let Some(ws) = opts.stop.as_mut() {
         ws.params.placement = a.stop_at;
@@ -277,13 +284,14 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         anyhow::bail!(e);
     }
     // A walk that ended before a whole stance still reports how it ended.
-    let grf_comparison = reference.and_then(|r| match reference_grf::compare(&r, &time, [&loads[0], &loads[1]], summary.body_weight_n, GRF_SMOOTHING_S) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            eprintln!("gaitlab walk: no GRF comparison with {}: {e}", r.source.display());
-            None
-        }
-    });
+    let grf_comparison =
+        reference.and_then(|r| match reference_grf::compare(&r, &time, [&loads[0], &loads[1]], summary.body_weight_n, GRF_SMOOTHING_S) {
+            Ok(c) => Some(c),
+            Err(e) => {
+                eprintln!("gaitlab walk: no GRF comparison with {}: {e}", r.source.display());
+                None
+            }
+        });
     a.output.finish(&WalkReport { summary: &summary, grf_comparison }, rec, csv_file)?;
     if !a.output.json {
         super::output::emit(&torque_table(&summary))?;
@@ -298,7 +306,8 @@ fn torque_table(s: &gaitlab::control::walk::WalkSummary) -> String {
     let mut out = format!("\n{:<44}{}\n", "commanded torque, 95th percentile (N m/kg)", kinds.map(|k| format!("{k:>6}")).join(""));
     let rows = std::iter::once(("whole walk", &s.joint_torques)).chain(s.joint_torques_by_phase.iter().map(|(p, t)| (p.as_str(), t)));
     for (name, t) in rows {
-        out += &format!("  {name:<42}{}\n", kinds.map(|k| t.get(k).map_or("     -".into(), |x| format!("{:6.2}", x.p95_nm_per_kg))).join(""));
+        out +=
+            &format!("  {name:<42}{}\n", kinds.map(|k| t.get(k).map_or("     -".into(), |x| format!("{:6.2}", x.p95_nm_per_kg))).join(""));
     }
     let human = gaitlab::control::torques::HUMAN_WALKING_PEAK_NM_PER_KG.map(|x| format!("{x:6.2}")).join("");
     out + &format!("  {:<42}{human}\n", "human walking peak")

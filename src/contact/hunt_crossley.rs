@@ -19,13 +19,8 @@ pub struct HuntCrossley {
 
 impl HuntCrossley {
     /// Table A.2: k_L = 8e5, p = 2.2, y₁ = 0.01 m, c_max = 1000 N s/m.
-    pub const TABLE_A2: HuntCrossley = HuntCrossley {
-        stiffness: 8.0e5,
-        exponent: 2.2,
-        damping_depth: 0.01,
-        max_damping: 1000.0,
-        friction: Friction::TABLE_A2,
-    };
+    pub const TABLE_A2: HuntCrossley =
+        HuntCrossley { stiffness: 8.0e5, exponent: 2.2, damping_depth: 0.01, max_damping: 1000.0, friction: Friction::TABLE_A2 };
 
     pub fn validated(self) -> Result<Self, ContactError> {
         positive("hunt-crossley stiffness", self.stiffness)?;

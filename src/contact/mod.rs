@@ -32,17 +32,9 @@ pub enum ContactError {
 }
 
 pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ContactError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ContactError::NotPositive { what, value })
-    }
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(ContactError::NotPositive { what, value }) }
 }
 
 pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ContactError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ContactError::Negative { what, value })
-    }
+    if value.is_finite() && value >= 0.0 { Ok(value) } else { Err(ContactError::Negative { what, value }) }
 }

@@ -44,8 +44,7 @@ use crate::dynamics::{Dynamics, Kinematics};
 use crate::model::Model;
 
 /// Joint names of the two legs of `sagittal11` (left = leg 0, right = leg 1).
-pub const LEG_JOINTS: [[&str; 4]; 2] =
-    [["hip_l", "knee_l", "ankle_l", "midfoot_l"], ["hip_r", "knee_r", "ankle_r", "midfoot_r"]];
+pub const LEG_JOINTS: [[&str; 4]; 2] = [["hip_l", "knee_l", "ankle_l", "midfoot_l"], ["hip_r", "knee_r", "ankle_r", "midfoot_r"]];
 
 /// Where one leg lives in the model.
 #[derive(Clone, Debug)]
@@ -112,7 +111,10 @@ impl ModelMap {
             }
             let coms = bodies.map(|b| (model.bodies[b].inertia.com, model.bodies[b].inertia.mass));
             let pad = |b: usize| -> Result<(Point3<f64>, f64)> {
-                let p = model.bodies[b].pads.first().ok_or_else(|| ControlError::Model(format!("body '{}' has no pad", model.bodies[b].name)))?;
+                let p = model.bodies[b]
+                    .pads
+                    .first()
+                    .ok_or_else(|| ControlError::Model(format!("body '{}' has no pad", model.bodies[b].name)))?;
                 Ok((p.center, p.radius))
             };
             Ok(LegMap {
@@ -270,7 +272,13 @@ pub fn project_velocity(d: &Dynamics, map: &ModelMap, q: &DVector<f64>, v: &DVec
 
 /// [`project_velocity`] from a kinematic pass at `q` (any velocity: only its poses are
 /// read) and the mass matrix there.
-pub fn project_velocity_of(kin: &Kinematics, mass: &DMatrix<f64>, map: &ModelMap, v: &DVector<f64>, legs: &[LegTask; 2]) -> Result<DVector<f64>> {
+pub fn project_velocity_of(
+    kin: &Kinematics,
+    mass: &DMatrix<f64>,
+    map: &ModelMap,
+    v: &DVector<f64>,
+    legs: &[LegTask; 2],
+) -> Result<DVector<f64>> {
     let nv = map.nv;
     let mut rows: Vec<DVector<f64>> = Vec::new();
     for k in 0..2 {
@@ -309,10 +317,12 @@ pub fn project_velocity_of(kin: &Kinematics, mass: &DMatrix<f64>, map: &ModelMap
 /// on their compliant pads that the pinned control model leaves out, so the damping acts
 /// on that motion alone and vanishes where the model is exact.
 pub fn contact_mode_damping(map: &ModelMap, v: &DVector<f64>, vc: &DVector<f64>, damping: [f64; 3]) -> [[f64; 3]; 2] {
-    [0, 1].map(|k| [0, 1, 2].map(|j| {
-        let i = map.legs[k].v[j];
-        -damping[j] * (v[i] - vc[i])
-    }))
+    [0, 1].map(|k| {
+        [0, 1, 2].map(|j| {
+            let i = map.legs[k].v[j];
+            -damping[j] * (v[i] - vc[i])
+        })
+    })
 }
 
 /// The local point of `body` at world point `p` (for the pin).
@@ -338,7 +348,14 @@ pub fn solve(
 
 /// [`solve`] from a kinematic pass at `(q, v)` and the mass matrix at `q` (which a
 /// controller may already have from [`project_velocity_of`]).
-pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso_acc: [f64; 3], legs: &[LegTask; 2], sharing: Sharing) -> Result<Solution> {
+pub fn solve_with_mass(
+    kin: &Kinematics,
+    m: &DMatrix<f64>,
+    map: &ModelMap,
+    torso_acc: [f64; 3],
+    legs: &[LegTask; 2],
+    sharing: Sharing,
+) -> Result<Solution> {
     let d = kin.dynamics();
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
@@ -385,8 +402,10 @@ pub fn solve_with_mass(kin: &Kinematics, m: &DMatrix<f64>, map: &ModelMap, torso
             vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
-        let world: Vec<Point3<f64>> = points.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
-        let centre = flat_pins.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
+        let world: Vec<Point3<f64>> =
+            points.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
+        let centre =
+            flat_pins.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| (pose * lp).x)).sum::<std::result::Result<f64, _>>()? / 2.0;
         pin_points[k] = (world, centre);
         // Pin rows (x, z) of each point.
         for (body, lp) in &points {

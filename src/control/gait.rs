@@ -165,7 +165,8 @@ fn let_go(p: f64, v: f64, a: f64, period: f64, tau: f64) -> [f64; 3] {
     let (s2, s3, s4, s5) = (s * s, s * s * s, s.powi(4), s.powi(5));
     // Hermite bases: value, slope and curvature one at s = 0, all three zero at s = 1.
     let h = [1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5, s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5, 0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5)];
-    let dh = [-30.0 * s2 + 60.0 * s3 - 30.0 * s4, 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4, 0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4)];
+    let dh =
+        [-30.0 * s2 + 60.0 * s3 - 30.0 * s4, 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4, 0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4)];
     let ddh = [-60.0 * s + 180.0 * s2 - 120.0 * s3, -36.0 * s + 96.0 * s2 - 60.0 * s3, 0.5 * (2.0 - 18.0 * s + 36.0 * s2 - 20.0 * s3)];
     let w = [p, v * period, a * period * period];
     let dot = |b: [f64; 3]| b[0] * w[0] + b[1] * w[1] + b[2] * w[2];
@@ -273,7 +274,8 @@ impl SlipGait {
         let tau = t - start;
         let local = c.local(tau);
         let shift = self.x0 + x;
-        let mut out = GaitSample { com: [local.com[0] + shift, local.com[1]], vel: local.vel, acc: local.acc, foot: [None; 2], load: [0.0; 2] };
+        let mut out =
+            GaitSample { com: [local.com[0] + shift, local.com[1]], vel: local.vel, acc: local.acc, foot: [None; 2], load: [0.0; 2] };
         for i in 0..2 {
             let k = self.model_leg(n, i);
             out.foot[k] = local.foot[i].map(|f| f + shift);
@@ -353,7 +355,15 @@ impl Default for GaitSpec {
     /// With the contact-mode damping of `Gains::walking` most neighbouring settings at 0.6
     /// and 0.8 m/s walk too (see `control::walk`).
     fn default() -> Self {
-        GaitSpec { speed: 0.6, rest_length: 1.25, stiffness: 35_000.0, leg_angle: 0.3, foot_point: 0.095, torso_lean: 0.0, landing_toe_down: 0.0 }
+        GaitSpec {
+            speed: 0.6,
+            rest_length: 1.25,
+            stiffness: 35_000.0,
+            leg_angle: 0.3,
+            foot_point: 0.095,
+            torso_lean: 0.0,
+            landing_toe_down: 0.0,
+        }
     }
 }
 
@@ -483,13 +493,17 @@ mod tests {
         for i in 0..200 {
             let t = t5 * i as f64 / 200.0;
             let (a, b) = (g.sample(t), h.sample(t));
-            let same = (0..2).all(|j| near(a.com[j], b.com[j]) && near(a.vel[j], b.vel[j]) && near(a.acc[j], b.acc[j]) && near(a.load[j], b.load[j]));
+            let same = (0..2)
+                .all(|j| near(a.com[j], b.com[j]) && near(a.vel[j], b.vel[j]) && near(a.acc[j], b.acc[j]) && near(a.load[j], b.load[j]));
             let feet = a.foot.iter().zip(b.foot).all(|(p, q)| p.is_some() == q.is_some() && p.zip(q).is_none_or(|(p, q)| near(p, q)));
             assert!(same && feet, "t {t}: {a:?} / {b:?}");
         }
         // Step 5 on: the 0.6 m/s cycle, joined twice differentiably at step 5's start.
         let (a, b) = (h.sample(t5 - 1e-9), h.sample(t5 + 1e-9));
-        assert!((0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-6 && (a.vel[j] - b.vel[j]).abs() < 1e-5 && (a.acc[j] - b.acc[j]).abs() < 1e-3), "{a:?} / {b:?}");
+        assert!(
+            (0..2).all(|j| (a.com[j] - b.com[j]).abs() < 1e-6 && (a.vel[j] - b.vel[j]).abs() < 1e-5 && (a.acc[j] - b.acc[j]).abs() < 1e-3),
+            "{a:?} / {b:?}"
+        );
         assert!((h.step_start(7).1 - h.step_start(6).1 - h.base.length()).abs() < 1e-12);
         assert!((h.last().length() / h.last().period() - 0.6).abs() < 1e-6);
         // Changing after step 1 drops the later steps of the first change: from step 3 on

@@ -81,11 +81,17 @@ impl GaitStart {
     /// COP on the trailing foot at `trail_cop` while the body gathers speed.
     pub fn plan(end: MassState, trail_cop: f64, params: StartParams) -> Result<GaitStart> {
         let p = params;
-        super::require_positive(&[("start shift_s", p.shift_s), ("start handover_s", p.handover_s), ("gravity", p.gravity)], "a finite value above 0")?;
+        super::require_positive(
+            &[("start shift_s", p.shift_s), ("start handover_s", p.handover_s), ("gravity", p.gravity)],
+            "a finite value above 0",
+        )?;
         let [xt, z] = end.pos;
         let support = p.gravity + end.acc[1];
         if !(z > 0.0 && support > 0.0 && end.vel[0] > 0.0 && trail_cop.is_finite()) {
-            return Err(ControlError::Model(format!("start: the end state must press on the ground moving forward (z = {z}, ẋ = {})", end.vel[0])));
+            return Err(ControlError::Model(format!(
+                "start: the end state must press on the ground moving forward (z = {z}, ẋ = {})",
+                end.vel[0]
+            )));
         }
         let end_cop = xt - z * end.acc[0] / support;
         let w2 = p.gravity / z;
@@ -137,7 +143,8 @@ impl GaitStart {
         let i = s.floor() as usize;
         let u = s - i as f64;
         let ([x1, v1], [x2, v2]) = (self.samples[i], self.samples[i + 1]);
-        let (h00, h10, h01, h11) = (2.0 * u.powi(3) - 3.0 * u * u + 1.0, u.powi(3) - 2.0 * u * u + u, -2.0 * u.powi(3) + 3.0 * u * u, u.powi(3) - u * u);
+        let (h00, h10, h01, h11) =
+            (2.0 * u.powi(3) - 3.0 * u * u + 1.0, u.powi(3) - 2.0 * u * u + u, -2.0 * u.powi(3) + 3.0 * u * u, u.powi(3) - u * u);
         let x = h00 * x1 + h10 * h * v1 + h01 * x2 + h11 * h * v2;
         let v = v1 + (v2 - v1) * u;
         let p = cop(&self.params, self.x0, self.trail_cop, self.end_cop, self.hold_s, t.clamp(0.0, total));

@@ -79,7 +79,13 @@ impl Default for StopParams {
 
 impl StopParams {
     fn validated(self) -> Result<Self> {
-        let options = [("stop handover_s", self.handover_s), ("stop settle_s", self.settle_s), ("stop shift_s", self.shift_s), ("stop gain", self.gain), ("gravity", self.gravity)];
+        let options = [
+            ("stop handover_s", self.handover_s),
+            ("stop settle_s", self.settle_s),
+            ("stop shift_s", self.shift_s),
+            ("stop gain", self.gain),
+            ("gravity", self.gravity),
+        ];
         super::require_positive(&options, "a finite value above 0")?;
         Ok(self)
     }
@@ -139,7 +145,9 @@ impl Handover {
         let [x0, z] = start.pos;
         let support = gravity + start.acc[1];
         if !(z > 0.0 && support > 0.0 && duration > 0.0) || start.pos.iter().chain(&start.vel).chain(&start.acc).any(|v| !v.is_finite()) {
-            return Err(ControlError::Model(format!("stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {duration} s)")));
+            return Err(ControlError::Model(format!(
+                "stop: the mass must be above the ground and pressing on it (z = {z}, g + z̈ = {support}, hand-over {duration} s)"
+            )));
         }
         Ok(Handover { start, cop0: x0 - z * start.acc[0] / support, w2: gravity / z, duration })
     }
@@ -173,7 +181,8 @@ pub fn handover_capture(start: MassState, handover_s: f64, gravity: f64) -> Resu
 /// has no root within reach.
 pub fn fpe_step(state: MassState, mass: f64, inertia: f64, gravity: f64) -> Result<Option<f64>> {
     let body = PlanarState { mass, inertia, height: state.pos[1], vx: state.vel[0], vz: state.vel[1], spin: 0.0, gravity };
-    let outcome = solve_planar_fpe(&body, &FpeOptions::default()).map_err(|e| ControlError::Model(format!("stop: foot placement estimator: {e}")))?;
+    let outcome =
+        solve_planar_fpe(&body, &FpeOptions::default()).map_err(|e| ControlError::Model(format!("stop: foot placement estimator: {e}")))?;
     Ok(outcome.step().map(|f| state.pos[0] + f.x))
 }
 
@@ -189,7 +198,9 @@ pub fn fpe_after_handover(start: MassState, handover_s: f64, mass: f64, inertia:
     let Some(mut c) = fpe_step(start, mass, inertia, gravity)? else { return Ok(None) };
     for _ in 0..50 {
         let [x, v] = h.end(c);
-        let Some(next) = fpe_step(MassState { pos: [x, z], vel: [v, 0.0], acc: [0.0; 2] }, mass, inertia, gravity)? else { return Ok(None) };
+        let Some(next) = fpe_step(MassState { pos: [x, z], vel: [v, 0.0], acc: [0.0; 2] }, mass, inertia, gravity)? else {
+            return Ok(None);
+        };
         if (next - c).abs() < 1e-9 {
             return Ok(Some(next));
         }
@@ -234,10 +245,20 @@ impl CaptureStop {
     /// A stop starting at `t0` on feet centred at `trail_centre` and `lead_centre`, the
     /// body held at `height`, the leading foot still unloaded, the capture point sent first
     /// to `rest` (kept between the feet's centres).
-    pub fn new(params: StopParams, trail_centre: f64, lead_centre: f64, half_foot: f64, height: f64, t0: f64, rest: f64) -> Result<CaptureStop> {
+    pub fn new(
+        params: StopParams,
+        trail_centre: f64,
+        lead_centre: f64,
+        half_foot: f64,
+        height: f64,
+        t0: f64,
+        rest: f64,
+    ) -> Result<CaptureStop> {
         let params = params.validated()?;
         if !((lead_centre - trail_centre).abs() > 1e-3 && half_foot >= 0.0 && height > 0.0 && rest.is_finite()) {
-            return Err(ControlError::Model(format!("stop: feet at {trail_centre} and {lead_centre}, half foot {half_foot}, height {height}, rest {rest}")));
+            return Err(ControlError::Model(format!(
+                "stop: feet at {trail_centre} and {lead_centre}, half foot {half_foot}, height {height}, rest {rest}"
+            )));
         }
         let rest = rest.clamp(trail_centre.min(lead_centre), trail_centre.max(lead_centre));
         Ok(CaptureStop { params, trail_centre, lead_centre, half_foot, height, rest, t0, share: 0.0 })

@@ -111,7 +111,8 @@ pub enum LegPhase {
 }
 
 impl LegPhase {
-    pub const ALL: [LegPhase; 5] = [LegPhase::Standing, LegPhase::SingleStance, LegPhase::Swing, LegPhase::DoubleStanceLeading, LegPhase::DoubleStanceTrailing];
+    pub const ALL: [LegPhase; 5] =
+        [LegPhase::Standing, LegPhase::SingleStance, LegPhase::Swing, LegPhase::DoubleStanceLeading, LegPhase::DoubleStanceTrailing];
 
     /// Leg `leg`'s part in the stance phase `phase`.
     pub fn of(phase: Phase, leg: usize) -> LegPhase {

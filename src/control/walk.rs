@@ -466,8 +466,8 @@ use std::time::Instant;
 use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
-use super::phase::{Phase, PhaseMachine, Transition};
 use super::gait::{CycleStep, GaitSample, GaitSpec, SlipGait};
+use super::phase::{Phase, PhaseMachine, Transition};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
 use super::swing::{self, FootSwing, SwingTrajectory, min_jerk};
@@ -894,7 +894,13 @@ pub fn foot_loads(world: &World) -> FootLoads {
     let mut moment = [0.0; 2];
     let mut pads = [[0.0; 2]; 2];
     for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
-        let leg = if pad.name.contains("_l_") { 0 } else if pad.name.contains("_r_") { 1 } else { continue };
+        let leg = if pad.name.contains("_l_") {
+            0
+        } else if pad.name.contains("_r_") {
+            1
+        } else {
+            continue;
+        };
         let fz = f.force().z.max(0.0);
         load[leg] += fz;
         horizontal[leg] += f.force().x;
@@ -919,7 +925,9 @@ pub fn load_model(o: &WalkOptions) -> Result<(Model, Dynamics, ModelMap)> {
             *pad = params.pad(pad.name.clone(), pad.center, pad.radius);
         }
     }
-    let named = |e: ControlError| ControlError::Model(format!("{}: {e} (the walker needs a sagittal11-like planar model, see urdf/README.md)", model.source));
+    let named = |e: ControlError| {
+        ControlError::Model(format!("{}: {e} (the walker needs a sagittal11-like planar model, see urdf/README.md)", model.source))
+    };
     let d = Dynamics::new(&model).map_err(|e| named(e.into()))?;
     let map = ModelMap::new(&model, &d).map_err(named)?;
     Ok((model, d, map))
@@ -972,9 +980,7 @@ pub fn standing_start(model: &Model, d: &Dynamics, ankle_back: f64, knee: f64) -
     // feet are flat), so the controller starts from loaded feet.
     let weight = model.total_mass() * crate::sim::GRAVITY;
     let pads: Vec<(f64, f64)> = model.bodies.iter().flat_map(|b| b.pads.iter().map(|p| (p.stiffness, p.radius))).collect();
-    let load = |depth: f64| -> f64 {
-        pads.iter().map(|(k, r)| k * std::f64::consts::PI * depth * depth * (3.0 * r - depth) / 3.0).sum()
-    };
+    let load = |depth: f64| -> f64 { pads.iter().map(|(k, r)| k * std::f64::consts::PI * depth * depth * (3.0 * r - depth) / 3.0).sum() };
     let (mut lo, mut hi) = (0.0, 0.02);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
@@ -1075,7 +1081,11 @@ impl GaitPlan {
             swing::leg_ik(dx * scale, dz * scale, self.theta0(), angle, self.legs.0, self.legs.1)
         };
         let (a, b, c) = (at(t - h)?, at(t)?, at(t + h)?);
-        Some(swing::JointReference { q: b, qd: [0, 1, 2].map(|j| (c[j] - a[j]) / (2.0 * h)), qdd: [0, 1, 2].map(|j| (c[j] - 2.0 * b[j] + a[j]) / (h * h)) })
+        Some(swing::JointReference {
+            q: b,
+            qd: [0, 1, 2].map(|j| (c[j] - a[j]) / (2.0 * h)),
+            qdd: [0, 1, 2].map(|j| (c[j] - 2.0 * b[j] + a[j]) / (h * h)),
+        })
     }
 }
 
@@ -1188,8 +1198,9 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                 let ankle = [foot - plan.spec(0).foot_point, geo.ankle_height - stance_depth];
                 let at = |dt: f64| {
                     let c = [g.com[0] + g.vel[0] * dt, g.com[1] + g.vel[1] * dt];
-                    flat_leg(plan.legs, flat_angle, plan.theta0(), plan.hip(c), ankle)
-                        .ok_or_else(|| ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m")))
+                    flat_leg(plan.legs, flat_angle, plan.theta0(), plan.hip(c), ankle).ok_or_else(|| {
+                        ControlError::Model(format!("walking start: leg {k} cannot reach its foot point at x = {foot:.3} m"))
+                    })
                 };
                 let (now, before, after) = (at(0.0)?, at(-1e-4)?, at(1e-4)?);
                 (now, [0, 1, 2].map(|j| (after[j] - before[j]) / 2e-4))
@@ -1212,7 +1223,9 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
                 );
                 swing = Some((k, fs));
                 let with = GaitPlan { swing, ..plan.clone() };
-                let r = with.swing_reference(0.0, 1e-4).ok_or_else(|| ControlError::Model(format!("walking start: swing leg {k} out of reach")))?;
+                let r = with
+                    .swing_reference(0.0, 1e-4)
+                    .ok_or_else(|| ControlError::Model(format!("walking start: swing leg {k} out of reach")))?;
                 (r.q, r.qd)
             }
         };
@@ -1230,7 +1243,10 @@ fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_angle: f64)
     }
     let placed = d.point_position(&q, map.hat, &map.hat_com)?;
     if (placed.x - g.com[0]).abs() > 1e-9 || (placed.z - g.com[1]).abs() > 1e-9 {
-        return Err(ControlError::Model(format!("walking start: HAT COM placed at ({:.4}, {:.4}), gait at ({:.4}, {:.4})", placed.x, placed.z, g.com[0], g.com[1])));
+        return Err(ControlError::Model(format!(
+            "walking start: HAT COM placed at ({:.4}, {:.4}), gait at ({:.4}, {:.4})",
+            placed.x, placed.z, g.com[0], g.com[1]
+        )));
     }
     Ok(WalkingStart { pose: start, rates, swing })
 }
@@ -1265,7 +1281,15 @@ impl Starting {
 /// first double stance (`g`, the SLIP at the trailing leg's lift-off; pads at the two-foot
 /// static compression), the HAT COM at rest at `(x0, height)`, the torso at its set
 /// point. Returns the pose and the two feet's centres (trailing, leading).
-fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &ModelMap, flat_angle: f64, x0: f64, height: f64) -> Result<(StartPose, [f64; 2])> {
+fn standing_walk_start(
+    plan: &GaitPlan,
+    g: &GaitSample,
+    d: &Dynamics,
+    map: &ModelMap,
+    flat_angle: f64,
+    x0: f64,
+    height: f64,
+) -> Result<(StartPose, [f64; 2])> {
     let geo = plan.geometry;
     let trail = plan.gait.first;
     let mut start = StartPose::default();
@@ -1275,8 +1299,12 @@ fn standing_walk_start(plan: &GaitPlan, g: &GaitSample, d: &Dynamics, map: &Mode
     for k in 0..2 {
         let foot = g.foot[k].ok_or_else(|| ControlError::Model(format!("start: leg {k} not in stance in the first double stance")))?;
         let ankle = [foot - plan.spec(0).foot_point, geo.ankle_height - geo.depth];
-        let angles = flat_leg(plan.legs, flat_angle, plan.theta0(), hip, ankle)
-            .ok_or_else(|| ControlError::Model(format!("start from standing: leg {k} cannot reach its foot point at x = {foot:.3} m from the hip at ({:.3}, {:.3})", hip[0], hip[1])))?;
+        let angles = flat_leg(plan.legs, flat_angle, plan.theta0(), hip, ankle).ok_or_else(|| {
+            ControlError::Model(format!(
+                "start from standing: leg {k} cannot reach its foot point at x = {foot:.3} m from the hip at ({:.3}, {:.3})",
+                hip[0], hip[1]
+            ))
+        })?;
         for j in 0..3 {
             start.joints.insert(feedback::LEG_JOINTS[k][j].to_string(), angles[j]);
         }
@@ -1311,7 +1339,11 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
     let mut after = -1;
     for c in &o.planned_changes {
         if c.after_step <= after {
-            return Err(ControlError::BadOption { name: "walk planned_changes after_step".into(), value: c.after_step as f64, expected: "steps from 0 on, each later than the change before" });
+            return Err(ControlError::BadOption {
+                name: "walk planned_changes after_step".into(),
+                value: c.after_step as f64,
+                expected: "steps from 0 on, each later than the change before",
+            });
         }
         after = c.after_step;
         (gait, specs) = changed_after(&gait, &specs, c.after_step, &c.to, c.steps, map.hat_mass)?;
@@ -1323,7 +1355,11 @@ fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)>
 /// SLIP gait.
 fn first_change(change: GaitChange, spec: &GaitSpec, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)> {
     if !(1..=MAX_CHANGE_STEPS).contains(&change.steps) {
-        return Err(ControlError::BadOption { name: "walk gait_change steps".into(), value: change.steps as f64, expected: CHANGE_STEPS_EXPECTED });
+        return Err(ControlError::BadOption {
+            name: "walk gait_change steps".into(),
+            value: change.steps as f64,
+            expected: CHANGE_STEPS_EXPECTED,
+        });
     }
     let specs: Vec<GaitSpec> = (0..=change.steps as i64).map(|n| change.spec(spec, n)).collect();
     // One step's cycle at a time, each searched from the one before, so a missing cycle
@@ -1346,16 +1382,28 @@ fn first_change(change: GaitChange, spec: &GaitSpec, map: &ModelMap) -> Result<(
 /// `gait` (with its steps' gaits `specs`) changed to `to` over `steps` steps after step
 /// `kept`, from that step's gait, the steps' cycles searched together
 /// ([`SlipGait::changed_after`]): the new SLIP gait and steps' gaits.
-fn changed_after(gait: &SlipGait, specs: &[GaitSpec], kept: i64, to: &GaitSpec, steps: usize, hat_mass: f64) -> Result<(SlipGait, Vec<GaitSpec>)> {
+fn changed_after(
+    gait: &SlipGait,
+    specs: &[GaitSpec],
+    kept: i64,
+    to: &GaitSpec,
+    steps: usize,
+    hat_mass: f64,
+) -> Result<(SlipGait, Vec<GaitSpec>)> {
     if !(1..=MAX_CHANGE_STEPS).contains(&steps) {
-        return Err(ControlError::BadOption { name: "walk change of gait steps".into(), value: steps as f64, expected: CHANGE_STEPS_EXPECTED });
+        return Err(ControlError::BadOption {
+            name: "walk change of gait steps".into(),
+            value: steps as f64,
+            expected: CHANGE_STEPS_EXPECTED,
+        });
     }
     check_spec(to)?;
     let last = *specs.last().expect("a walk has a gait");
     let change = GaitChange { from: specs.get(kept.max(0) as usize).copied().unwrap_or(last), steps };
     let new: Vec<GaitSpec> = (1..=steps as i64).map(|j| change.spec(to, j)).collect();
     let cycles: Vec<_> = new.iter().map(|g| (g.slip(hat_mass), g.speed)).collect();
-    let gait = gait.clone().changed_after(kept, &cycles).map_err(|e| ControlError::Model(format!("change of gait after step {kept}: {e}")))?;
+    let gait =
+        gait.clone().changed_after(kept, &cycles).map_err(|e| ControlError::Model(format!("change of gait after step {kept}: {e}")))?;
     let mut out = specs.to_vec();
     out.resize(kept.max(0) as usize + 1, last);
     out.extend(new);
@@ -1369,11 +1417,20 @@ fn spec_gait(spec: &GaitSpec, map: &ModelMap) -> Result<SlipGait> {
 }
 
 fn check_spec(spec: &GaitSpec) -> Result<()> {
-    let sizes = [("walk speed", spec.speed), ("walk rest_length", spec.rest_length), ("walk stiffness", spec.stiffness), ("walk leg_angle", spec.leg_angle)];
+    let sizes = [
+        ("walk speed", spec.speed),
+        ("walk rest_length", spec.rest_length),
+        ("walk stiffness", spec.stiffness),
+        ("walk leg_angle", spec.leg_angle),
+    ];
     super::require_positive(&sizes, "a finite value above 0")?;
     // Angles that keep the foot a foot: a landing or a lean past 0.5 rad is not a gait.
     let angle = "a finite angle under 0.5 rad in magnitude";
-    for (name, value, limit, expected) in [("foot_point", spec.foot_point, f64::INFINITY, "a finite distance"), ("torso_lean", spec.torso_lean, 0.5, angle), ("landing_toe_down", spec.landing_toe_down, 0.5, angle)] {
+    for (name, value, limit, expected) in [
+        ("foot_point", spec.foot_point, f64::INFINITY, "a finite distance"),
+        ("torso_lean", spec.torso_lean, 0.5, angle),
+        ("landing_toe_down", spec.landing_toe_down, 0.5, angle),
+    ] {
         if !(value.is_finite() && value.abs() < limit) {
             return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected });
         }
@@ -1448,7 +1505,14 @@ impl Walker {
             Scenario::Walk(_) => {
                 let (specs, gait) = gait_of(o, &map)?;
                 // Gait time 0 is mid single stance on leg `first` (the limit cycle's section).
-                let mut plan = GaitPlan { specs, t0: 0.0, gait, geometry: foot_geometry(&model, &d, &map, &start)?, legs: leg_lengths(&model, &d)?, swing: None };
+                let mut plan = GaitPlan {
+                    specs,
+                    t0: 0.0,
+                    gait,
+                    geometry: foot_geometry(&model, &d, &map, &start)?,
+                    legs: leg_lengths(&model, &d)?,
+                    swing: None,
+                };
                 if let Some(params) = o.start_standing {
                     // From standing: the SLIP's first double stance, the body at rest over
                     // the start's x0; gait time reaches the trailing leg's lift-off as the
@@ -1460,7 +1524,8 @@ impl Walker {
                     start = pose;
                     let lead = 1 - plan.gait.first;
                     machine.phase = Phase::Double { leading: Some(lead) };
-                    let height = swing::Quintic::new(gs.height, 0.0, 0.0, end.com[1], end.vel[1], end.acc[1], START_HEIGHT_S.min(gs.duration()));
+                    let height =
+                        swing::Quintic::new(gs.height, 0.0, 0.0, end.com[1], end.vel[1], end.acc[1], START_HEIGHT_S.min(gs.duration()));
                     starting = Some(Starting { set_off, reference: gs, centres, lead, height });
                 } else {
                     let w = walking_start(&plan, &d, &map, flat_angle)?;
@@ -1512,7 +1577,12 @@ impl Walker {
         };
         let walker = Walker {
             options: o.clone(),
-            target: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0: plan.as_ref().map_or(0.0, GaitPlan::theta0) },
+            target: TorsoTarget {
+                com: [p0.x, p0.z],
+                com_vel: [0.0; 2],
+                com_acc: [0.0; 2],
+                theta0: plan.as_ref().map_or(0.0, GaitPlan::theta0),
+            },
             model,
             d,
             map,
@@ -1583,7 +1653,31 @@ impl Walker {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker { options: o, model, d, map, p0, flat_angle, target, landed, machine, swing_plan, last_qdd, last_cop, plan, stopping, stop_step, starting, step, summary: s, torques, sq, nsq, fz_sum, fz_n } = self;
+        let Walker {
+            options: o,
+            model,
+            d,
+            map,
+            p0,
+            flat_angle,
+            target,
+            landed,
+            machine,
+            swing_plan,
+            last_qdd,
+            last_cop,
+            plan,
+            stopping,
+            stop_step,
+            starting,
+            step,
+            summary: s,
+            torques,
+            sq,
+            nsq,
+            fz_sum,
+            fz_n,
+        } = self;
         let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
         let t = *step as f64 * o.dt;
         world.contact_pass();
@@ -1701,10 +1795,8 @@ impl Walker {
             sharing = Sharing::GroundWrench;
             capture = Some(c);
         }
-        let swing_phase = swing_plan
-            .map(|(_, p)| p.phase(t))
-            .or_else(|| plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t)))
-            .unwrap_or(0.0);
+        let swing_phase =
+            swing_plan.map(|(_, p)| p.phase(t)).or_else(|| plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t))).unwrap_or(0.0);
         match machine.update(loads, swing_phase, release) {
             Transition::LiftOff(leg) => {
                 let lm = &map.legs[leg];
@@ -1737,14 +1829,24 @@ impl Walker {
                             let at_touchdown = MassState { pos: g.com, vel: g.vel, acc: g.acc };
                             let capture = stop::handover_capture(at_touchdown, ws.params.handover_s, ws.params.gravity)?;
                             let fpe = match ws.params.placement {
-                                StopPlacement::Fpe => stop::fpe_after_handover(at_touchdown, ws.params.handover_s, map.hat_mass, model.bodies[map.hat].inertia.inertia_com[(1, 1)], ws.params.gravity)?,
+                                StopPlacement::Fpe => stop::fpe_after_handover(
+                                    at_touchdown,
+                                    ws.params.handover_s,
+                                    map.hat_mass,
+                                    model.bodies[map.hat].inertia.inertia_com[(1, 1)],
+                                    ws.params.gravity,
+                                )?,
                                 StopPlacement::CapturePoint => None,
                             };
-                            *stop_step = Some(StopStep { fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]), capture_ahead_of_com_m: capture - g.com[0] });
+                            *stop_step = Some(StopStep {
+                                fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]),
+                                capture_ahead_of_com_m: capture - g.com[0],
+                            });
                             land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
                         }
                         let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, p.landing_angle(*flat_angle)];
-                        p.swing = Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
+                        p.swing =
+                            Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
                     }
                     Scenario::Stand => {}
                 }
@@ -1763,7 +1865,15 @@ impl Walker {
                         let g = p.gait.sample(t + p.t0);
                         let now = MassState { pos: [pos[0], pos[1]], vel: [vel[0], vel[1]], acc: g.acc };
                         let rest = stop::handover_capture(now, ws.params.handover_s, ws.params.gravity)?;
-                        let cs = CaptureStop::new(ws.params, trail_centre, lead_centre, STOP_FOOT_MARGIN * p.geometry.half_span, g.com[1], t, rest)?;
+                        let cs = CaptureStop::new(
+                            ws.params,
+                            trail_centre,
+                            lead_centre,
+                            STOP_FOOT_MARGIN * p.geometry.half_span,
+                            g.com[1],
+                            t,
+                            rest,
+                        )?;
                         s.stop = Some(StopSummary {
                             touchdown_s: t,
                             step_length_m: lead_centre - trail_centre,
@@ -1844,7 +1954,8 @@ impl Walker {
 
         let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
         let vc = feedback::project_velocity_of(&kin, &mass, map, &v, &legs)?;
-        let solved = kin.with_velocity(&vc).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
+        let solved =
+            kin.with_velocity(&vc).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => {
@@ -1866,7 +1977,8 @@ impl Walker {
         }
         // A walk's double stances before its start sets off and from its stop's touchdown
         // on are standing, not steps.
-        let standing = matches!(machine.phase, Phase::Double { .. }) && (starting.as_ref().is_some_and(|st| t < st.set_off) || stopping.is_some());
+        let standing =
+            matches!(machine.phase, Phase::Double { .. }) && (starting.as_ref().is_some_and(|st| t < st.set_off) || stopping.is_some());
         for k in 0..2 {
             let phase = if standing { LegPhase::Standing } else { LegPhase::of(machine.phase, k) };
             for j in 0..3 {
@@ -1906,7 +2018,20 @@ impl Walker {
             st.final_loads_n = loads;
             st.standing = st.final_com_speed_mps < 0.01 && loads.iter().all(|&f| f > 0.25 * weight && f < 0.75 * weight);
         }
-        let sample = WalkSample { t, com: [pos[0], pos[1]], com_ref: target.com, torso: pos[2], torso_ref: target.theta0, loads, horizontal: fl.horizontal, pads: fl.pads, tau, joints: [0, 1].map(|k| [0, 1, 2].map(|j| q[map.legs[k].q[j]])), phase: machine.phase, capture };
+        let sample = WalkSample {
+            t,
+            com: [pos[0], pos[1]],
+            com_ref: target.com,
+            torso: pos[2],
+            torso_ref: target.theta0,
+            loads,
+            horizontal: fl.horizontal,
+            pads: fl.pads,
+            tau,
+            joints: [0, 1].map(|k| [0, 1, 2].map(|j| q[map.legs[k].q[j]])),
+            phase: machine.phase,
+            capture,
+        };
         if o.sample_every > 0 && *step % o.sample_every == 0 {
             s.samples.push(sample.clone());
         }
@@ -1993,5 +2118,9 @@ fn foot_mid_x(d: &Dynamics, map: &ModelMap, model: &Model, q: &DVector<f64>, k: 
             }
         }
     }
-    if xs.is_empty() { d.point_position(q, lm.hindfoot, &Point3::origin()).map(|p| p.x).unwrap_or(0.0) } else { xs.iter().sum::<f64>() / xs.len() as f64 }
+    if xs.is_empty() {
+        d.point_position(q, lm.hindfoot, &Point3::origin()).map(|p| p.x).unwrap_or(0.0)
+    } else {
+        xs.iter().sum::<f64>() / xs.len() as f64
+    }
 }

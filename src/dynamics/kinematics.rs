@@ -11,9 +11,9 @@
 
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3, Vector6};
 
-use super::rigid::{Dynamics, Pass};
-use super::spatial::{ang, lin, SVec};
 use super::Result;
+use super::rigid::{Dynamics, Pass};
+use super::spatial::{SVec, ang, lin};
 
 /// A wrench on a body from outside the model (e.g. a contact), world frame: `force`
 /// acting at the world point `point`, plus a free `torque`.
@@ -102,25 +102,13 @@ impl Dynamics {
     /// `J̇ v` of [`Dynamics::frame_jacobian`]: the classical acceleration of the frame
     /// origin and the angular acceleration when `a = 0`, so that the frame's
     /// `[a_point; α] = J a + J̇ v` (computed-torque control).
-    pub fn frame_jacobian_dot_times_v(
-        &self,
-        q: &DVector<f64>,
-        v: &DVector<f64>,
-        body: usize,
-        point: &Point3<f64>,
-    ) -> Result<Vector6<f64>> {
+    pub fn frame_jacobian_dot_times_v(&self, q: &DVector<f64>, v: &DVector<f64>, body: usize, point: &Point3<f64>) -> Result<Vector6<f64>> {
         self.check_body(body)?;
         self.kinematics(q, Some(v))?.frame_jacobian_dot_times_v(body, point)
     }
 
     /// `J̇ v` of [`Dynamics::point_jacobian`] (classical point acceleration at `a = 0`).
-    pub fn point_jacobian_dot_times_v(
-        &self,
-        q: &DVector<f64>,
-        v: &DVector<f64>,
-        body: usize,
-        point: &Point3<f64>,
-    ) -> Result<Vector3<f64>> {
+    pub fn point_jacobian_dot_times_v(&self, q: &DVector<f64>, v: &DVector<f64>, body: usize, point: &Point3<f64>) -> Result<Vector3<f64>> {
         Ok(self.frame_jacobian_dot_times_v(q, v, body, point)?.fixed_rows::<3>(0).into_owned())
     }
 }

@@ -3,8 +3,8 @@
 
 use nalgebra::{DVector, Isometry3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::spatial::{sv, SVec};
-use super::{check_finite, DynamicsError, Result};
+use super::spatial::{SVec, sv};
+use super::{DynamicsError, Result, check_finite};
 use crate::model::{JointKind, Model};
 
 /// A quaternion in `q` whose norm differs from 1 by more than this is an error
@@ -66,15 +66,7 @@ impl StateLayout {
             .map(|(i, b)| {
                 let kind = joint_type(&b.joint.kind);
                 let (jq, jv) = kind.sizes();
-                let s = JointSlot {
-                    name: b.joint.name.clone(),
-                    body: i,
-                    kind,
-                    q_offset: nq,
-                    nq: jq,
-                    v_offset: nv,
-                    nv: jv,
-                };
+                let s = JointSlot { name: b.joint.name.clone(), body: i, kind, q_offset: nq, nq: jq, v_offset: nv, nv: jv };
                 nq += jq;
                 nv += jv;
                 s
@@ -293,12 +285,7 @@ impl Subspace {
 /// Per-joint kinematics at `q_j`: the pose `X_J` of the child frame in the joint frame,
 /// the motion subspace `S` in child coordinates, and, given `v_j`, the velocity-product
 /// term `c_J = (dS/dt) v_j` in child coordinates (Featherstone's `S̊ q̇`).
-pub(super) fn joint_kinematics(
-    jm: &JointModel,
-    qj: &[f64],
-    vj: Option<&[f64]>,
-    name: &str,
-) -> Result<(Isometry3<f64>, Subspace, SVec)> {
+pub(super) fn joint_kinematics(jm: &JointModel, qj: &[f64], vj: Option<&[f64]>, name: &str) -> Result<(Isometry3<f64>, Subspace, SVec)> {
     let z = Vector3::zeros();
     Ok(match jm {
         JointModel::Fixed => (Isometry3::identity(), Subspace::new(&[]), SVec::zeros()),
@@ -307,11 +294,9 @@ pub(super) fn joint_kinematics(
             Subspace::new(&[sv(*a, z)]),
             SVec::zeros(),
         ),
-        JointModel::Prismatic(a) => (
-            Isometry3::from_parts(Translation3::from(a * qj[0]), UnitQuaternion::identity()),
-            Subspace::new(&[sv(z, *a)]),
-            SVec::zeros(),
-        ),
+        JointModel::Prismatic(a) => {
+            (Isometry3::from_parts(Translation3::from(a * qj[0]), UnitQuaternion::identity()), Subspace::new(&[sv(z, *a)]), SVec::zeros())
+        }
         JointModel::Spherical => {
             let r = read_quat(qj, name)?;
             let rt = r.inverse().to_rotation_matrix();
@@ -331,11 +316,7 @@ pub(super) fn joint_kinematics(
                 }
                 None => SVec::zeros(),
             };
-            (
-                Isometry3::from_parts(Translation3::from(t1 * qj[0] + t2 * qj[1]), r),
-                Subspace::new(&cols),
-                c,
-            )
+            (Isometry3::from_parts(Translation3::from(t1 * qj[0] + t2 * qj[1]), r), Subspace::new(&cols), c)
         }
         JointModel::Floating => {
             let r = read_quat(&qj[3..7], name)?;
@@ -354,11 +335,7 @@ pub(super) fn joint_kinematics(
                 }
                 None => SVec::zeros(),
             };
-            (
-                Isometry3::from_parts(Translation3::new(qj[0], qj[1], qj[2]), r),
-                Subspace::new(&cols),
-                c,
-            )
+            (Isometry3::from_parts(Translation3::new(qj[0], qj[1], qj[2]), r), Subspace::new(&cols), c)
         }
     })
 }

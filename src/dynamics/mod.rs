@@ -44,11 +44,11 @@ mod whole_body;
 use thiserror::Error;
 
 pub use kinematics::{ExternalWrench, Kinematics};
-pub use layout::{planar_axes, JointSlot, JointType, StateLayout, QUATERNION_TOLERANCE};
+pub use layout::{JointSlot, JointType, QUATERNION_TOLERANCE, StateLayout, planar_axes};
 pub use rigid::Dynamics;
 pub use whole_body::{
-    angular_momentum_about, kinetic_energy, planar_average_angular_speed,
-    planar_inertia_about_com, potential_energy, SegmentState, WholeBody,
+    SegmentState, WholeBody, angular_momentum_about, kinetic_energy, planar_average_angular_speed, planar_inertia_about_com,
+    potential_energy,
 };
 
 /// Errors of the dynamics module; each names the offending value.

@@ -5,9 +5,9 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Vector3};
 
 use super::kinematics::{ExternalWrench, Kinematics};
-use super::layout::{joint_kinematics, read_quat, JointModel, JointType, StateLayout, Subspace};
-use super::spatial::{cross_force, cross_motion, inertia_at_origin, motion_to_world, sv, SVec};
-use super::{check_finite, DynamicsError, Result};
+use super::layout::{JointModel, JointType, StateLayout, Subspace, joint_kinematics, read_quat};
+use super::spatial::{SVec, cross_force, cross_motion, inertia_at_origin, motion_to_world, sv};
+use super::{DynamicsError, Result, check_finite};
 use crate::model::Model;
 
 /// Standard gravity (m/s²), URDF z up.
@@ -75,11 +75,7 @@ impl Dynamics {
         }
         let mut bodies = Vec::with_capacity(model.bodies.len());
         for (i, b) in model.bodies.iter().enumerate() {
-            let topo = |reason: &str| DynamicsError::BadTopology {
-                index: i,
-                name: b.name.clone(),
-                reason: reason.to_string(),
-            };
+            let topo = |reason: &str| DynamicsError::BadTopology { index: i, name: b.name.clone(), reason: reason.to_string() };
             match (i, b.parent) {
                 (0, Some(_)) => return Err(topo("the root (body 0) must have no parent")),
                 (0, None) => {}
@@ -141,11 +137,7 @@ impl Dynamics {
                 stiffness: j.stiffness,
             });
         }
-        Ok(Dynamics {
-            bodies,
-            layout: StateLayout::new(model),
-            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
-        })
+        Ok(Dynamics { bodies, layout: StateLayout::new(model), gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY) })
     }
 
     /// The same model under another gravity vector (world frame, m/s²).
@@ -187,10 +179,7 @@ impl Dynamics {
 
     /// Index of the body called `name`.
     pub fn body_index(&self, name: &str) -> Result<usize> {
-        self.bodies
-            .iter()
-            .position(|b| b.name == name)
-            .ok_or_else(|| DynamicsError::UnknownBody(name.to_string()))
+        self.bodies.iter().position(|b| b.name == name).ok_or_else(|| DynamicsError::UnknownBody(name.to_string()))
     }
 
     /// Total mass (Eq. C.32).

@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Point3, Unit, Vector3};
 use super::kinematics::Kinematics;
 use super::rigid::Dynamics;
 use super::spatial::{ang, lin};
-use super::{check_finite, DynamicsError, Result};
+use super::{DynamicsError, Result, check_finite};
 
 /// The state of one rigid segment, world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,9 +102,7 @@ impl WholeBody {
 pub fn angular_momentum_about(segs: &[SegmentState], point: &Point3<f64>) -> Result<Vector3<f64>> {
     check_segments(segs)?;
     check_finite("reference point", point.coords.as_slice())?;
-    Ok(segs.iter().fold(Vector3::zeros(), |a, s| {
-        a + s.inertia * s.angular_velocity + (s.com - point).cross(&(s.mass * s.velocity))
-    }))
+    Ok(segs.iter().fold(Vector3::zeros(), |a, s| a + s.inertia * s.angular_velocity + (s.com - point).cross(&(s.mass * s.velocity))))
 }
 
 /// Planar moment of inertia about the axis `axis` through the whole-body COM, Eq. 6.14:
@@ -140,9 +138,9 @@ pub fn planar_average_angular_speed(segs: &[SegmentState], axis: &Unit<Vector3<f
 /// Kinetic energy `Σ ½ m_i |v_i|² + ½ ω_iᵀ J_i ω_i` (Eq. 6.15, 3D form).
 pub fn kinetic_energy(segs: &[SegmentState]) -> Result<f64> {
     check_segments(segs)?;
-    Ok(segs.iter().fold(0.0, |a, s| {
-        a + 0.5 * s.mass * s.velocity.norm_squared() + 0.5 * s.angular_velocity.dot(&(s.inertia * s.angular_velocity))
-    }))
+    Ok(segs
+        .iter()
+        .fold(0.0, |a, s| a + 0.5 * s.mass * s.velocity.norm_squared() + 0.5 * s.angular_velocity.dot(&(s.inertia * s.angular_velocity))))
 }
 
 /// Gravitational potential energy `−Σ m_i g · r_i` (Eq. 6.15's `Σ m_i g h_i` for any

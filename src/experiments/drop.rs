@@ -79,17 +79,10 @@ impl DropParams {
 
     pub fn law(&self) -> Result<ContactLaw, SimError> {
         Ok(match self.contact {
-            ContactKind::HuntCrossley => {
-                ContactLaw::HuntCrossley { radius: self.radius, law: HuntCrossley::TABLE_A2.validated()? }
-            }
+            ContactKind::HuntCrossley => ContactLaw::HuntCrossley { radius: self.radius, law: HuntCrossley::TABLE_A2.validated()? },
             _ => ContactLaw::Volumetric(
-                VolumetricPad {
-                    radius: self.radius,
-                    stiffness: self.stiffness,
-                    damping: self.damping,
-                    friction: Friction::TABLE_B1,
-                }
-                .validated()?,
+                VolumetricPad { radius: self.radius, stiffness: self.stiffness, damping: self.damping, friction: Friction::TABLE_B1 }
+                    .validated()?,
             ),
         })
     }
@@ -119,10 +112,7 @@ pub fn run(p: &DropParams) -> Result<DropSummary, SimError> {
 
 /// Drops the pad until it rests (speed under 1 mm/s for 0.5 s) or `max_time`, showing
 /// `observe` the world after every step (for recording).
-pub fn run_observed<E: From<SimError>>(
-    p: &DropParams,
-    observe: &mut dyn FnMut(&dyn SimWorld) -> Result<(), E>,
-) -> Result<DropSummary, E> {
+pub fn run_observed<E: From<SimError>>(p: &DropParams, observe: &mut dyn FnMut(&dyn SimWorld) -> Result<(), E>) -> Result<DropSummary, E> {
     p.validate()?;
     let (law, rigid) = (p.law()?, p.contact == ContactKind::Rigid);
     let mut world: Box<dyn SimWorld> = match p.dim {

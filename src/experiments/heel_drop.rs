@@ -127,9 +127,8 @@ impl HeelDropParams {
     pub fn run(&self, fit_percent: Option<f64>) -> Result<(HeelDropSummary, LoadCycle), ContactError> {
         let cycle = self.cycle()?;
         let fitted = fit_percent.map(|p| self.fit_damping(p / 100.0)).transpose()?;
-        let fitted_loss = fitted
-            .map(|a| HeelDropParams { pad: VolumetricPad { damping: a, ..self.pad }, ..*self }.energy_loss())
-            .transpose()?;
+        let fitted_loss =
+            fitted.map(|a| HeelDropParams { pad: VolumetricPad { damping: a, ..self.pad }, ..*self }.energy_loss()).transpose()?;
         let summary = HeelDropSummary {
             peak_compression_mm: cycle.compression.iter().cloned().fold(0.0, f64::max) * 1e3,
             peak_force_n: cycle.force.iter().cloned().fold(0.0, f64::max),

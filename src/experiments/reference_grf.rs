@@ -69,14 +69,20 @@ pub fn read_sto(path: &Path) -> Result<MeasuredGrf> {
     lines.by_ref().find(|(_, l)| l.trim() == "endheader").ok_or_else(|| bad("no `endheader` line: not an OpenSim storage file".into()))?;
     let (_, header) = lines.next().ok_or_else(|| bad("no column header after `endheader`".into()))?;
     let names: Vec<&str> = header.split_whitespace().collect();
-    let column = |name: &str| names.iter().position(|n| *n == name).ok_or_else(|| bad(format!("no column `{name}` (columns: {})", names.join(", "))));
+    let column = |name: &str| {
+        names.iter().position(|n| *n == name).ok_or_else(|| bad(format!("no column `{name}` (columns: {})", names.join(", "))))
+    };
     let (ct, cl, cr) = (column("time")?, column("ground_force_l_vy")?, column("ground_force_r_vy")?);
     let (mut time, mut left, mut right) = (Vec::new(), Vec::new(), Vec::new());
     for (i, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
         let cells: Vec<&str> = line.split_whitespace().collect();
         let value = |c: usize| -> Result<f64> {
-            let cell = cells.get(c).ok_or_else(|| bad(format!("line {}: {} cells, no column {} (`{}`)", i + 1, cells.len(), c + 1, names[c])))?;
-            cell.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(format!("line {}, column `{}`: `{cell}` is not a number", i + 1, names[c])))
+            let cell =
+                cells.get(c).ok_or_else(|| bad(format!("line {}: {} cells, no column {} (`{}`)", i + 1, cells.len(), c + 1, names[c])))?;
+            cell.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("line {}, column `{}`: `{cell}` is not a number", i + 1, names[c])))
         };
         let t = value(ct)?;
         if time.last().is_some_and(|&last| t <= last) {
@@ -114,7 +120,10 @@ fn interpolate(t: &[f64], f: &[f64], at: f64) -> f64 {
 /// The series `(t, f)` between `t0` and `t1` resampled at [`PROFILE_POINTS`], over `weight`.
 fn profile(t: &[f64], f: &[f64], t0: f64, t1: f64, weight: f64) -> StanceProfile {
     let n = PROFILE_POINTS - 1;
-    StanceProfile { duration_s: t1 - t0, force_bw: (0..=n).map(|i| interpolate(t, f, t0 + (t1 - t0) * i as f64 / n as f64) / weight).collect() }
+    StanceProfile {
+        duration_s: t1 - t0,
+        force_bw: (0..=n).map(|i| interpolate(t, f, t0 + (t1 - t0) * i as f64 / n as f64) / weight).collect(),
+    }
 }
 
 impl MeasuredGrf {
@@ -159,10 +168,12 @@ impl MeasuredGrf {
 /// Mean of `f` over a centred window of `window` samples (edges: the samples there are).
 pub fn smooth(f: &[f64], window: usize) -> Vec<f64> {
     let half = window / 2;
-    (0..f.len()).map(|i| {
-        let (a, b) = (i.saturating_sub(half), (i + half + 1).min(f.len()));
-        f[a..b].iter().sum::<f64>() / (b - a) as f64
-    }).collect()
+    (0..f.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(f.len()));
+            f[a..b].iter().sum::<f64>() / (b - a) as f64
+        })
+        .collect()
 }
 
 /// Every complete stance of one foot in `(t, f)` (touchdown and lift-off inside the
@@ -204,7 +215,14 @@ pub fn shape(p: &StanceProfile) -> StanceShape {
     let (i1, i2) = (argmax(0..=n / 2), argmax(n / 2..=n));
     let iv = (i1..=i2).min_by(|&a, &b| f[a].total_cmp(&f[b])).expect("a range");
     let at = |i: usize| i as f64 / n as f64;
-    StanceShape { first_peak_bw: f[i1], first_peak_at: at(i1), valley_bw: f[iv], valley_at: at(iv), second_peak_bw: f[i2], second_peak_at: at(i2) }
+    StanceShape {
+        first_peak_bw: f[i1],
+        first_peak_at: at(i1),
+        valley_bw: f[iv],
+        valley_at: at(iv),
+        second_peak_bw: f[i2],
+        second_peak_at: at(i2),
+    }
 }
 
 /// RMS difference of two profiles over stance (body weights).
@@ -236,12 +254,18 @@ pub struct GrfComparison {
 pub fn compare(reference: &MeasuredGrf, time: &[f64], loads: [&[f64]; 2], weight_n: f64, smoothing_s: f64) -> Result<GrfComparison> {
     let human = reference.half_cycle_stance()?;
     if time.len() < 2 || loads.iter().any(|l| l.len() != time.len()) || !(weight_n > 0.0) {
-        return Err(GrfError::Data(format!("{} times, {} and {} loads, weight {weight_n} N: nothing to compare", time.len(), loads[0].len(), loads[1].len())));
+        return Err(GrfError::Data(format!(
+            "{} times, {} and {} loads, weight {weight_n} N: nothing to compare",
+            time.len(),
+            loads[0].len(),
+            loads[1].len()
+        )));
     }
     let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
     let window = ((smoothing_s / dt).round() as usize).max(1);
     let model: Vec<StanceProfile> = loads.iter().flat_map(|l| stances(time, &smooth(l, window), weight_n, 0.2)).collect();
-    let mean = mean_profile(&model).ok_or_else(|| GrfError::Data("the walk has no complete stance (touchdown to lift-off) to compare".into()))?;
+    let mean =
+        mean_profile(&model).ok_or_else(|| GrfError::Data("the walk has no complete stance (touchdown to lift-off) to compare".into()))?;
     Ok(GrfComparison {
         reference_file: reference.source.display().to_string(),
         reference_weight_n: reference.weight(),

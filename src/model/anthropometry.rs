@@ -22,15 +22,19 @@ pub struct SegmentRow {
 pub mod winter {
     use super::SegmentRow;
     /// HAT: m = 0.678 BM; J = m (0.496 HL)²; COM 0.66 HL above the hip (Table A.1, "dHr").
-    pub const HAT: SegmentRow = SegmentRow { mass_fraction: 0.678, com_fraction: 0.66, r_sagittal: 0.496, r_transverse: 0.496, r_longitudinal: 0.0 };
+    pub const HAT: SegmentRow =
+        SegmentRow { mass_fraction: 0.678, com_fraction: 0.66, r_sagittal: 0.496, r_transverse: 0.496, r_longitudinal: 0.0 };
     /// Thigh: m = 0.100 BM, COM 0.433 TL from the hip, J = m (0.323 TL)².
-    pub const THIGH: SegmentRow = SegmentRow { mass_fraction: 0.100, com_fraction: 0.433, r_sagittal: 0.323, r_transverse: 0.323, r_longitudinal: 0.0 };
+    pub const THIGH: SegmentRow =
+        SegmentRow { mass_fraction: 0.100, com_fraction: 0.433, r_sagittal: 0.323, r_transverse: 0.323, r_longitudinal: 0.0 };
     /// Shank: m = 0.0465 BM, COM 0.433 SL from the knee, J = m (0.302 SL)².
-    pub const SHANK: SegmentRow = SegmentRow { mass_fraction: 0.0465, com_fraction: 0.433, r_sagittal: 0.302, r_transverse: 0.302, r_longitudinal: 0.0 };
+    pub const SHANK: SegmentRow =
+        SegmentRow { mass_fraction: 0.0465, com_fraction: 0.433, r_sagittal: 0.302, r_transverse: 0.302, r_longitudinal: 0.0 };
     /// Foot: m = 0.0145 BM, J = m (0.475 FL)². Table A.1 prints 0.690, which is Winter's
     /// radius of gyration about the proximal end; its value Jzz_F = 0.01 kg m² (for
     /// FM = 0.939 kg, FL = 0.220 m) is the one about the COM, 0.475.
-    pub const FOOT: SegmentRow = SegmentRow { mass_fraction: 0.0145, com_fraction: 0.5, r_sagittal: 0.475, r_transverse: 0.475, r_longitudinal: 0.0 };
+    pub const FOOT: SegmentRow =
+        SegmentRow { mass_fraction: 0.0145, com_fraction: 0.5, r_sagittal: 0.475, r_transverse: 0.475, r_longitudinal: 0.0 };
     /// Segment lengths as fractions of stature (Winter's body-segment length figure, after
     /// Drillis & Contini): hip (greater trochanter) at 0.530 H, knee 0.285 H, ankle
     /// 0.039 H, glenohumeral joint 0.818 H.
@@ -94,17 +98,28 @@ pub mod foot_b1 {
 pub mod de_leva {
     use super::SegmentRow;
     pub const REFERENCE_STATURE: f64 = 1.741;
-    pub const HEAD: SegmentRow = SegmentRow { mass_fraction: 0.0694, com_fraction: 0.5002, r_sagittal: 0.303, r_transverse: 0.315, r_longitudinal: 0.261 };
-    pub const TRUNK: SegmentRow = SegmentRow { mass_fraction: 0.4346, com_fraction: 0.5138, r_sagittal: 0.328, r_transverse: 0.306, r_longitudinal: 0.169 };
-    pub const UPPER_TRUNK: SegmentRow = SegmentRow { mass_fraction: 0.1596, com_fraction: 0.5066, r_sagittal: 0.505, r_transverse: 0.320, r_longitudinal: 0.465 };
-    pub const MIDDLE_TRUNK: SegmentRow = SegmentRow { mass_fraction: 0.1633, com_fraction: 0.4502, r_sagittal: 0.482, r_transverse: 0.383, r_longitudinal: 0.468 };
-    pub const LOWER_TRUNK: SegmentRow = SegmentRow { mass_fraction: 0.1117, com_fraction: 0.6115, r_sagittal: 0.615, r_transverse: 0.551, r_longitudinal: 0.587 };
-    pub const UPPER_ARM: SegmentRow = SegmentRow { mass_fraction: 0.0271, com_fraction: 0.5772, r_sagittal: 0.285, r_transverse: 0.269, r_longitudinal: 0.158 };
-    pub const FOREARM: SegmentRow = SegmentRow { mass_fraction: 0.0162, com_fraction: 0.4574, r_sagittal: 0.276, r_transverse: 0.265, r_longitudinal: 0.121 };
-    pub const HAND: SegmentRow = SegmentRow { mass_fraction: 0.0061, com_fraction: 0.7900, r_sagittal: 0.628, r_transverse: 0.513, r_longitudinal: 0.401 };
-    pub const THIGH: SegmentRow = SegmentRow { mass_fraction: 0.1416, com_fraction: 0.4095, r_sagittal: 0.329, r_transverse: 0.329, r_longitudinal: 0.149 };
-    pub const SHANK: SegmentRow = SegmentRow { mass_fraction: 0.0433, com_fraction: 0.4395, r_sagittal: 0.251, r_transverse: 0.246, r_longitudinal: 0.102 };
-    pub const FOOT: SegmentRow = SegmentRow { mass_fraction: 0.0137, com_fraction: 0.4415, r_sagittal: 0.257, r_transverse: 0.245, r_longitudinal: 0.124 };
+    pub const HEAD: SegmentRow =
+        SegmentRow { mass_fraction: 0.0694, com_fraction: 0.5002, r_sagittal: 0.303, r_transverse: 0.315, r_longitudinal: 0.261 };
+    pub const TRUNK: SegmentRow =
+        SegmentRow { mass_fraction: 0.4346, com_fraction: 0.5138, r_sagittal: 0.328, r_transverse: 0.306, r_longitudinal: 0.169 };
+    pub const UPPER_TRUNK: SegmentRow =
+        SegmentRow { mass_fraction: 0.1596, com_fraction: 0.5066, r_sagittal: 0.505, r_transverse: 0.320, r_longitudinal: 0.465 };
+    pub const MIDDLE_TRUNK: SegmentRow =
+        SegmentRow { mass_fraction: 0.1633, com_fraction: 0.4502, r_sagittal: 0.482, r_transverse: 0.383, r_longitudinal: 0.468 };
+    pub const LOWER_TRUNK: SegmentRow =
+        SegmentRow { mass_fraction: 0.1117, com_fraction: 0.6115, r_sagittal: 0.615, r_transverse: 0.551, r_longitudinal: 0.587 };
+    pub const UPPER_ARM: SegmentRow =
+        SegmentRow { mass_fraction: 0.0271, com_fraction: 0.5772, r_sagittal: 0.285, r_transverse: 0.269, r_longitudinal: 0.158 };
+    pub const FOREARM: SegmentRow =
+        SegmentRow { mass_fraction: 0.0162, com_fraction: 0.4574, r_sagittal: 0.276, r_transverse: 0.265, r_longitudinal: 0.121 };
+    pub const HAND: SegmentRow =
+        SegmentRow { mass_fraction: 0.0061, com_fraction: 0.7900, r_sagittal: 0.628, r_transverse: 0.513, r_longitudinal: 0.401 };
+    pub const THIGH: SegmentRow =
+        SegmentRow { mass_fraction: 0.1416, com_fraction: 0.4095, r_sagittal: 0.329, r_transverse: 0.329, r_longitudinal: 0.149 };
+    pub const SHANK: SegmentRow =
+        SegmentRow { mass_fraction: 0.0433, com_fraction: 0.4395, r_sagittal: 0.251, r_transverse: 0.246, r_longitudinal: 0.102 };
+    pub const FOOT: SegmentRow =
+        SegmentRow { mass_fraction: 0.0137, com_fraction: 0.4415, r_sagittal: 0.257, r_transverse: 0.245, r_longitudinal: 0.124 };
     /// Segment lengths (m) at the reference stature: head VERT–CERV, trunk CERV–MIDH and
     /// its parts (UPT CERV–XYPH, MPT XYPH–OMPH, LPT OMPH–MIDH), arm SJC–EJC–WJC–MET3,
     /// thigh HJC–KJC, shank KJC–LMAL, foot HEEL–TTIP.

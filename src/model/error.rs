@@ -50,10 +50,14 @@ pub enum ModelError {
     #[error("{file}: link '{link}': inertia (ixx, iyy, izz, ixy, ixz, iyz) = {values:?}: {reason}")]
     BadInertia { file: String, link: String, values: [f64; 6], reason: String },
 
-    #[error("{file}: joint '{joint}': unsupported joint type \"{kind}\" (supported: revolute, continuous, prismatic, fixed, floating, planar, spherical)")]
+    #[error(
+        "{file}: joint '{joint}': unsupported joint type \"{kind}\" (supported: revolute, continuous, prismatic, fixed, floating, planar, spherical)"
+    )]
     UnsupportedJoint { file: String, joint: String, kind: String },
 
-    #[error("{file}: link '{link}' has zero mass, moves on joint '{joint}' and carries no massive link: its motion is undetermined (give it mass, make the joint fixed, or leave LoadOptions::weld_massless_leaves on)")]
+    #[error(
+        "{file}: link '{link}' has zero mass, moves on joint '{joint}' and carries no massive link: its motion is undetermined (give it mass, make the joint fixed, or leave LoadOptions::weld_massless_leaves on)"
+    )]
     MasslessMovingLink { file: String, link: String, joint: String },
 
     #[error("{file}: joint '{joint}' is out of the plane with normal ({:.4}, {:.4}, {:.4}): {reason}", normal[0], normal[1], normal[2])]

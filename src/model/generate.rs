@@ -56,7 +56,11 @@ impl FromStr for ModelKind {
             "peasgood7" => Ok(ModelKind::Peasgood7),
             "sagittal11" => Ok(ModelKind::Sagittal11),
             "humanoid3d" => Ok(ModelKind::Humanoid3d),
-            _ => Err(ModelError::BadParameter { name: "kind".into(), value: s.into(), reason: "expected peasgood7, sagittal11 or humanoid3d".into() }),
+            _ => Err(ModelError::BadParameter {
+                name: "kind".into(),
+                value: s.into(),
+                reason: "expected peasgood7, sagittal11 or humanoid3d".into(),
+            }),
         }
     }
 }
@@ -131,7 +135,10 @@ impl Urdf {
         let mut s = String::new();
         let _ = writeln!(s, "<?xml version=\"1.0\"?>");
         let _ = writeln!(s, "<!-- {comment} -->");
-        let _ = writeln!(s, "<!-- Written by `gaitlab model`; see urdf/README.md. Pads: sphere collisions named pad_* with <gaitlab:pad> parameters. -->");
+        let _ = writeln!(
+            s,
+            "<!-- Written by `gaitlab model`; see urdf/README.md. Pads: sphere collisions named pad_* with <gaitlab:pad> parameters. -->"
+        );
         let _ = writeln!(s, "<robot name=\"{name}\" xmlns:gaitlab=\"urn:gaitlab:urdf\">");
         Urdf { s }
     }
@@ -142,7 +149,13 @@ impl Urdf {
             let _ = writeln!(self.s, "    <inertial>");
             let _ = writeln!(self.s, "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>", v3(m.com));
             let _ = writeln!(self.s, "      <mass value=\"{}\"/>", n(m.mass));
-            let _ = writeln!(self.s, "      <inertia ixx=\"{}\" iyy=\"{}\" izz=\"{}\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>", n(m.i[0]), n(m.i[1]), n(m.i[2]));
+            let _ = writeln!(
+                self.s,
+                "      <inertia ixx=\"{}\" iyy=\"{}\" izz=\"{}\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
+                n(m.i[0]),
+                n(m.i[1]),
+                n(m.i[2])
+            );
             let _ = writeln!(self.s, "    </inertial>");
         }
         self.s.push_str(extra);
@@ -158,7 +171,14 @@ impl Urdf {
             let _ = writeln!(self.s, "    <axis xyz=\"{}\"/>", v3(j.axis));
             match j.limit {
                 Some((lo, hi)) => {
-                    let _ = writeln!(self.s, "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"{}\"/>", n(lo), n(hi), n(j.effort), strength::VELOCITY);
+                    let _ = writeln!(
+                        self.s,
+                        "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"{}\"/>",
+                        n(lo),
+                        n(hi),
+                        n(j.effort),
+                        strength::VELOCITY
+                    );
                 }
                 None => {
                     let _ = writeln!(self.s, "    <limit effort=\"{}\" velocity=\"{}\"/>", n(j.effort), strength::VELOCITY);
@@ -187,13 +207,17 @@ fn pad_xml(name: &str, center: [f64; 3], radius: f64, p: &PadParams) -> String {
     let _ = writeln!(s, "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>", v3(center));
     let _ = writeln!(s, "      <geometry><sphere radius=\"{}\"/></geometry>", n(radius));
     let _ = writeln!(s, "    </collision>");
-    let friction = format!("mu_static=\"{}\" mu_dynamic=\"{}\" v_static=\"{}\" v_dynamic=\"{}\"", p.mu_static, p.mu_dynamic, p.v_static, p.v_dynamic);
+    let friction =
+        format!("mu_static=\"{}\" mu_dynamic=\"{}\" v_static=\"{}\" v_dynamic=\"{}\"", p.mu_static, p.mu_dynamic, p.v_static, p.v_dynamic);
     match p.law {
         PadLaw::Volumetric => {
             let _ = writeln!(s, "    <gaitlab:pad collision=\"{name}\" k=\"{}\" a=\"{}\" {friction}/>", p.stiffness, p.damping);
         }
         PadLaw::HuntCrossley { k, p: e, c_max, y_max } => {
-            let _ = writeln!(s, "    <gaitlab:pad collision=\"{name}\" law=\"hunt_crossley\" k=\"{k}\" p=\"{e}\" c_max=\"{c_max}\" y_max=\"{y_max}\" {friction}/>");
+            let _ = writeln!(
+                s,
+                "    <gaitlab:pad collision=\"{name}\" law=\"hunt_crossley\" k=\"{k}\" p=\"{e}\" c_max=\"{c_max}\" y_max=\"{y_max}\" {friction}/>"
+            );
         }
     }
     s
@@ -228,8 +252,8 @@ fn planar_base(u: &mut Urdf, hip_height: f64, hat: Inertial, hat_top: f64) {
     u.link("base_x", None, "");
     u.link("base_z", None, "");
     u.link("hat", Some(hat), &rod_visual([0.0, 0.0, 0.0], [0.0, 0.0, hat_top], 0.12));
-    let free = |name: &'static str, kind: &'static str, parent: &'static str, child: &'static str, xyz: [f64; 3], axis: [f64; 3], limit| JointSpec {
-        name, kind, parent, child, xyz, axis, limit, effort: 0.0, damping: 0.0, spring: 0.0,
+    let free = |name: &'static str, kind: &'static str, parent: &'static str, child: &'static str, xyz: [f64; 3], axis: [f64; 3], limit| {
+        JointSpec { name, kind, parent, child, xyz, axis, limit, effort: 0.0, damping: 0.0, spring: 0.0 }
     };
     u.joint(&free("base_x", "prismatic", "world", "base_x", [0.0, 0.0, hip_height], POS_X, Some((-1000.0, 1000.0))));
     u.joint(&free("base_z", "prismatic", "base_x", "base_z", [0.0; 3], POS_Z, Some((-1000.0, 1000.0))));
@@ -255,7 +279,9 @@ fn peasgood7(h: f64, m: f64) -> String {
     let (ankle_y, heel_x, toe_x) = (lifemod::ANKLE_Y_180 * fs, lifemod::HEEL_X_180 * fs, lifemod::TOE_X_180 * fs);
     let mut u = Urdf::new(
         "peasgood7",
-        &format!("Peasgood et al.'s 7-segment, 9-dof planar gait model (thesis Fig. 3.1, Table A.1 LifeMod parameters, Table A.2 contact), height {h} m, mass {m} kg"),
+        &format!(
+            "Peasgood et al.'s 7-segment, 9-dof planar gait model (thesis Fig. 3.1, Table A.1 LifeMod parameters, Table A.2 contact), height {h} m, mass {m} kg"
+        ),
     );
     let hat = Inertial { mass: lifemod::HAT_MASS * ms, com: [0.0, 0.0, lifemod::HAT_COM * ls], i: planar_moments(lifemod::HAT_J * js) };
     planar_base(&mut u, tl + sl + ankle_y, hat, lifemod::HAT_LENGTH * ls);
@@ -263,22 +289,58 @@ fn peasgood7(h: f64, m: f64) -> String {
         let thigh = format!("thigh_{side}");
         let shank = format!("shank_{side}");
         let foot = format!("foot_{side}");
-        u.link(&thigh, Some(Inertial { mass: lifemod::THIGH_MASS * ms, com: [0.0, 0.0, -lifemod::THIGH_COM * ls], i: planar_moments(lifemod::THIGH_J * js) }), &rod_visual([0.0; 3], [0.0, 0.0, -tl], 0.06));
-        u.link(&shank, Some(Inertial { mass: lifemod::SHANK_MASS * ms, com: [0.0, 0.0, -lifemod::SHANK_COM * ls], i: planar_moments(lifemod::SHANK_J * js) }), &rod_visual([0.0; 3], [0.0, 0.0, -sl], 0.045));
+        u.link(
+            &thigh,
+            Some(Inertial {
+                mass: lifemod::THIGH_MASS * ms,
+                com: [0.0, 0.0, -lifemod::THIGH_COM * ls],
+                i: planar_moments(lifemod::THIGH_J * js),
+            }),
+            &rod_visual([0.0; 3], [0.0, 0.0, -tl], 0.06),
+        );
+        u.link(
+            &shank,
+            Some(Inertial {
+                mass: lifemod::SHANK_MASS * ms,
+                com: [0.0, 0.0, -lifemod::SHANK_COM * ls],
+                i: planar_moments(lifemod::SHANK_J * js),
+            }),
+            &rod_visual([0.0; 3], [0.0, 0.0, -sl], 0.045),
+        );
         let hc = PadParams::HUNT_CROSSLEY;
         let mut pads = pad_xml(&format!("pad_{side}_heel"), [-heel_x, 0.0, -ankle_y], 0.0, &hc);
         pads.push_str(&pad_xml(&format!("pad_{side}_metatarsal"), [toe_x, 0.0, -ankle_y], 0.0, &hc));
         pads.push_str(&rod_visual([-heel_x, 0.0, -ankle_y], [toe_x, 0.0, -ankle_y], 0.02));
         // Foot COM midway between heel and metatarsal points, at half ankle height (our choice).
-        u.link(&foot, Some(Inertial { mass: lifemod::FOOT_MASS * ms, com: [(toe_x - heel_x) / 2.0, 0.0, -ankle_y / 2.0], i: planar_moments(lifemod::FOOT_J * js) }), &pads);
+        u.link(
+            &foot,
+            Some(Inertial {
+                mass: lifemod::FOOT_MASS * ms,
+                com: [(toe_x - heel_x) / 2.0, 0.0, -ankle_y / 2.0],
+                i: planar_moments(lifemod::FOOT_J * js),
+            }),
+            &pads,
+        );
         let hip_y = sy * winter::HIP_HALF_WIDTH * h;
-        let j = |name: String, parent: &str, child: &str, xyz, limit, effort| (name, parent.to_string(), child.to_string(), xyz, limit, effort);
+        let j =
+            |name: String, parent: &str, child: &str, xyz, limit, effort| (name, parent.to_string(), child.to_string(), xyz, limit, effort);
         for (name, parent, child, xyz, limit, effort) in [
             j(format!("hip_{side}"), "hat", &thigh, [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m),
             j(format!("knee_{side}"), &thigh, &shank, [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m),
             j(format!("ankle_{side}"), &shank, &foot, [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m),
         ] {
-            u.joint(&JointSpec { name: &name, kind: "revolute", parent: &parent, child: &child, xyz, axis: NEG_Y, limit: Some(limit), effort, damping: 0.0, spring: 0.0 });
+            u.joint(&JointSpec {
+                name: &name,
+                kind: "revolute",
+                parent: &parent,
+                child: &child,
+                xyz,
+                axis: NEG_Y,
+                limit: Some(limit),
+                effort,
+                damping: 0.0,
+                spring: 0.0,
+            });
         }
     }
     u.finish()
@@ -324,10 +386,17 @@ fn sagittal11(h: f64, m: f64) -> String {
     let ankle_height = -(f.heel[2] - f.heel_radius);
     let mut u = Urdf::new(
         "sagittal11",
-        &format!("11-dof sagittal gait model (thesis Fig. 5.7): Winter segment values (Table A.1), two-segment feet and pads (Table B.1), height {h} m, mass {m} kg"),
+        &format!(
+            "11-dof sagittal gait model (thesis Fig. 5.7): Winter segment values (Table A.1), two-segment feet and pads (Table B.1), height {h} m, mass {m} kg"
+        ),
     );
     let (hat_m, [hat_j, _, _]) = segment_inertia(&winter::HAT, m, hl);
-    planar_base(&mut u, tl + sl + ankle_height, Inertial { mass: hat_m, com: [0.0, 0.0, winter::HAT.com_fraction * hl], i: planar_moments(hat_j) }, hl);
+    planar_base(
+        &mut u,
+        tl + sl + ankle_height,
+        Inertial { mass: hat_m, com: [0.0, 0.0, winter::HAT.com_fraction * hl], i: planar_moments(hat_j) },
+        hl,
+    );
     let (th_m, [th_j, _, _]) = segment_inertia(&winter::THIGH, m, tl);
     let (sh_m, [sh_j, _, _]) = segment_inertia(&winter::SHANK, m, sl);
     let (ft_m, [ft_j, _, _]) = segment_inertia(&winter::FOOT, m, foot_b1::FOOT_LENGTH * s);
@@ -336,8 +405,16 @@ fn sagittal11(h: f64, m: f64) -> String {
         let shank = format!("shank_{side}");
         let hind = format!("hindfoot_{side}");
         let fore = format!("forefoot_{side}");
-        u.link(&thigh, Some(Inertial { mass: th_m, com: [0.0, 0.0, -winter::THIGH.com_fraction * tl], i: planar_moments(th_j) }), &rod_visual([0.0; 3], [0.0, 0.0, -tl], 0.06));
-        u.link(&shank, Some(Inertial { mass: sh_m, com: [0.0, 0.0, -winter::SHANK.com_fraction * sl], i: planar_moments(sh_j) }), &rod_visual([0.0; 3], [0.0, 0.0, -sl], 0.045));
+        u.link(
+            &thigh,
+            Some(Inertial { mass: th_m, com: [0.0, 0.0, -winter::THIGH.com_fraction * tl], i: planar_moments(th_j) }),
+            &rod_visual([0.0; 3], [0.0, 0.0, -tl], 0.06),
+        );
+        u.link(
+            &shank,
+            Some(Inertial { mass: sh_m, com: [0.0, 0.0, -winter::SHANK.com_fraction * sl], i: planar_moments(sh_j) }),
+            &rod_visual([0.0; 3], [0.0, 0.0, -sl], 0.045),
+        );
         // Table B.1: mass and inertia of the foot split equally between hind- and forefoot.
         let half = Inertial { mass: ft_m / 2.0, com: f.hind_com, i: planar_moments(ft_j / 2.0) };
         let mut hx = pad_xml(&format!("pad_{side}_heel"), f.heel, f.heel_radius, &PadParams::HEEL);
@@ -347,14 +424,36 @@ fn sagittal11(h: f64, m: f64) -> String {
         fxml.push_str(&rod_visual([0.0; 3], f.fore, 0.015));
         u.link(&fore, Some(Inertial { com: f.fore_com, ..half }), &fxml);
         let hip_y = sy * winter::HIP_HALF_WIDTH * h;
-        let rev = |name: String, parent: String, child: String, xyz, limit, effort, damping, spring| (name, parent, child, xyz, limit, effort, damping, spring);
+        let rev = |name: String, parent: String, child: String, xyz, limit, effort, damping, spring| {
+            (name, parent, child, xyz, limit, effort, damping, spring)
+        };
         for (name, parent, child, xyz, limit, effort, damping, spring) in [
             rev(format!("hip_{side}"), "hat".into(), thigh.clone(), [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m, 0.0, 0.0),
             rev(format!("knee_{side}"), thigh.clone(), shank.clone(), [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m, 0.0, 0.0),
             rev(format!("ankle_{side}"), shank.clone(), hind.clone(), [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m, 0.0, 0.0),
-            rev(format!("midfoot_{side}"), hind.clone(), fore.clone(), f.tarsal, MIDFOOT_LIMIT, 0.0, foot_b1::MIDFOOT_DAMPING, foot_b1::MIDFOOT_STIFFNESS),
+            rev(
+                format!("midfoot_{side}"),
+                hind.clone(),
+                fore.clone(),
+                f.tarsal,
+                MIDFOOT_LIMIT,
+                0.0,
+                foot_b1::MIDFOOT_DAMPING,
+                foot_b1::MIDFOOT_STIFFNESS,
+            ),
         ] {
-            u.joint(&JointSpec { name: &name, kind: "revolute", parent: &parent, child: &child, xyz, axis: NEG_Y, limit: Some(limit), effort, damping, spring });
+            u.joint(&JointSpec {
+                name: &name,
+                kind: "revolute",
+                parent: &parent,
+                child: &child,
+                xyz,
+                axis: NEG_Y,
+                limit: Some(limit),
+                effort,
+                damping,
+                spring,
+            });
         }
     }
     u.finish()
@@ -363,7 +462,8 @@ fn sagittal11(h: f64, m: f64) -> String {
 fn humanoid3d(h: f64, m: f64) -> String {
     use de_leva as dl;
     let ls = h / dl::REFERENCE_STATURE;
-    let (lpt, mpt, upt, head) = (dl::LOWER_TRUNK_LENGTH * ls, dl::MIDDLE_TRUNK_LENGTH * ls, dl::UPPER_TRUNK_LENGTH * ls, dl::HEAD_LENGTH * ls);
+    let (lpt, mpt, upt, head) =
+        (dl::LOWER_TRUNK_LENGTH * ls, dl::MIDDLE_TRUNK_LENGTH * ls, dl::UPPER_TRUNK_LENGTH * ls, dl::HEAD_LENGTH * ls);
     let (ua, fa, ha) = (dl::UPPER_ARM_LENGTH * ls, dl::FOREARM_LENGTH * ls, dl::HAND_LENGTH * ls);
     let (tl, sl, fl) = (dl::THIGH_LENGTH * ls, dl::SHANK_LENGTH * ls, dl::FOOT_LENGTH * ls);
     let s = h / foot_b1::REFERENCE_HEIGHT;
@@ -389,11 +489,39 @@ fn humanoid3d(h: f64, m: f64) -> String {
     u.link("lumbar_yaw_link", None, "");
     u.link("lumbar_roll_link", None, "");
     u.link("head", Some(seg(&dl::HEAD, head, true)), "    <visual>\n      <origin xyz=\"0 0 0.12\" rpy=\"0 0 0\"/>\n      <geometry><sphere radius=\"0.1\"/></geometry>\n    </visual>\n");
-    let joint = |u: &mut Urdf, name: &str, kind: &str, parent: &str, child: &str, xyz: [f64; 3], axis: [f64; 3], limit: Option<(f64, f64)>, effort: f64| {
+    let joint = |u: &mut Urdf,
+                 name: &str,
+                 kind: &str,
+                 parent: &str,
+                 child: &str,
+                 xyz: [f64; 3],
+                 axis: [f64; 3],
+                 limit: Option<(f64, f64)>,
+                 effort: f64| {
         u.joint(&JointSpec { name, kind, parent, child, xyz, axis, limit, effort, damping: 0.0, spring: 0.0 });
     };
-    joint(&mut u, "lumbar_yaw", "revolute", "pelvis", "lumbar_yaw_link", [0.0, 0.0, lpt], POS_Z, Some((-0.6, 0.6)), strength::LUMBAR_YAW * m);
-    joint(&mut u, "lumbar_roll", "revolute", "lumbar_yaw_link", "lumbar_roll_link", [0.0; 3], POS_X, Some((-0.5, 0.5)), strength::LUMBAR_ROLL * m);
+    joint(
+        &mut u,
+        "lumbar_yaw",
+        "revolute",
+        "pelvis",
+        "lumbar_yaw_link",
+        [0.0, 0.0, lpt],
+        POS_Z,
+        Some((-0.6, 0.6)),
+        strength::LUMBAR_YAW * m,
+    );
+    joint(
+        &mut u,
+        "lumbar_roll",
+        "revolute",
+        "lumbar_yaw_link",
+        "lumbar_roll_link",
+        [0.0; 3],
+        POS_X,
+        Some((-0.5, 0.5)),
+        strength::LUMBAR_ROLL * m,
+    );
     joint(&mut u, "lumbar_pitch", "revolute", "lumbar_roll_link", "torso", [0.0; 3], NEG_Y, Some((-1.2, 0.5)), strength::LUMBAR_PITCH * m);
     joint(&mut u, "neck", "fixed", "torso", "head", [0.0, 0.0, mpt + upt], POS_Z, None, 0.0);
     for (side, sy) in sides() {
@@ -416,7 +544,8 @@ fn humanoid3d(h: f64, m: f64) -> String {
         // Foot: de Leva mass and radii (long axis x), split equally between the halves.
         let (fm, _) = segment_inertia(&dl::FOOT, m, fl);
         let i = |r: f64| fm / 2.0 * (r * fl) * (r * fl);
-        let half = Inertial { mass: fm / 2.0, com: f.hind_com, i: [i(dl::FOOT.r_longitudinal), i(dl::FOOT.r_transverse), i(dl::FOOT.r_sagittal)] };
+        let half =
+            Inertial { mass: fm / 2.0, com: f.hind_com, i: [i(dl::FOOT.r_longitudinal), i(dl::FOOT.r_transverse), i(dl::FOOT.r_sagittal)] };
         let mut hx = pad_xml(&format!("pad_{side}_heel"), f.heel, f.heel_radius, &PadParams::HEEL);
         hx.push_str(&rod_visual(f.heel, f.tarsal, 0.02));
         u.link(&n("hindfoot"), Some(half), &hx);
@@ -430,11 +559,51 @@ fn humanoid3d(h: f64, m: f64) -> String {
         u.link(&n("forefoot"), Some(Inertial { com: f.fore_com, ..half }), &fx);
         let hip = [0.0, sy * dl::HIP_HALF_WIDTH * h, 0.0];
         joint(&mut u, &n("hip_yaw"), "revolute", "pelvis", &n("hip_yaw_link"), hip, POS_Z, Some((-0.6, 0.6)), strength::HIP_YAW * m);
-        joint(&mut u, &n("hip_roll"), "revolute", &n("hip_yaw_link"), &n("hip_roll_link"), [0.0; 3], POS_X, Some((-0.6, 0.6)), strength::HIP_ROLL * m);
-        joint(&mut u, &n("hip_pitch"), "revolute", &n("hip_roll_link"), &n("thigh"), [0.0; 3], NEG_Y, Some(HIP_LIMIT), strength::HIP_PITCH * m);
+        joint(
+            &mut u,
+            &n("hip_roll"),
+            "revolute",
+            &n("hip_yaw_link"),
+            &n("hip_roll_link"),
+            [0.0; 3],
+            POS_X,
+            Some((-0.6, 0.6)),
+            strength::HIP_ROLL * m,
+        );
+        joint(
+            &mut u,
+            &n("hip_pitch"),
+            "revolute",
+            &n("hip_roll_link"),
+            &n("thigh"),
+            [0.0; 3],
+            NEG_Y,
+            Some(HIP_LIMIT),
+            strength::HIP_PITCH * m,
+        );
         joint(&mut u, &n("knee"), "revolute", &n("thigh"), &n("shank"), [0.0, 0.0, -tl], NEG_Y, Some(KNEE_LIMIT), strength::KNEE * m);
-        joint(&mut u, &n("ankle_pitch"), "revolute", &n("shank"), &n("talus"), [0.0, 0.0, -sl], NEG_Y, Some(ANKLE_LIMIT), strength::ANKLE_PITCH * m);
-        joint(&mut u, &n("ankle_roll"), "revolute", &n("talus"), &n("hindfoot"), [0.0; 3], POS_X, Some((-0.4, 0.4)), strength::ANKLE_ROLL * m);
+        joint(
+            &mut u,
+            &n("ankle_pitch"),
+            "revolute",
+            &n("shank"),
+            &n("talus"),
+            [0.0, 0.0, -sl],
+            NEG_Y,
+            Some(ANKLE_LIMIT),
+            strength::ANKLE_PITCH * m,
+        );
+        joint(
+            &mut u,
+            &n("ankle_roll"),
+            "revolute",
+            &n("talus"),
+            &n("hindfoot"),
+            [0.0; 3],
+            POS_X,
+            Some((-0.4, 0.4)),
+            strength::ANKLE_ROLL * m,
+        );
         u.joint(&JointSpec {
             name: &n("midfoot"),
             kind: "revolute",

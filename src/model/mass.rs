@@ -8,11 +8,7 @@ use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
 /// The inertia about the COM rotates as `R I Rᵀ`.
 pub fn transform_inertia(a_from_b: &Isometry3<f64>, part: &SpatialInertia) -> SpatialInertia {
     let r = a_from_b.rotation.to_rotation_matrix().into_inner();
-    SpatialInertia {
-        mass: part.mass,
-        com: a_from_b * part.com,
-        inertia_com: r * part.inertia_com * r.transpose(),
-    }
+    SpatialInertia { mass: part.mass, com: a_from_b * part.com, inertia_com: r * part.inertia_com * r.transpose() }
 }
 
 /// Combine parts already expressed in one frame into a single rigid body.
@@ -62,16 +58,10 @@ pub fn inertia_problem(i: &Matrix3<f64>, rel_tol: f64) -> Option<String> {
     let mut ev: Vec<f64> = SymmetricEigen::new(*i).eigenvalues.iter().copied().collect();
     ev.sort_by(f64::total_cmp);
     if ev[0] < -tol {
-        return Some(format!(
-            "not positive definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-            ev[0], ev[1], ev[2]
-        ));
+        return Some(format!("not positive definite (principal moments {:.6e}, {:.6e}, {:.6e})", ev[0], ev[1], ev[2]));
     }
     if ev[0] + ev[1] < ev[2] - tol {
-        return Some(format!(
-            "violates the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e}",
-            ev[0], ev[1], ev[2]
-        ));
+        return Some(format!("violates the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e}", ev[0], ev[1], ev[2]));
     }
     None
 }

@@ -44,17 +44,12 @@ pub fn load(path: &Path, scale: &Vector3<f64>) -> Result<(Vec<Point3<f64>>, Vec<
     if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
         return Err(format!("'{}' is not a mesh format gaitlab reads (STL, OBJ, COLLADA .dae)", path.display()));
     }
-    let scene = mesh_loader::Loader::default()
-        .merge_meshes(true)
-        .load(path)
-        .map_err(|e| e.to_string())?;
+    let scene = mesh_loader::Loader::default().merge_meshes(true).load(path).map_err(|e| e.to_string())?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for mesh in &scene.meshes {
         let base = vertices.len() as u32;
-        vertices.extend(mesh.vertices.iter().map(|v| {
-            Point3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z)
-        }));
+        vertices.extend(mesh.vertices.iter().map(|v| Point3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z)));
         triangles.extend(mesh.faces.iter().map(|f| [f[0] + base, f[1] + base, f[2] + base]));
     }
     if triangles.is_empty() {

@@ -89,13 +89,23 @@ pub fn check_planar(model: &Model, normal: Option<Unit<Vector3<f64>>>) -> Result
     let nv = n.into_inner();
     let x = Vector3::x();
     let x_in = x - nv * x.dot(&nv);
-    let e1v = if x_in.norm() > 1e-6 { x_in } else { let z = Vector3::z(); z - nv * z.dot(&nv) };
+    let e1v = if x_in.norm() > 1e-6 {
+        x_in
+    } else {
+        let z = Vector3::z();
+        z - nv * z.dot(&nv)
+    };
     let e1 = Unit::new_normalize(e1v);
     let e2 = Unit::new_normalize(e1.cross(&nv));
     let mut joints = Vec::with_capacity(model.bodies.len());
     for (i, b) in model.bodies.iter().enumerate() {
         let is_root = b.parent.is_none();
-        let out = |reason: String| ModelError::OutOfPlane { file: model.source.clone(), joint: b.joint.name.clone(), normal: [nv.x, nv.y, nv.z], reason };
+        let out = |reason: String| ModelError::OutOfPlane {
+            file: model.source.clone(),
+            joint: b.joint.name.clone(),
+            normal: [nv.x, nv.y, nv.z],
+            reason,
+        };
         let pj = match &b.joint.kind {
             JointKind::Fixed => PlanarJoint::Fixed,
             JointKind::Floating if is_root => PlanarJoint::Free,
@@ -173,7 +183,8 @@ impl StartPose {
         names.sort();
         for name in names {
             let value = self.joints[name];
-            let err = |reason: &str| ModelError::StartPose { file: model.source.clone(), joint: name.clone(), value, reason: reason.into() };
+            let err =
+                |reason: &str| ModelError::StartPose { file: model.source.clone(), joint: name.clone(), value, reason: reason.into() };
             if !value.is_finite() {
                 return Err(err("not finite"));
             }
@@ -188,13 +199,23 @@ impl StartPose {
             }
             if let Some((lo, hi)) = b.joint.limits {
                 if value < lo || value > hi {
-                    return Err(ModelError::StartPose { file: model.source.clone(), joint: name.clone(), value, reason: format!("outside the limits [{lo}, {hi}]") });
+                    return Err(ModelError::StartPose {
+                        file: model.source.clone(),
+                        joint: name.clone(),
+                        value,
+                        reason: format!("outside the limits [{lo}, {hi}]"),
+                    });
                 }
             }
         }
         let t = self.base.translation.vector;
         if t.iter().any(|v| !v.is_finite()) || self.base.rotation.coords.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::StartPose { file: model.source.clone(), joint: "(base)".into(), value: f64::NAN, reason: "base pose not finite".into() });
+            return Err(ModelError::StartPose {
+                file: model.source.clone(),
+                joint: "(base)".into(),
+                value: f64::NAN,
+                reason: "base pose not finite".into(),
+            });
         }
         Ok(())
     }
@@ -206,10 +227,5 @@ impl StartPose {
 /// the base by `-lowest_pad_z` stands the model on z = 0. `None` without pads.
 pub fn lowest_pad_z(model: &Model) -> Option<f64> {
     let poses = zero_poses(model);
-    model
-        .bodies
-        .iter()
-        .zip(&poses)
-        .flat_map(|(b, p)| b.pads.iter().map(move |pad| (p * pad.center).z - pad.radius))
-        .min_by(f64::total_cmp)
+    model.bodies.iter().zip(&poses).flat_map(|(b, p)| b.pads.iter().map(move |pad| (p * pad.center).z - pad.radius)).min_by(f64::total_cmp)
 }

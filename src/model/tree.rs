@@ -104,14 +104,20 @@ pub enum JointKind {
     /// Only for a root welded to the world.
     Fixed,
     /// Rotation about `axis` (joint frame); `continuous` joints are revolute without limits.
-    Revolute { axis: Unit<Vector3<f64>> },
-    Prismatic { axis: Unit<Vector3<f64>> },
+    Revolute {
+        axis: Unit<Vector3<f64>>,
+    },
+    Prismatic {
+        axis: Unit<Vector3<f64>>,
+    },
     /// Ball joint (non-standard URDF `spherical`).
     Spherical,
     /// Six degrees of freedom (a free root gets one).
     Floating,
     /// Translation in the plane normal to `normal` plus rotation about it.
-    Planar { normal: Unit<Vector3<f64>> },
+    Planar {
+        normal: Unit<Vector3<f64>>,
+    },
 }
 
 impl JointKind {
@@ -144,14 +150,27 @@ pub struct Shape {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
-    Box { half_extents: Vector3<f64> },
-    Sphere { radius: f64 },
+    Box {
+        half_extents: Vector3<f64>,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// Axis along the shape frame's z (URDF convention).
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
     /// Axis along the shape frame's z; `length` excludes the end caps.
-    Capsule { radius: f64, length: f64 },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
     /// A loaded triangle mesh, already scaled, in the shape frame.
-    Mesh { vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]> },
+    Mesh {
+        vertices: Vec<Point3<f64>>,
+        triangles: Vec<[u32; 3]>,
+    },
 }
 
 /// A volumetric sphere foot pad declared on a body (Eqs. 4.1–4.2, Table B.1).

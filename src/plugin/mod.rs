@@ -78,17 +78,10 @@ impl Plugin for GaitPlugin {
     fn build(&self, app: &mut App) {
         app.insert_resource(Time::<Fixed>::from_hz(self.hz))
             .add_message::<PadTelemetry>()
-            .configure_sets(
-                FixedUpdate,
-                (GaitSet::Sense, GaitSet::Control, GaitSet::Contact, GaitSet::Step, GaitSet::WriteBack).chain(),
-            )
+            .configure_sets(FixedUpdate, (GaitSet::Sense, GaitSet::Control, GaitSet::Contact, GaitSet::Step, GaitSet::WriteBack).chain())
             .add_systems(
                 FixedUpdate,
-                (
-                    apply_passive_forces.in_set(GaitSet::Contact),
-                    advance.in_set(GaitSet::Step),
-                    write_back.in_set(GaitSet::WriteBack),
-                )
+                (apply_passive_forces.in_set(GaitSet::Contact), advance.in_set(GaitSet::Step), write_back.in_set(GaitSet::WriteBack))
                     .run_if(resource_exists::<Simulation>),
             );
     }
@@ -117,8 +110,7 @@ fn advance(mut sim: ResMut<Simulation>) {
 pub fn to_transform(pose: &nalgebra::Isometry3<f64>) -> Transform {
     let t = pose.translation.vector;
     let q = pose.rotation.quaternion();
-    Transform::from_xyz(t.x as f32, t.y as f32, t.z as f32)
-        .with_rotation(Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32))
+    Transform::from_xyz(t.x as f32, t.y as f32, t.z as f32).with_rotation(Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32))
 }
 
 /// One snapshot per step feeds both the link `Transform`s and the telemetry.

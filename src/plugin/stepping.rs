@@ -116,11 +116,7 @@ impl Plugin for HumanoidPlugin {
         }
         app.add_message::<Push>().add_message::<StepTelemetry>().add_systems(
             FixedUpdate,
-            (
-                collect_pushes.in_set(GaitSet::Control),
-                step_humanoid.in_set(GaitSet::Step),
-                write_back_humanoid.in_set(GaitSet::WriteBack),
-            )
+            (collect_pushes.in_set(GaitSet::Control), step_humanoid.in_set(GaitSet::Step), write_back_humanoid.in_set(GaitSet::WriteBack))
                 .run_if(resource_exists::<HumanoidSim>),
         );
     }
@@ -170,11 +166,7 @@ fn step_humanoid(mut sim: ResMut<HumanoidSim>) {
     }
 }
 
-fn write_back_humanoid(
-    mut sim: ResMut<HumanoidSim>,
-    mut bodies: Query<(&SimBody, &mut Transform)>,
-    mut out: MessageWriter<StepTelemetry>,
-) {
+fn write_back_humanoid(mut sim: ResMut<HumanoidSim>, mut bodies: Query<(&SimBody, &mut Transform)>, mut out: MessageWriter<StepTelemetry>) {
     let Some(o) = sim.last.take() else { return };
     let new_steps = sim.stepper.steps[sim.reported..].to_vec();
     sim.reported = sim.stepper.steps.len();

@@ -68,7 +68,8 @@ impl Plugin for WalkerPlugin {
         }
         app.add_message::<WalkTelemetry>().add_message::<ChangeGait>().add_systems(
             FixedUpdate,
-            ((change_walker_gait, step_walker).chain().in_set(GaitSet::Step), write_back_walker.in_set(GaitSet::WriteBack)).run_if(resource_exists::<WalkerSim>),
+            ((change_walker_gait, step_walker).chain().in_set(GaitSet::Step), write_back_walker.in_set(GaitSet::WriteBack))
+                .run_if(resource_exists::<WalkerSim>),
         );
     }
 }

@@ -162,10 +162,9 @@ impl Recorder {
             for (i, shape) in body.shapes.iter().enumerate() {
                 let shape_path = format!("{path}/shape_{i}");
                 match shape {
-                    DrawShape::Sphere { center, radius } => self.stream.log(
-                        shape_path.as_str(),
-                        &rerun::Ellipsoids3D::from_centers_and_radii([v3(center)], [*radius as f32]),
-                    )?,
+                    DrawShape::Sphere { center, radius } => self
+                        .stream
+                        .log(shape_path.as_str(), &rerun::Ellipsoids3D::from_centers_and_radii([v3(center)], [*radius as f32]))?,
                     DrawShape::Box { center, half_extents } => self.stream.log(
                         shape_path.as_str(),
                         &rerun::Boxes3D::from_centers_and_half_sizes(
@@ -183,18 +182,13 @@ impl Recorder {
             let colour = rerun::Color::from_rgb((255.0 * compression) as u8, (255.0 * (1.0 - compression)) as u8, 40);
             self.stream.log(
                 format!("world/pads/{name}"),
-                &rerun::Ellipsoids3D::from_centers_and_radii([v3(&s.pad_centers[i])], [radius as f32])
-                    .with_colors([colour]),
+                &rerun::Ellipsoids3D::from_centers_and_radii([v3(&s.pad_centers[i])], [radius as f32]).with_colors([colour]),
             )?;
             let force = f.force();
             self.stream.log(
                 format!("world/grf/{name}"),
-                &rerun::Arrows3D::from_vectors([[
-                    force.x as f32 * GRF_SCALE,
-                    force.y as f32 * GRF_SCALE,
-                    force.z as f32 * GRF_SCALE,
-                ]])
-                .with_origins([v3(&f.cop)]),
+                &rerun::Arrows3D::from_vectors([[force.x as f32 * GRF_SCALE, force.y as f32 * GRF_SCALE, force.z as f32 * GRF_SCALE]])
+                    .with_origins([v3(&f.cop)]),
             )?;
             for (quantity, value) in pad_series(f) {
                 self.scalar(&format!("pads/{name}/{quantity}"), value)?;

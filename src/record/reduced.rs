@@ -25,8 +25,7 @@ pub fn log_gait(rec: &Recorder, samples: &[GaitSample]) -> Result<(), RecordErro
                 let f = x.grf[leg];
                 s.log(
                     format!("slip/grf/{name}"),
-                    &rerun::Arrows3D::from_vectors([[f[0] as f32 * GRF_SCALE, 0.0, f[1] as f32 * GRF_SCALE]])
-                        .with_origins([sagittal(c)]),
+                    &rerun::Arrows3D::from_vectors([[f[0] as f32 * GRF_SCALE, 0.0, f[1] as f32 * GRF_SCALE]]).with_origins([sagittal(c)]),
                 )?;
             } else {
                 s.log(format!("slip/grf/{name}"), &rerun::Clear::flat())?;

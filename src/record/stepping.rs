@@ -87,10 +87,7 @@ pub fn log_balance(rec: &Recorder, tel: &BalanceTelemetry, steps: &[StepEvent]) 
 pub fn log_step_event(rec: &Recorder, e: &StepEvent) -> Result<(), RecordError> {
     let s = &rec.stream;
     rec.set_time(e.decided_at);
-    s.log(
-        "balance/decisions",
-        &rerun::TextLog::new(format!("step {:?} foot toward ({:.3}, {:.3}) m", e.foot, e.target[0], e.target[1])),
-    )?;
+    s.log("balance/decisions", &rerun::TextLog::new(format!("step {:?} foot toward ({:.3}, {:.3}) m", e.foot, e.target[0], e.target[1])))?;
     rec.set_time(e.touchdown_at);
     let fpe = e.fpe_at_contact.map_or("none".to_string(), |f| format!("({:.3}, {:.3})", f[0], f[1]));
     s.log(

@@ -29,7 +29,8 @@ pub fn log_stick_figure(rec: &Recorder, s: &Snapshot, model: &Model) -> Result<(
 pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]) -> Result<(), RecordError> {
     rec.set_time(sample.t);
     rec.stream.log("world/walk/com", &rerun::Points3D::new([sagittal(sample.com)]).with_radii([0.02]).with_colors([COM_COLOUR]))?;
-    rec.stream.log("world/walk/com_ref", &rerun::Points3D::new([sagittal(sample.com_ref)]).with_radii([0.02]).with_colors([REFERENCE_COLOUR]))?;
+    rec.stream
+        .log("world/walk/com_ref", &rerun::Points3D::new([sagittal(sample.com_ref)]).with_radii([0.02]).with_colors([REFERENCE_COLOUR]))?;
     let error = ((sample.com[0] - sample.com_ref[0]).powi(2) + (sample.com[1] - sample.com_ref[1]).powi(2)).sqrt();
     for (path, value) in [
         ("walk/com/x_m", sample.com[0]),
@@ -56,7 +57,10 @@ pub fn log_walk_sample(rec: &Recorder, sample: &WalkSample, joints: &[String; 6]
         ] {
             rec.scalar(path, value)?;
         }
-        rec.stream.log("world/walk/capture_point", &rerun::Points3D::new([sagittal([c.capture_point, 0.0])]).with_radii([0.015]).with_colors([REFERENCE_COLOUR]))?;
+        rec.stream.log(
+            "world/walk/capture_point",
+            &rerun::Points3D::new([sagittal([c.capture_point, 0.0])]).with_radii([0.015]).with_colors([REFERENCE_COLOUR]),
+        )?;
     }
     for (k, leg) in sample.tau.iter().enumerate() {
         for (j, tau) in leg.iter().enumerate() {

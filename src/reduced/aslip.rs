@@ -14,7 +14,7 @@
 //! reference (the reference decides touchdown and lift-off).
 
 use super::slip::{self, Augment, HybridTrajectory, SLIP_DIM, SlipParams, SlipState, Stop};
-use super::{Anthropometry, GaitPhase, RefSample, Reference, ReducedError};
+use super::{Anthropometry, GaitPhase, ReducedError, RefSample, Reference};
 use nalgebra::{Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -62,7 +62,13 @@ impl AslipParams {
         };
         pos("inertia", self.inertia)?;
         pos("hip_to_com", self.hip_to_com)?;
-        for (n, v) in [("theta0", self.theta0), ("k_theta", self.k_theta), ("d_theta", self.d_theta), ("com_kp", self.com_kp), ("com_kd", self.com_kd)] {
+        for (n, v) in [
+            ("theta0", self.theta0),
+            ("k_theta", self.k_theta),
+            ("d_theta", self.d_theta),
+            ("com_kp", self.com_kp),
+            ("com_kd", self.com_kd),
+        ] {
             if !v.is_finite() || (n != "theta0" && v < 0.0) {
                 return Err(ReducedError::BadParameter { name: n.into(), value: v });
             }
@@ -112,11 +118,7 @@ pub fn accelerations(ap: &AslipParams, theta: f64, legs: &[(AslipLeg, f64, f64)]
     let f = hip_force(theta, legs);
     let m = ap.slip.mass;
     let tau: f64 = legs.iter().map(|l| l.2).sum();
-    [
-        f[0] / m,
-        f[1] / m - ap.slip.gravity,
-        (ap.hip_to_com * (f[0] * theta.sin() - f[1] * theta.cos()) + tau) / ap.inertia,
-    ]
+    [f[0] / m, f[1] / m - ap.slip.gravity, (ap.hip_to_com * (f[0] * theta.sin() - f[1] * theta.cos()) + tau) / ap.inertia]
 }
 
 /// Single-stance controls: hip torque of Eq. 5.22 and leg force of Eq. 5.24.
@@ -289,7 +291,14 @@ pub struct AslipTrajectory {
 /// at `s0` plus `offset` (torso at θ0 plus the offset).
 pub fn simulate(ap: &AslipParams, s0: &SlipState, offset: AslipOffset, stop: Stop) -> Result<AslipTrajectory, ReducedError> {
     ap.validate()?;
-    let extra = [s0.x + offset.com[0], s0.y + offset.com[1], s0.vx + offset.com_vel[0], s0.vy + offset.com_vel[1], ap.theta0 + offset.theta, offset.omega];
+    let extra = [
+        s0.x + offset.com[0],
+        s0.y + offset.com[1],
+        s0.vx + offset.com_vel[0],
+        s0.vy + offset.com_vel[1],
+        ap.theta0 + offset.theta,
+        offset.omega,
+    ];
     let hybrid = slip::simulate_augmented(&ap.slip, s0, &AslipAug { ap }, (), &extra, stop)?;
     Ok(AslipTrajectory { params: *ap, hybrid })
 }

@@ -29,7 +29,7 @@
 use super::aslip::{AslipOffset, AslipParams};
 use super::ode::{Crossing, Event};
 use super::slip::{self, Augment, HybridTrajectory, SLIP_DIM, SlipEvent, SlipState, Stop};
-use super::{GaitPhase, RefSample, Reference, ReducedError};
+use super::{GaitPhase, ReducedError, RefSample, Reference};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -54,7 +54,15 @@ pub struct LaslipGeometry {
 
 impl LaslipGeometry {
     pub fn thesis() -> Self {
-        Self { thigh: 0.48, shank: 0.48, ankle_y: 0.068, heel_x: 0.068, toe_x: 0.137, knee_swing: (-12f64).to_radians(), knee_min: (-1f64).to_radians() }
+        Self {
+            thigh: 0.48,
+            shank: 0.48,
+            ankle_y: 0.068,
+            heel_x: 0.068,
+            toe_x: 0.137,
+            knee_swing: (-12f64).to_radians(),
+            knee_min: (-1f64).to_radians(),
+        }
     }
     /// Hip–ankle distance for knee angle β (cosine law).
     pub fn hip_ankle(&self, beta: f64) -> f64 {
@@ -291,7 +299,14 @@ pub fn closed_loop(lp: &LaslipParams, modes: &[LegMode; 2], r: &[f64], a: &[f64]
             LegState::Ut => Kind::Pivot([modes[i].heel_ground + g.heel_x + g.toe_x, 0.0]),
         })
         .collect();
-    let n_unknown: usize = kinds.iter().map(|k| match k { Kind::Swing => 0, Kind::Pivot(_) => 2, Kind::Flat => 3 }).sum();
+    let n_unknown: usize = kinds
+        .iter()
+        .map(|k| match k {
+            Kind::Swing => 0,
+            Kind::Pivot(_) => 2,
+            Kind::Flat => 3,
+        })
+        .sum();
     let pd = n_unknown >= 4;
     let m = s.mass;
     let target = [
@@ -326,7 +341,14 @@ pub fn closed_loop(lp: &LaslipParams, modes: &[LegMode; 2], r: &[f64], a: &[f64]
 
 /// Solve for each leg's (F, τ_h) given the posture topology. Rows: Fx, Fy,
 /// moment about the COM, then sharing / ankle constraints.
-fn solve_wrench(kinds: &[Kind], hip: [f64; 2], com: [f64; 2], target: [f64; 3], load: [f64; 2], post: [Option<LegPosture>; 2]) -> Option<[([f64; 2], f64); 2]> {
+fn solve_wrench(
+    kinds: &[Kind],
+    hip: [f64; 2],
+    com: [f64; 2],
+    target: [f64; 3],
+    load: [f64; 2],
+    post: [Option<LegPosture>; 2],
+) -> Option<[([f64; 2], f64); 2]> {
     let hc = sub(hip, com);
     // Column layout: for each leg, F_x, F_y, τ_h (τ_h column unused for pivots).
     // Moment row of a leg: (h − c) × F + τ_h; for a pivot τ_h = −(h − P) × F.
@@ -348,7 +370,11 @@ fn solve_wrench(kinds: &[Kind], hip: [f64; 2], com: [f64; 2], target: [f64; 3], 
             _ => [0.0, 0.0, 1.0],
         }
     };
-    let n_of = |k: &Kind| match k { Kind::Swing => 0, Kind::Pivot(_) => 2, Kind::Flat => 3 };
+    let n_of = |k: &Kind| match k {
+        Kind::Swing => 0,
+        Kind::Pivot(_) => 2,
+        Kind::Flat => 3,
+    };
     let offs = [0, n_of(&kinds[0])];
     let n = offs[1] + n_of(&kinds[1]);
     let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
@@ -433,11 +459,8 @@ fn solve_wrench(kinds: &[Kind], hip: [f64; 2], com: [f64; 2], target: [f64; 3], 
         if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
             return None;
         }
-        let sol = if rows.len() == n {
-            a.lu().solve(&b)?
-        } else {
-            nalgebra::SVD::try_new(a, true, true, 1e-14, 500)?.solve(&b, 1e-12).ok()?
-        };
+        let sol =
+            if rows.len() == n { a.lu().solve(&b)? } else { nalgebra::SVD::try_new(a, true, true, 1e-14, 500)?.solve(&b, 1e-12).ok()? };
         u.copy_from_slice(sol.as_slice());
     }
     if u.iter().any(|v| !v.is_finite()) {
@@ -553,7 +576,14 @@ pub fn simulate(lp: &LaslipParams, s0: &SlipState, offset: AslipOffset, stop: St
             modes[i] = LegMode { state: LegState::F, knee_lock: g.knee_swing, heel_ground: c };
         }
     }
-    let extra = [s0.x + offset.com[0], s0.y + offset.com[1], s0.vx + offset.com_vel[0], s0.vy + offset.com_vel[1], lp.aslip.theta0 + offset.theta, offset.omega];
+    let extra = [
+        s0.x + offset.com[0],
+        s0.y + offset.com[1],
+        s0.vx + offset.com_vel[0],
+        s0.vy + offset.com_vel[1],
+        lp.aslip.theta0 + offset.theta,
+        offset.omega,
+    ];
     let hybrid = slip::simulate_augmented(&lp.aslip.slip, s0, &LaslipAug { lp }, modes, &extra, stop)?;
     Ok(LaslipRun { params: *lp, hybrid })
 }

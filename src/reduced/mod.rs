@@ -32,7 +32,9 @@ pub enum ReducedError {
     NonFinite { what: String },
     #[error("integration failed at t = {t}: {reason}")]
     Integration { t: f64, reason: String },
-    #[error("the mass fell at t = {t:.2} s (its height {y:.3} m): a walking limit cycle of the open-loop SLIP is unstable (its Floquet multipliers), so the rounding of each step grows until it falls")]
+    #[error(
+        "the mass fell at t = {t:.2} s (its height {y:.3} m): a walking limit cycle of the open-loop SLIP is unstable (its Floquet multipliers), so the rounding of each step grows until it falls"
+    )]
     Fell { t: f64, y: f64 },
     #[error(transparent)]
     Range(#[from] crate::range::OutOfRange),
@@ -50,9 +52,13 @@ pub enum ReducedError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum GaitPhase {
     Flight,
-    SingleStance { stance: usize },
+    SingleStance {
+        stance: usize,
+    },
     /// `leading` is the leg that touched down last.
-    DoubleStance { leading: usize },
+    DoubleStance {
+        leading: usize,
+    },
 }
 
 /// What a tracking controller reads from a reference model at time t.

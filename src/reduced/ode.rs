@@ -258,8 +258,7 @@ fn dense_of(t: f64, y: &[f64], h: f64, w: &Work) -> DenseStep {
         rc[n + i] = dy;
         rc[2 * n + i] = bspl;
         rc[3 * n + i] = dy - h * w.k[6][i] - bspl;
-        rc[4 * n + i] = h
-            * (D1 * w.k[0][i] + D3 * w.k[2][i] + D4 * w.k[3][i] + D5 * w.k[4][i] + D6 * w.k[5][i] + D7 * w.k[6][i]);
+        rc[4 * n + i] = h * (D1 * w.k[0][i] + D3 * w.k[2][i] + D4 * w.k[3][i] + D5 * w.k[4][i] + D6 * w.k[5][i] + D7 * w.k[6][i]);
     }
     DenseStep { t0: t, h, rc }
 }

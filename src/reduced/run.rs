@@ -6,7 +6,7 @@ use super::aslip::{self, AslipOffset, AslipParams};
 use super::laslip::{self, LaslipParams, LegState};
 use super::limit_cycle::{CycleTarget, LimitCycle, find_limit_cycle};
 use super::slip::{self, SlipEvent, Stop};
-use super::{GaitPhase, Reference, ReducedError};
+use super::{GaitPhase, ReducedError, Reference};
 use serde::{Deserialize, Serialize};
 
 /// Which reduced model to run.
@@ -143,7 +143,22 @@ pub fn run_gait_with(model: ModelKind, steps: usize, o: &RunOptions) -> Result<G
                 let s = tr.sample(t);
                 let legs = std::array::from_fn(|i| s.contacts[i].map_or(Vec::new(), |c| vec![s.com, c]));
                 let st = std::array::from_fn(|i| if ph.contact[i] { LegState::F } else { LegState::S });
-                (GaitSample { t, phase: s.phase, com: s.com, com_ref: s.com, torso: s.torso, hip: s.com, contacts: s.contacts, legs, grf: s.grf, torques: [[0.0; 3]; 2], leg_states: st }, y)
+                (
+                    GaitSample {
+                        t,
+                        phase: s.phase,
+                        com: s.com,
+                        com_ref: s.com,
+                        torso: s.torso,
+                        hip: s.com,
+                        contacts: s.contacts,
+                        legs,
+                        grf: s.grf,
+                        torques: [[0.0; 3]; 2],
+                        leg_states: st,
+                    },
+                    y,
+                )
             })
         }
         ModelKind::Aslip => {
@@ -160,7 +175,22 @@ pub fn run_gait_with(model: ModelKind, steps: usize, o: &RunOptions) -> Result<G
                 let tau = inst.map_or([0.0; 2], |i| i.tau);
                 let st = std::array::from_fn(|i| if c[i] { LegState::F } else { LegState::S });
                 let r = [y[0], y[1], y[2], y[3], y[4], y[5]];
-                (GaitSample { t, phase: s.phase, com: s.com, com_ref: [y[0], y[1]], torso: s.torso, hip, contacts: s.contacts, legs, grf: s.grf, torques: [[tau[0], 0.0, 0.0], [tau[1], 0.0, 0.0]], leg_states: st }, r)
+                (
+                    GaitSample {
+                        t,
+                        phase: s.phase,
+                        com: s.com,
+                        com_ref: [y[0], y[1]],
+                        torso: s.torso,
+                        hip,
+                        contacts: s.contacts,
+                        legs,
+                        grf: s.grf,
+                        torques: [[tau[0], 0.0, 0.0], [tau[1], 0.0, 0.0]],
+                        leg_states: st,
+                    },
+                    r,
+                )
             })
         }
         ModelKind::Laslip => {
@@ -173,10 +203,27 @@ pub fn run_gait_with(model: ModelKind, steps: usize, o: &RunOptions) -> Result<G
                 let s = tr.sample(t);
                 let inst = tr.instant(t);
                 let hip = aslip::leg_geometry(ap.hip_to_com, y[6], y[7], y[10], 0.0).hip;
-                let legs = std::array::from_fn(|i| inst.and_then(|n| n.postures[i]).map_or(Vec::new(), |p| vec![p.hip, p.knee, p.ankle, p.heel, p.toe]));
+                let legs = std::array::from_fn(|i| {
+                    inst.and_then(|n| n.postures[i]).map_or(Vec::new(), |p| vec![p.hip, p.knee, p.ankle, p.heel, p.toe])
+                });
                 let torques = std::array::from_fn(|i| inst.map_or([0.0; 3], |n| n.loads[i].torques));
                 let r = [y[0], y[1], y[2], y[3], y[4], y[5]];
-                (GaitSample { t, phase: s.phase, com: s.com, com_ref: [y[0], y[1]], torso: s.torso, hip, contacts: s.contacts, legs, grf: s.grf, torques, leg_states: [m[0].state, m[1].state] }, r)
+                (
+                    GaitSample {
+                        t,
+                        phase: s.phase,
+                        com: s.com,
+                        com_ref: [y[0], y[1]],
+                        torso: s.torso,
+                        hip,
+                        contacts: s.contacts,
+                        legs,
+                        grf: s.grf,
+                        torques,
+                        leg_states: [m[0].state, m[1].state],
+                    },
+                    r,
+                )
             })
         }
     };

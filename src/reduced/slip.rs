@@ -11,7 +11,7 @@
 //! leg is in stance and is meaningless in swing).
 
 use super::ode::{self, Crossing, Event, OdeOptions, Segment};
-use super::{GaitPhase, RefSample, Reference, ReducedError};
+use super::{GaitPhase, ReducedError, RefSample, Reference};
 use serde::{Deserialize, Serialize};
 
 /// Number of SLIP state entries.
@@ -444,7 +444,8 @@ pub fn simulate_augmented<A: Augment>(
             SlipEvent::Touchdown(i) => {
                 // Foot placed where the held swing leg meets the ground.
                 let other = 1 - i;
-                let ref_angle = if p.legs == 2 && contact[other] { SlipParams::leg_geometry(y[0], y[1], y[4 + other]).0 } else { flight_ref };
+                let ref_angle =
+                    if p.legs == 2 && contact[other] { SlipParams::leg_geometry(y[0], y[1], y[4 + other]).0 } else { flight_ref };
                 y[4 + i] = y[0] + r0 * p.swing_angle(ref_angle).cos();
                 contact[i] = true;
                 leading = Some(i);

@@ -1,8 +1,8 @@
 //! The planar (sagittal) world on rapier2d: engine x forward, engine y up.
 
-pub use rapier2d as rapier;
 /// The geometry the pads query the ground with (Rapier's own parry version).
 pub use parry2d as parry;
+pub use rapier2d as rapier;
 
 #[path = "shared/world.rs"]
 mod world;
@@ -68,11 +68,7 @@ pub(crate) mod lift {
     }
 
     /// See the spatial twin: current COM velocity and angular velocity.
-    pub fn body_velocity(
-        bodies: &RigidBodySet,
-        multibodies: &MultibodyJointSet,
-        handle: RigidBodyHandle,
-    ) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn body_velocity(bodies: &RigidBodySet, multibodies: &MultibodyJointSet, handle: RigidBodyHandle) -> (Vector3<f64>, Vector3<f64>) {
         if let Some(link) = multibodies.rigid_body_link(handle) {
             // Jacobians exist once Rapier has stepped the multibody.
             if let Some(mb) = multibodies.get_multibody(link.multibody).filter(|mb| mb.body_jacobian(link.id).ncols() == mb.ndofs()) {

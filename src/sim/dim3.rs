@@ -1,8 +1,8 @@
 //! The spatial world on rapier3d (z up, the URDF convention).
 
-pub use rapier3d as rapier;
 /// The geometry the pads query the ground with (Rapier's own parry version).
 pub use parry3d as parry;
+pub use rapier3d as rapier;
 
 #[path = "shared/world.rs"]
 mod world;
@@ -60,19 +60,12 @@ pub(crate) mod lift {
 
     /// Linear velocity of the body's centre of mass and its angular velocity,
     /// current even for multibody links (their `linvel` lags one substep).
-    pub fn body_velocity(
-        bodies: &RigidBodySet,
-        multibodies: &MultibodyJointSet,
-        handle: RigidBodyHandle,
-    ) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn body_velocity(bodies: &RigidBodySet, multibodies: &MultibodyJointSet, handle: RigidBodyHandle) -> (Vector3<f64>, Vector3<f64>) {
         if let Some(link) = multibodies.rigid_body_link(handle) {
             // Jacobians exist once Rapier has stepped the multibody.
             if let Some(mb) = multibodies.get_multibody(link.multibody).filter(|mb| mb.body_jacobian(link.id).ncols() == mb.ndofs()) {
                 let v = mb.body_jacobian(link.id) * mb.generalized_velocity();
-                return (
-                    Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64),
-                    Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64),
-                );
+                return (Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64), Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64));
             }
         }
         let rb = &bodies[handle];
@@ -95,16 +88,17 @@ pub(crate) mod lift {
             GroundKind::Heightfield => {
                 // parry's heightfields rise along their local y: turn y onto z.
                 let heights = Array2::zeros(21, 21);
-                ColliderBuilder::heightfield(heights, Vector::new(2.0 * HALF, 1.0, 2.0 * HALF))
-                    .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
+                ColliderBuilder::heightfield(heights, Vector::new(2.0 * HALF, 1.0, 2.0 * HALF)).rotation(Vector::new(
+                    std::f32::consts::FRAC_PI_2,
+                    0.0,
+                    0.0,
+                ))
             }
             GroundKind::Trimesh => {
                 // A 4 × 4 grid of squares, two triangles each, normals up.
                 let n = 5u32;
                 let step = 2.0 * HALF / (n - 1) as f32;
-                let vertices = (0..n * n)
-                    .map(|i| Vector::new(-HALF + (i % n) as f32 * step, -HALF + (i / n) as f32 * step, 0.0))
-                    .collect();
+                let vertices = (0..n * n).map(|i| Vector::new(-HALF + (i % n) as f32 * step, -HALF + (i / n) as f32 * step, 0.0)).collect();
                 let mut triangles = Vec::new();
                 for j in 0..n - 1 {
                     for i in 0..n - 1 {

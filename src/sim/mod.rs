@@ -55,10 +55,7 @@ impl fmt::Display for GroundKind {
 impl FromStr for GroundKind {
     type Err = SimError;
     fn from_str(s: &str) -> Result<Self, SimError> {
-        GroundKind::ALL
-            .into_iter()
-            .find(|g| g.name() == s)
-            .ok_or_else(|| SimError::UnknownGround(s.to_string()))
+        GroundKind::ALL.into_iter().find(|g| g.name() == s).ok_or_else(|| SimError::UnknownGround(s.to_string()))
     }
 }
 
@@ -83,7 +80,9 @@ pub enum SimError {
     Model(String),
     #[error("joint '{joint}': commanded effort {value} is not finite")]
     JointEffort { joint: String, value: f64 },
-    #[error("{model}: {dofs} degrees of freedom are more than the {limit} one multibody may have (Rapier's mass matrix and each link's Jacobian grow with their square)")]
+    #[error(
+        "{model}: {dofs} degrees of freedom are more than the {limit} one multibody may have (Rapier's mass matrix and each link's Jacobian grow with their square)"
+    )]
     TooManyDofs { model: String, dofs: usize, limit: usize },
     #[error("no joint named '{0}'")]
     UnknownJoint(String),

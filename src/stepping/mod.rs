@@ -104,7 +104,11 @@ pub enum SteppingError {
 impl SteppingError {
     /// This error, naming `model`'s file unless it already does.
     pub fn in_model(self, model: &Model) -> SteppingError {
-        if self.to_string().contains(&model.source) { self } else { SteppingError::InModel { model: model.source.clone(), error: Box::new(self) } }
+        if self.to_string().contains(&model.source) {
+            self
+        } else {
+            SteppingError::InModel { model: model.source.clone(), error: Box::new(self) }
+        }
     }
 }
 

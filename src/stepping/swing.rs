@@ -196,7 +196,18 @@ impl Stepper {
                 .map(|(k, _)| k)
                 .collect()
         });
-        Ok(Stepper { stance, params: StepParams::default(), steps: Vec::new(), phase: Phase::Stand, foot_rotation, foot_height: height, foot_center, legs, needed_for: 0, last_torques: Vec::new() })
+        Ok(Stepper {
+            stance,
+            params: StepParams::default(),
+            steps: Vec::new(),
+            phase: Phase::Stand,
+            foot_rotation,
+            foot_height: height,
+            foot_center,
+            legs,
+            needed_for: 0,
+            last_torques: Vec::new(),
+        })
     }
 
     /// Whether a foot is swinging now.
@@ -232,7 +243,14 @@ impl Stepper {
     /// The stance foot centre and the step `foot` should take from it before the
     /// self-collision and reach clamps: the estimate carried to touchdown, moved
     /// `lateral_margin` outboard.
-    fn wanted_step(&self, h: &Humanoid, k: &Kinematics, tel: &BalanceTelemetry, foot: usize, remaining: f64) -> (Point3<f64>, Vector3<f64>) {
+    fn wanted_step(
+        &self,
+        h: &Humanoid,
+        k: &Kinematics,
+        tel: &BalanceTelemetry,
+        foot: usize,
+        remaining: f64,
+    ) -> (Point3<f64>, Vector3<f64>) {
         let p = &self.params;
         let stance = 1 - foot;
         let s = centroid(&h.pad_centers(k, stance));
@@ -316,7 +334,8 @@ impl Stepper {
                 // Re-estimated until the foot is about to land: a late swing that hovers
                 // keeps following the estimate, which grows while the foot waits.
                 let retarget = s < 0.8 || low > self.params.retarget_height;
-                let target = if retarget { self.choose_target(h, &k, &tel, foot, ((1.0 - s) * self.params.swing_time).max(0.0))? } else { target };
+                let target =
+                    if retarget { self.choose_target(h, &k, &tel, foot, ((1.0 - s) * self.params.swing_time).max(0.0))? } else { target };
                 if s > 0.8 && (load > telemetry::FOOT_CONTACT_FORCE || low < self.params.touchdown_height) {
                     let placed = centroid(&h.pad_centers(&k, foot));
                     self.steps.push(StepEvent {
@@ -337,7 +356,8 @@ impl Stepper {
                     let n = support.len().max(1) as f64;
                     let mid = support.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
                     let k = self.params.restand_scale;
-                    let shrunk: Vec<[f64; 2]> = support.iter().map(|p| [mid[0] + k * (p[0] - mid[0]), mid[1] + k * (p[1] - mid[1])]).collect();
+                    let shrunk: Vec<[f64; 2]> =
+                        support.iter().map(|p| [mid[0] + k * (p[0] - mid[0]), mid[1] + k * (p[1] - mid[1])]).collect();
                     let goal = super::stance::clamp_to_polygon([tel.capture_point.x, tel.capture_point.y], &shrunk);
                     self.stance.com_target.x = goal[0];
                     self.stance.com_target.y = goal[1];
@@ -394,7 +414,11 @@ impl Stepper {
         let late = ((elapsed - period) / period).max(0.0);
         let pi = std::f64::consts::PI;
         let swinging = f64::from(s < 1.0);
-        let bump = (p.clearance * (pi * s).sin(), p.clearance * pi / period * (pi * s).cos() * swinging, -p.clearance * (pi / period).powi(2) * (pi * s).sin());
+        let bump = (
+            p.clearance * (pi * s).sin(),
+            p.clearance * pi / period * (pi * s).cos() * swinging,
+            -p.clearance * (pi / period).powi(2) * (pi * s).sin(),
+        );
         let d = goal - start.coords;
         let xr = start.coords + d * sm + Vector3::new(0.0, 0.0, bump.0 - p.touchdown_depth * 4.0 * late);
         let vr = d * dsm + Vector3::new(0.0, 0.0, bump.1);

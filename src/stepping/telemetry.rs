@@ -53,7 +53,13 @@ pub fn equivalent_pendulum(k: &Kinematics) -> Result<balance::EquivalentPendulum
         .segment_states()
         .into_iter()
         .filter(|s| s.mass > 0.0)
-        .map(|s| Segment { mass: s.mass, com: s.com.coords, inertia: s.inertia, velocity: s.velocity, angular_velocity: s.angular_velocity })
+        .map(|s| Segment {
+            mass: s.mass,
+            com: s.com.coords,
+            inertia: s.inertia,
+            velocity: s.velocity,
+            angular_velocity: s.angular_velocity,
+        })
         .collect();
     Ok(balance::equivalent_pendulum(&segs)?)
 }
@@ -107,9 +113,7 @@ pub fn measure(world: &World, h: &Humanoid, k: &Kinematics) -> Result<BalanceTel
 /// Feet (left, right) whose pads carry more than [`FOOT_CONTACT_FORCE`] in the last step.
 pub fn feet_in_contact(world: &World, h: &Humanoid) -> [bool; 2] {
     let forces = world.pad_forces();
-    let load = |i: usize| -> f64 {
-        h.feet[i].pads.iter().filter_map(|p| forces.get(p.world_pad)).map(|f| f.normal_force.norm()).sum()
-    };
+    let load = |i: usize| -> f64 { h.feet[i].pads.iter().filter_map(|p| forces.get(p.world_pad)).map(|f| f.normal_force.norm()).sum() };
     [load(0) > FOOT_CONTACT_FORCE, load(1) > FOOT_CONTACT_FORCE]
 }
 

@@ -28,10 +28,7 @@ pub fn unit(x: f64, y: f64, z: f64) -> Unit<Vector3<f64>> {
 }
 
 pub fn pose(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(xyz[0], xyz[1], xyz[2]),
-        UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
-    )
+    Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]))
 }
 
 /// A rotated inertia tensor with principal moments (a, b, c) (triangle inequality holds
@@ -65,7 +62,15 @@ pub fn body(s: BodySpec) -> Body {
     }
 }
 
-fn simple(name: &'static str, parent: Option<usize>, kind: JointKind, origin: Isometry3<f64>, mass: f64, com: [f64; 3], inertia: Matrix3<f64>) -> Body {
+fn simple(
+    name: &'static str,
+    parent: Option<usize>,
+    kind: JointKind,
+    origin: Isometry3<f64>,
+    mass: f64,
+    com: [f64; 3],
+    inertia: Matrix3<f64>,
+) -> Body {
     body(BodySpec { name, parent, kind, origin, mass, com, inertia, stiffness: 0.0, damping: 0.0 })
 }
 
@@ -77,7 +82,15 @@ pub fn model(name: &str, bodies: Vec<Body>) -> Model {
 pub fn pendulum(m: f64, l: f64, iyy: f64) -> Model {
     model(
         "pendulum",
-        vec![simple("bob", None, JointKind::Revolute { axis: unit(0.0, 1.0, 0.0) }, Isometry3::identity(), m, [0.0, 0.0, -l], Matrix3::from_diagonal(&Vector3::new(iyy, iyy, 0.2 * iyy)))],
+        vec![simple(
+            "bob",
+            None,
+            JointKind::Revolute { axis: unit(0.0, 1.0, 0.0) },
+            Isometry3::identity(),
+            m,
+            [0.0, 0.0, -l],
+            Matrix3::from_diagonal(&Vector3::new(iyy, iyy, 0.2 * iyy)),
+        )],
     )
 }
 
@@ -111,8 +124,28 @@ pub fn double_pendulum_3d(stiffness: f64) -> Model {
     model(
         "double_pendulum_3d",
         vec![
-            body(BodySpec { name: "a", parent: None, kind: JointKind::Revolute { axis: unit(0.2, 1.0, 0.1) }, origin: pose([0.0, 0.0, 1.0], [0.1, 0.0, 0.3]), mass: 1.2, com: [0.05, 0.02, -0.3], inertia: inertia([0.03, 0.04, 0.02], [0.3, 0.2, 0.1]), stiffness, damping: 0.0 }),
-            body(BodySpec { name: "b", parent: Some(0), kind: JointKind::Revolute { axis: unit(1.0, 0.3, 0.0) }, origin: pose([0.02, 0.0, -0.6], [0.0, 0.4, 0.0]), mass: 0.8, com: [0.0, 0.04, -0.25], inertia: inertia([0.02, 0.015, 0.01], [0.5, -0.2, 0.7]), stiffness, damping: 0.0 }),
+            body(BodySpec {
+                name: "a",
+                parent: None,
+                kind: JointKind::Revolute { axis: unit(0.2, 1.0, 0.1) },
+                origin: pose([0.0, 0.0, 1.0], [0.1, 0.0, 0.3]),
+                mass: 1.2,
+                com: [0.05, 0.02, -0.3],
+                inertia: inertia([0.03, 0.04, 0.02], [0.3, 0.2, 0.1]),
+                stiffness,
+                damping: 0.0,
+            }),
+            body(BodySpec {
+                name: "b",
+                parent: Some(0),
+                kind: JointKind::Revolute { axis: unit(1.0, 0.3, 0.0) },
+                origin: pose([0.02, 0.0, -0.6], [0.0, 0.4, 0.0]),
+                mass: 0.8,
+                com: [0.0, 0.04, -0.25],
+                inertia: inertia([0.02, 0.015, 0.01], [0.5, -0.2, 0.7]),
+                stiffness,
+                damping: 0.0,
+            }),
         ],
     )
 }
@@ -120,16 +153,68 @@ pub fn double_pendulum_3d(stiffness: f64) -> Model {
 /// A floating-base 3D tree with every joint kind: floating root, spherical,
 /// skew revolute, prismatic, and a planar branch with a revolute child.
 pub fn chain3d(stiffness: f64) -> Model {
-    let b = |name, parent, kind, origin, mass, com, ii| body(BodySpec { name, parent, kind, origin, mass, com, inertia: ii, stiffness, damping: 0.0 });
+    let b = |name, parent, kind, origin, mass, com, ii| {
+        body(BodySpec { name, parent, kind, origin, mass, com, inertia: ii, stiffness, damping: 0.0 })
+    };
     model(
         "chain3d",
         vec![
-            body(BodySpec { name: "base", parent: None, kind: JointKind::Floating, origin: pose([0.1, -0.2, 1.0], [0.2, -0.1, 0.4]), mass: 3.0, com: [0.03, -0.02, 0.05], inertia: inertia([0.05, 0.06, 0.04], [0.1, 0.2, 0.3]), stiffness: 0.0, damping: 0.0 }),
-            b("ball", Some(0), JointKind::Spherical, pose([0.0, 0.1, -0.15], [0.3, 0.0, -0.2]), 1.1, [0.01, 0.02, -0.2], inertia([0.02, 0.025, 0.01], [0.4, 0.1, 0.0])),
-            b("hinge", Some(1), JointKind::Revolute { axis: unit(0.3, 1.0, -0.2) }, pose([0.0, 0.0, -0.4], [0.0, 0.2, 0.1]), 0.9, [0.0, -0.03, -0.18], inertia([0.012, 0.015, 0.006], [-0.2, 0.3, 0.5])),
-            b("slider", Some(2), JointKind::Prismatic { axis: unit(0.1, 0.2, 1.0) }, pose([0.02, 0.0, -0.35], [0.1, -0.3, 0.2]), 0.5, [0.02, 0.01, -0.05], inertia([0.004, 0.005, 0.003], [0.6, 0.0, -0.4])),
-            b("plane", Some(0), JointKind::Planar { normal: unit(0.0, 0.6, 0.8) }, pose([0.2, 0.0, 0.1], [0.0, 0.0, 0.5]), 0.7, [0.05, 0.03, 0.02], inertia([0.006, 0.008, 0.005], [0.2, 0.4, -0.1])),
-            b("tip", Some(4), JointKind::Revolute { axis: unit(1.0, 0.0, 0.0) }, pose([0.15, 0.0, 0.05], [0.0, 0.0, 0.0]), 0.4, [0.1, 0.0, 0.0], inertia([0.001, 0.003, 0.0025], [0.0, 0.1, 0.2])),
+            body(BodySpec {
+                name: "base",
+                parent: None,
+                kind: JointKind::Floating,
+                origin: pose([0.1, -0.2, 1.0], [0.2, -0.1, 0.4]),
+                mass: 3.0,
+                com: [0.03, -0.02, 0.05],
+                inertia: inertia([0.05, 0.06, 0.04], [0.1, 0.2, 0.3]),
+                stiffness: 0.0,
+                damping: 0.0,
+            }),
+            b(
+                "ball",
+                Some(0),
+                JointKind::Spherical,
+                pose([0.0, 0.1, -0.15], [0.3, 0.0, -0.2]),
+                1.1,
+                [0.01, 0.02, -0.2],
+                inertia([0.02, 0.025, 0.01], [0.4, 0.1, 0.0]),
+            ),
+            b(
+                "hinge",
+                Some(1),
+                JointKind::Revolute { axis: unit(0.3, 1.0, -0.2) },
+                pose([0.0, 0.0, -0.4], [0.0, 0.2, 0.1]),
+                0.9,
+                [0.0, -0.03, -0.18],
+                inertia([0.012, 0.015, 0.006], [-0.2, 0.3, 0.5]),
+            ),
+            b(
+                "slider",
+                Some(2),
+                JointKind::Prismatic { axis: unit(0.1, 0.2, 1.0) },
+                pose([0.02, 0.0, -0.35], [0.1, -0.3, 0.2]),
+                0.5,
+                [0.02, 0.01, -0.05],
+                inertia([0.004, 0.005, 0.003], [0.6, 0.0, -0.4]),
+            ),
+            b(
+                "plane",
+                Some(0),
+                JointKind::Planar { normal: unit(0.0, 0.6, 0.8) },
+                pose([0.2, 0.0, 0.1], [0.0, 0.0, 0.5]),
+                0.7,
+                [0.05, 0.03, 0.02],
+                inertia([0.006, 0.008, 0.005], [0.2, 0.4, -0.1]),
+            ),
+            b(
+                "tip",
+                Some(4),
+                JointKind::Revolute { axis: unit(1.0, 0.0, 0.0) },
+                pose([0.15, 0.0, 0.05], [0.0, 0.0, 0.0]),
+                0.4,
+                [0.1, 0.0, 0.0],
+                inertia([0.001, 0.003, 0.0025], [0.0, 0.1, 0.2]),
+            ),
         ],
     )
 }
@@ -140,13 +225,29 @@ pub fn chain3d(stiffness: f64) -> Model {
 pub fn biped7() -> Model {
     let y = || JointKind::Revolute { axis: unit(0.0, 1.0, 0.0) };
     let seg = |m: f64, l: f64| Matrix3::from_diagonal(&Vector3::new(m * l * l / 12.0, m * l * l / 12.0, 0.02 * m * l * l));
-    let mut bodies = vec![simple("hat", None, JointKind::Planar { normal: unit(0.0, 1.0, 0.0) }, pose([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]), 40.0, [0.0, 0.0, 0.3], seg(40.0, 0.8))];
+    let mut bodies = vec![simple(
+        "hat",
+        None,
+        JointKind::Planar { normal: unit(0.0, 1.0, 0.0) },
+        pose([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]),
+        40.0,
+        [0.0, 0.0, 0.3],
+        seg(40.0, 0.8),
+    )];
     for (k, side) in [(0usize, -0.1), (1, 0.1)] {
         let hip = bodies.len();
         let names = [["thigh_l", "shank_l", "foot_l"], ["thigh_r", "shank_r", "foot_r"]][k];
         bodies.push(simple(names[0], Some(0), y(), pose([0.0, side, 0.0], [0.0, 0.0, 0.0]), 8.0, [0.0, 0.0, -0.2], seg(8.0, 0.45)));
         bodies.push(simple(names[1], Some(hip), y(), pose([0.0, 0.0, -0.45], [0.0, 0.0, 0.0]), 3.5, [0.0, 0.0, -0.19], seg(3.5, 0.43)));
-        bodies.push(simple(names[2], Some(hip + 1), y(), pose([0.0, 0.0, -0.43], [0.0, 0.0, 0.0]), 1.0, [0.05, 0.0, -0.04], seg(1.0, 0.22)));
+        bodies.push(simple(
+            names[2],
+            Some(hip + 1),
+            y(),
+            pose([0.0, 0.0, -0.43], [0.0, 0.0, 0.0]),
+            1.0,
+            [0.05, 0.0, -0.04],
+            seg(1.0, 0.22),
+        ));
     }
     model("biped7", bodies)
 }

@@ -86,7 +86,10 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
             let mut t = mass::tensor(v[0], v[1], v[2], v[3], v[4], v[5]);
             let largest = t.amax();
             if largest > 0.0 && largest <= INERTIA_NOISE {
-                warnings.push(format!("link '{}': inertia {v:?} is zero up to rounding (largest entry {largest:e} kg m²); taken as zero", l.name));
+                warnings.push(format!(
+                    "link '{}': inertia {v:?} is zero up to rounding (largest entry {largest:e} kg m²); taken as zero",
+                    l.name
+                ));
                 t.fill(0.0);
             }
             if inr.mass == 0.0 && largest > 0.0 {
@@ -98,10 +101,8 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
             if let Some(reason) = mass::inertia_problem(&t, opts.inertia_tolerance) {
                 return Err(ModelError::BadInertia { file, link: l.name.clone(), values: v, reason });
             }
-            link_inertia[i] = mass::transform_inertia(
-                &inr.origin,
-                &SpatialInertia { mass: inr.mass, com: Point3::origin(), inertia_com: t },
-            );
+            link_inertia[i] =
+                mass::transform_inertia(&inr.origin, &SpatialInertia { mass: inr.mass, com: Point3::origin(), inertia_com: t });
         }
     }
 
@@ -245,15 +246,13 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
                 RawGeometry::Sphere(r) => Geometry::Sphere { radius: *r },
                 RawGeometry::Cylinder(r, len) => Geometry::Cylinder { radius: *r, length: *len },
                 RawGeometry::Capsule(r, len) => Geometry::Capsule { radius: *r, length: *len },
-                RawGeometry::Mesh(fname, scale) => {
-                    match load_mesh(fname, scale, opts) {
-                        Ok(g) => g,
-                        Err(why) => {
-                            warnings.push(format!("link '{}': collision mesh '{fname}' skipped: {why}", link.name));
-                            continue;
-                        }
+                RawGeometry::Mesh(fname, scale) => match load_mesh(fname, scale, opts) {
+                    Ok(g) => g,
+                    Err(why) => {
+                        warnings.push(format!("link '{}': collision mesh '{fname}' skipped: {why}", link.name));
+                        continue;
                     }
-                }
+                },
             };
             bodies[b].shapes.push(Shape { name: col.name.clone(), pose: t * col.origin, geometry });
         }
@@ -276,8 +275,17 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
             let leader = bodies.iter().find(|o| o.joint.name == m.joint);
             match leader {
                 Some(o) if o.joint.kind.dofs() == 1 => {}
-                Some(_) => return Err(cx.invalid(&format!("joint '{}' > mimic", b.joint.name), "joint", &m.joint, "the leader is not a 1-dof moving joint")),
-                None => return Err(cx.invalid(&format!("joint '{}' > mimic", b.joint.name), "joint", &m.joint, "no moving joint of that name")),
+                Some(_) => {
+                    return Err(cx.invalid(
+                        &format!("joint '{}' > mimic", b.joint.name),
+                        "joint",
+                        &m.joint,
+                        "the leader is not a 1-dof moving joint",
+                    ));
+                }
+                None => {
+                    return Err(cx.invalid(&format!("joint '{}' > mimic", b.joint.name), "joint", &m.joint, "no moving joint of that name"));
+                }
             }
         }
     }
@@ -333,4 +341,3 @@ fn convert_pads(link: &mut RawLink, world_from_link: &Isometry3<f64>, opts: &Loa
     }
     link.collisions = keep;
 }
-

@@ -129,7 +129,8 @@ pub fn load_str(text: &str, options: &LoadOptions) -> Result<Model, ModelError> 
         return Err(ModelError::Xml { file, message: format!("elements nested deeper than {MAX_DEPTH} levels at line {line}") });
     }
     let parse = roxmltree::ParsingOptions { allow_dtd: true, ..roxmltree::ParsingOptions::default() };
-    let doc = roxmltree::Document::parse_with_options(&clean, parse).map_err(|e| ModelError::Xml { file: file.clone(), message: e.to_string() })?;
+    let doc = roxmltree::Document::parse_with_options(&clean, parse)
+        .map_err(|e| ModelError::Xml { file: file.clone(), message: e.to_string() })?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(ModelError::NotUrdf { file, found: root.tag_name().name().to_string() });

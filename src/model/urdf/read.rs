@@ -69,8 +69,8 @@ pub(super) struct RawRobot {
 /// enough that products of a few of them stay finite.
 fn magnitude(attr: &str) -> f64 {
     match attr {
-        "value" => 1e6,                                             // mass (kg)
-        "ixx" | "iyy" | "izz" | "ixy" | "ixz" | "iyz" => 1e9,       // kg m²
+        "value" => 1e6,                                       // mass (kg)
+        "ixx" | "iyy" | "izz" | "ixy" | "ixz" | "iyz" => 1e9, // kg m²
         "effort" | "velocity" | "damping" | "friction" => 1e9,
         "k" | "a" | "p" | "c_max" | "y_max" | "mu_static" | "mu_dynamic" | "v_static" | "v_dynamic" => 1e12,
         _ => 1e6, // lengths (m), angles (rad), scales, limits, mimic factors
@@ -330,7 +330,12 @@ impl Cx<'_> {
             let center = Point3::from(col.origin.translation.vector);
             let radius = if matches!(params.law, PadLaw::HuntCrossley { .. }) { 0.0 } else { r };
             if !matches!(params.law, PadLaw::HuntCrossley { .. }) && r <= 0.0 {
-                return Err(self.invalid(&format!("{el} > collision '{name}' > geometry > sphere"), "radius", &r.to_string(), "a volumetric pad needs a positive radius"));
+                return Err(self.invalid(
+                    &format!("{el} > collision '{name}' > geometry > sphere"),
+                    "radius",
+                    &r.to_string(),
+                    "a volumetric pad needs a positive radius",
+                ));
             }
             link.pads.push(params.pad(name, center, radius));
         }
@@ -370,7 +375,12 @@ impl Cx<'_> {
             if v < 0.0 { Err(self.invalid(el, name, &v.to_string(), "negative")) } else { Ok(v) }
         };
         if let PadLaw::HuntCrossley { k, p: e, c_max, y_max } = p.law {
-            p.law = PadLaw::HuntCrossley { k: nonneg("k", k)?, p: nonneg("p", e)?, c_max: nonneg("c_max", c_max)?, y_max: nonneg("y_max", y_max)? };
+            p.law = PadLaw::HuntCrossley {
+                k: nonneg("k", k)?,
+                p: nonneg("p", e)?,
+                c_max: nonneg("c_max", c_max)?,
+                y_max: nonneg("y_max", y_max)?,
+            };
         } else {
             p.stiffness = nonneg("k", p.stiffness)?;
             p.damping = nonneg("a", p.damping)?;

@@ -110,7 +110,6 @@ fn find_root_tag(s: &str) -> Option<usize> {
     None
 }
 
-
 /// The line at which elements first nest deeper than `limit`, if they do: a linear scan
 /// before the XML parser, whose recursion a deep enough file would overflow.
 pub fn too_deep(s: &str, limit: usize) -> Option<usize> {

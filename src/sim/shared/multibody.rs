@@ -143,10 +143,8 @@ fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, S
         }
         let props = lift::mass_properties_tensor(&local_com, inertia.mass.max(MIN_MASS), &tensor);
         let rapier_pose = poses[i] * frame_in_body.inverse();
-        let handle = world.add_body(
-            &body.name,
-            RigidBodyBuilder::dynamic().pose(lift::to_pose(&rapier_pose)).additional_mass_properties(props),
-        );
+        let handle =
+            world.add_body(&body.name, RigidBodyBuilder::dynamic().pose(lift::to_pose(&rapier_pose)).additional_mass_properties(props));
         for shape in &body.shapes {
             match lift::shape_collider(&shape.geometry) {
                 Some(builder) => {
@@ -154,7 +152,12 @@ fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, S
                     let c = builder.position(lift::to_pose(&pose)).density(0.0).collision_groups(robot_groups()).build();
                     world.physics.colliders.insert_with_parent(c, handle, &mut world.physics.bodies);
                 }
-                None => robot.warnings.push(format!("body '{}': a {} shape is not supported in {}D; skipped", body.name, geometry_name(&shape.geometry), lift::DIM)),
+                None => robot.warnings.push(format!(
+                    "body '{}': a {} shape is not supported in {}D; skipped",
+                    body.name,
+                    geometry_name(&shape.geometry),
+                    lift::DIM
+                )),
             }
         }
         for pad in &body.pads {
@@ -191,7 +194,9 @@ fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, S
             JointKind::Prismatic { axis } => (JointAxesMask::LOCKED_PRISMATIC_AXES, x_onto(axis)),
             other => match lift::multi_dof_locks(other) {
                 Some(found) => found,
-                None => return Err(SimError::Model(format!("joint '{}': {:?} joints are not supported in {}D", joint.name, other, lift::DIM))),
+                None => {
+                    return Err(SimError::Model(format!("joint '{}': {:?} joints are not supported in {}D", joint.name, other, lift::DIM)));
+                }
             },
         };
         let frame1 = parent_frame * joint.origin * align;
@@ -374,7 +379,8 @@ impl World {
             let j = self.robot_joint(r, name)?;
             crate::sim::finite("joint rate", *rate)?;
             let wj = &self.joints[j];
-            let link = links.rigid_body_link(wj.child).ok_or_else(|| SimError::Model(format!("joint '{name}' is not a multibody joint")))?;
+            let link =
+                links.rigid_body_link(wj.child).ok_or_else(|| SimError::Model(format!("joint '{name}' is not a multibody joint")))?;
             sets.push((link.id, lift::coordinate_sign(&wj.axis_in_parent, wj.motion) * rate));
         }
         let mb = self.physics.multibody_joints.get_multibody_mut(root.multibody).expect("robot multibody");
@@ -392,7 +398,8 @@ impl World {
     /// World pose of body `body` of robot `robot`, in the model's body frame.
     pub fn robot_body_pose(&self, robot: usize, body: usize) -> Result<Isometry3<f64>, SimError> {
         let r = self.robots.get(robot).ok_or_else(|| SimError::NoBody(format!("robot {robot}")))?;
-        let (h, f) = r.bodies.get(body).zip(r.frames_in_body.get(body)).ok_or_else(|| SimError::NoBody(format!("robot {robot} body {body}")))?;
+        let (h, f) =
+            r.bodies.get(body).zip(r.frames_in_body.get(body)).ok_or_else(|| SimError::NoBody(format!("robot {robot} body {body}")))?;
         let rb = self.physics.bodies.get(*h).ok_or_else(|| SimError::NoBody(format!("{h:?}")))?;
         Ok(lift::pose(rb.position()) * f)
     }
@@ -519,10 +526,14 @@ mod tests {
                 assert_eq!(a, b, "{name} at t = {} s", armed.time());
                 furthest[j] = furthest[j].max(a.0.abs());
             }
-            crossings += armed.limited_joints.iter().filter(|&&(h, axis)| {
-                let (mb, id) = armed.physics.multibody_joints.get(h).unwrap();
-                mb.link(id).unwrap().joint.data.limit_axes.contains(axis.into())
-            }).count();
+            crossings += armed
+                .limited_joints
+                .iter()
+                .filter(|&&(h, axis)| {
+                    let (mb, id) = armed.physics.multibody_joints.get(h).unwrap();
+                    mb.link(id).unwrap().joint.data.limit_axes.contains(axis.into())
+                })
+                .count();
         }
         // Both limits were reached, and armed in some steps only.
         assert!(furthest[0] > 0.019 && furthest[1] > 0.29, "furthest {furthest:?}");

@@ -514,10 +514,7 @@ impl World {
             }
         }
         let props = lift::mass_properties(&Point3::origin(), mass, &inertia);
-        Ok(self.add_body(
-            name,
-            RigidBodyBuilder::dynamic().translation(lift::to_point(&position)).additional_mass_properties(props),
-        ))
+        Ok(self.add_body(name, RigidBodyBuilder::dynamic().translation(lift::to_point(&position)).additional_mass_properties(props)))
     }
 
     /// Gravity (lifted 3D; the default is `GRAVITY` down).
@@ -531,12 +528,7 @@ impl World {
     }
 
     /// Sets a plain rigid body's velocities (lifted 3D), checked for finiteness.
-    pub fn set_body_velocity(
-        &mut self,
-        h: RigidBodyHandle,
-        linear: Vector3<f64>,
-        angular: Vector3<f64>,
-    ) -> Result<(), SimError> {
+    pub fn set_body_velocity(&mut self, h: RigidBodyHandle, linear: Vector3<f64>, angular: Vector3<f64>) -> Result<(), SimError> {
         for x in linear.iter().chain(angular.iter()) {
             finite("velocity", *x)?;
         }
