@@ -18,6 +18,7 @@ fn rot_inertia(abc: [f64; 3], rpy: [f64; 3]) -> Matrix3<f64> {
     r.matrix() * Matrix3::from_diagonal(&Vector3::from(abc)) * r.matrix().transpose()
 }
 
+#[allow(clippy::too_many_arguments)] // one row of the table of bodies below
 fn body(
     name: &str,
     parent: Option<usize>,

@@ -47,7 +47,7 @@ fn spawn_links(mut commands: Commands) {
 fn report(mut telemetry: MessageReader<PadTelemetry>, links: Query<(&Name, &Transform)>, mut exit: MessageWriter<AppExit>) {
     for t in telemetry.read() {
         let step = (t.time * 1000.0).round() as u64;
-        if step % 100 == 0 {
+        if step.is_multiple_of(100) {
             let loads: Vec<String> = t.names.iter().zip(&t.pads).map(|(n, f)| format!("{n} {:6.2} N", f.normal_force.norm())).collect();
             let heights: Vec<String> = links.iter().map(|(n, tr)| format!("{n} z={:.4}", tr.translation.z)).collect();
             println!("t = {:.2} s  {}  {}", t.time, loads.join("  "), heights.join("  "));

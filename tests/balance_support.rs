@@ -8,7 +8,7 @@ use nalgebra::{Rotation3, Unit};
 
 fn square_contacts(rot: &Rotation3<f64>, origin: V3) -> Vec<V3> {
     // Corners of a 0.3 × 0.2 rectangle plus interior points, slightly above the plane.
-    let mut pts = vec![[0.0, 0.0], [0.3, 0.0], [0.3, 0.2], [0.0, 0.2], [0.1, 0.1], [0.2, 0.05], [0.15, 0.2]];
+    let mut pts = [[0.0, 0.0], [0.3, 0.0], [0.3, 0.2], [0.0, 0.2], [0.1, 0.1], [0.2, 0.05], [0.15, 0.2]];
     pts.reverse();
     pts.iter().map(|p| origin + rot * V3::new(p[0], p[1], 0.01)).collect()
 }

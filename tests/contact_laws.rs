@@ -24,7 +24,7 @@ fn quadrature(r: f64, h: f64) -> (f64, f64, f64, f64) {
     let n = 400;
     let slice = |z: f64, g: &dyn Fn(f64) -> f64| {
         let rho = (r * r - z * z).max(0.0).sqrt();
-        simpson(|x| g(x), 0.0, rho, 200)
+        simpson(g, 0.0, rho, 200)
     };
     let v = simpson(|z| slice(z, &|x| 2.0 * PI * x), c, r, n);
     let zm = simpson(|z| z * slice(z, &|x| 2.0 * PI * x), c, r, n) / v;

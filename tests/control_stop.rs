@@ -248,7 +248,7 @@ fn a_0_75_m_per_s_walk_starts_from_standing_with_the_cop_further_back_and_stops(
     assert!(s.stop.is_some_and(|st| st.standing), "{:?}", s.stop);
     // 0.8 m/s is out of reach from rest even so, and says where the COP was held.
     let fast = GaitSpec { speed: 0.8, leg_angle: 0.375, foot_point: 0.0875, ..GaitSpec::default() };
-    let e = WalkOptions::walk(fast, 4).unwrap().starting_from_standing().err().expect("no start at 0.8 m/s").to_string();
+    let e = WalkOptions::walk(fast, 4).unwrap().starting_from_standing().expect_err("no start at 0.8 m/s").to_string();
     assert!(e.contains("cannot reach the SLIP's lift-off state") && e.contains("-0.080"), "{e}");
 }
 

@@ -64,11 +64,11 @@ fn mutate(text: &str, rng: &mut Rng) -> String {
             // A whole piece dropped or doubled: an XML tag, or a JSON item between commas.
             let (open, close) = if s.contains('<') { ('<', '>') } else { (',', ',') };
             let starts: Vec<usize> = s.match_indices(open).map(|(i, _)| i).collect();
-            if let Some(&a) = starts.get(rng.below(starts.len())) {
-                if let Some(len) = s[a + 1..].find(close) {
-                    let piece = s[a..=a + len].to_string();
-                    if rng.below(2) == 0 { s.replace_range(a..=a + len, "") } else { s.insert_str(a, &piece) }
-                }
+            if let Some(&a) = starts.get(rng.below(starts.len()))
+                && let Some(len) = s[a + 1..].find(close)
+            {
+                let piece = s[a..=a + len].to_string();
+                if rng.below(2) == 0 { s.replace_range(a..=a + len, "") } else { s.insert_str(a, &piece) }
             }
         }
         3 => {

@@ -198,8 +198,7 @@ fn unreadable_file() {
 fn start_pose_is_checked() {
     let body = format!("{}{}{}", link("a"), link("b"), joint("j", "revolute", "a", "b"));
     let m = load_str(&robot(&body), &opts()).unwrap();
-    let mut pose = StartPose::default();
-    pose.joints = StartPose::parse_assignments("j = 0.5").unwrap();
+    let mut pose = StartPose { joints: StartPose::parse_assignments("j = 0.5").unwrap(), ..StartPose::default() };
     pose.validate(&m).unwrap();
     pose.joints.insert("j".into(), 2.0);
     assert!(matches!(pose.validate(&m), Err(ModelError::StartPose { ref joint, value, .. }) if joint == "j" && value == 2.0));

@@ -82,6 +82,7 @@ fn merged_body_has_the_momentum_of_its_links() {
     }
     // Merged collision geometry is expressed in the body frame.
     let tip = &arm.shapes[0];
+    #[allow(clippy::approx_constant)] // the digits the URDF above is written with
     let expected = t_b * iso([0.01, 0.0, 0.0], [0.0, 1.5707963, 0.0]);
     assert!((tip.pose.translation.vector - expected.translation.vector).norm() < 1e-14);
     assert!(tip.pose.rotation.angle_to(&expected.rotation) < 1e-12);

@@ -453,13 +453,13 @@ pub fn simulate(p: &EulerParams, s0: &EulerState, opts: &SimOptions) -> Result<S
         if s.alpha >= opts.alpha_fall {
             return Ok(finish(Termination::Fallen, t, &y, impacts, min_fz, max_slip, samples));
         }
-        if s.alpha > 0.0 {
-            if let Ok(d) = dynamics(p, &s) {
-                min_fz = min_fz.min(d.normal_force);
-                max_slip = max_slip.max(d.slip_ratio());
-                if d.normal_force <= 0.0 {
-                    return Ok(finish(Termination::LiftOff, t, &y, impacts, min_fz, max_slip, samples));
-                }
+        if s.alpha > 0.0
+            && let Ok(d) = dynamics(p, &s)
+        {
+            min_fz = min_fz.min(d.normal_force);
+            max_slip = max_slip.max(d.slip_ratio());
+            if d.normal_force <= 0.0 {
+                return Ok(finish(Termination::LiftOff, t, &y, impacts, min_fz, max_slip, samples));
             }
         }
         if s.alpha < alpha_peak && u < peak * (1.0 - 1e-12) {

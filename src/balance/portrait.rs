@@ -223,22 +223,22 @@ pub fn fpe_line(p: &EulerParams, theta_dot: f64, beta_dot: f64, alphas: &[f64], 
         for k in 0..=n {
             let ad = range.0 + (range.1 - range.0) * k as f64 / n as f64;
             let cur = g(ad).map(|v| (ad, v));
-            if let (Some((x0, g0)), Some((x1, g1))) = (prev, cur) {
-                if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) {
-                    let (mut lo, mut hi, mut glo) = (x0, x1, g0);
-                    for _ in 0..80 {
-                        let mid = 0.5 * (lo + hi);
-                        match g(mid) {
-                            Some(gm) if (gm < 0.0) == (glo < 0.0) => {
-                                lo = mid;
-                                glo = gm;
-                            }
-                            Some(_) => hi = mid,
-                            None => break,
+            if let (Some((x0, g0)), Some((x1, g1))) = (prev, cur)
+                && (g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0))
+            {
+                let (mut lo, mut hi, mut glo) = (x0, x1, g0);
+                for _ in 0..80 {
+                    let mid = 0.5 * (lo + hi);
+                    match g(mid) {
+                        Some(gm) if (gm < 0.0) == (glo < 0.0) => {
+                            lo = mid;
+                            glo = gm;
                         }
+                        Some(_) => hi = mid,
+                        None => break,
                     }
-                    out.push([a, 0.5 * (lo + hi)]);
                 }
+                out.push([a, 0.5 * (lo + hi)]);
             }
             prev = cur;
         }

@@ -68,7 +68,7 @@ fn recorder_observer<'a>(
                 for e in &steps[logged_steps..] {
                     log_step_event(rec, e)?;
                 }
-                if k % SNAPSHOT_EVERY == 0 {
+                if k.is_multiple_of(SNAPSHOT_EVERY) {
                     rec.log_snapshot(&world.snapshot())?;
                     log_skeleton(rec, world, h)?;
                 }

@@ -261,7 +261,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         if let Some(rec) = &rec {
             use gaitlab::record::walk::{log_stick_figure, log_walk_sample};
             let go = || -> Result<(), gaitlab::record::RecordError> {
-                if k % SNAPSHOT_EVERY == 0 {
+                if k.is_multiple_of(SNAPSHOT_EVERY) {
                     let s = world.snapshot();
                     rec.log_snapshot(&s)?;
                     log_stick_figure(rec, &s, &model)?;

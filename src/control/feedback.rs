@@ -285,9 +285,9 @@ pub fn project_velocity_of(
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { continue };
         let leg = &map.legs[k];
         let points = if flat {
-            leg.flat_pins(&kin)?.to_vec()
+            leg.flat_pins(kin)?.to_vec()
         } else {
-            vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
+            vec![(leg.hindfoot, local_point(kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         for (body, lp) in &points {
             let j = kin.point_jacobian(*body, lp)?;
@@ -395,11 +395,11 @@ pub fn solve_with_mass(
     for (c, &k) in stance.iter().enumerate() {
         let Some((cop, _, flat, _)) = on_ground(&legs[k]) else { unreachable!() };
         let leg = &map.legs[k];
-        let flat_pins = leg.flat_pins(&kin)?;
+        let flat_pins = leg.flat_pins(kin)?;
         let points = if flat {
             flat_pins.to_vec()
         } else {
-            vec![(leg.hindfoot, local_point(&kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
+            vec![(leg.hindfoot, local_point(kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
         let world: Vec<Point3<f64>> =

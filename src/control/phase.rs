@@ -73,11 +73,11 @@ impl PhaseMachine {
                 }
             }
             Phase::Double { .. } => {
-                if let Some(leg) = release {
-                    if loads[leg] < self.thresholds.off_n {
-                        self.phase = Phase::Single { stance: 1 - leg };
-                        return Transition::LiftOff(leg);
-                    }
+                if let Some(leg) = release
+                    && loads[leg] < self.thresholds.off_n
+                {
+                    self.phase = Phase::Single { stance: 1 - leg };
+                    return Transition::LiftOff(leg);
                 }
             }
         }

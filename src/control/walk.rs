@@ -246,7 +246,7 @@
 //!       walked to touchdown 40 this way, the nearest within 13.5 mm from 3 steps after the
 //!       change on; stiffer COM loops on that path (`kx` 100/400, `dx` 20/40, `ky` 400/900,
 //!       `dy` 40/60) made it worse.
-//!     Tried and not kept: changing back to the starting gait over the same number of
+//!       Tried and not kept: changing back to the starting gait over the same number of
 //!       steps before a stop: at 0.8 m/s 4 of 8 stops stood and 2 fell (6 and 1 without);
 //!       at 1.0 m/s the COM error grew to 11–21 mm.
 //!   - **1.0 m/s** walks on softer, longer-legged SLIPs: at 25 kN/m, 0.4 rad, foot point
@@ -445,7 +445,7 @@
 //!       both open-loop (the COM reference integrated once from the touchdown) and closed
 //!       on the measured capture point, within 0.5 s of the stopping touchdown: the landed
 //!       foot bounced off its pads and rocked onto its heel.
-//!   `steps_completed` counts touchdowns.
+//!       `steps_completed` counts touchdowns.
 //! - Also tried and not kept: chaining steps quasi-statically (after the shift,
 //!   the HAT COM moved over the leading ankle in 1.2–1.6 s, then the
 //!   trailing leg unloaded and swung 0.15 m past the stance ankle). With the
@@ -1714,15 +1714,18 @@ impl Walker {
         let mut scale = [1.0, 1.0];
         let mut sharing = Sharing::HipWrench;
         let mut release = None;
-        if let Some((leg, release_s, unload_s, _)) = o.scenario.lift() {
-            if t >= release_s && matches!(machine.phase, Phase::Double { .. }) && swing_plan.is_none() && landed.is_none() {
-                let r = ((t - release_s) / unload_s).clamp(0.0, 1.0);
-                // Minimum-jerk ramp of the leg's ground-force share, 1 → 0.
-                scale[leg] = 1.0 - min_jerk(r).0;
-                sharing = Sharing::GroundForce;
-                if r >= 1.0 {
-                    release = Some(leg);
-                }
+        if let Some((leg, release_s, unload_s, _)) = o.scenario.lift()
+            && t >= release_s
+            && matches!(machine.phase, Phase::Double { .. })
+            && swing_plan.is_none()
+            && landed.is_none()
+        {
+            let r = ((t - release_s) / unload_s).clamp(0.0, 1.0);
+            // Minimum-jerk ramp of the leg's ground-force share, 1 → 0.
+            scale[leg] = 1.0 - min_jerk(r).0;
+            sharing = Sharing::GroundForce;
+            if r >= 1.0 {
+                release = Some(leg);
             }
         }
         // After touchdown: the leading leg's ground-force share ramps 0 → 1
@@ -1952,7 +1955,7 @@ impl Walker {
             s.single_stance_s += o.dt;
         }
 
-        let acc = feedback::commanded_torso_acceleration(&o.gains, &target, &pos, &vel);
+        let acc = feedback::commanded_torso_acceleration(&o.gains, target, &pos, &vel);
         let vc = feedback::project_velocity_of(&kin, &mass, map, &v, &legs)?;
         let solved =
             kin.with_velocity(&vc).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));

@@ -114,10 +114,10 @@ impl Dynamics {
                 JointModel::Planar { n, .. } => Some(*n),
                 _ => None,
             };
-            if let Some(a) = axis {
-                if a.iter().any(|x| !x.is_finite()) || (a.norm() - 1.0).abs() > 1e-6 {
-                    return Err(bad_joint(format!("axis {a:?} is not a finite unit vector")));
-                }
+            if let Some(a) = axis
+                && (a.iter().any(|x| !x.is_finite()) || (a.norm() - 1.0).abs() > 1e-6)
+            {
+                return Err(bad_joint(format!("axis {a:?} is not a finite unit vector")));
             }
             for (what, val) in [("damping", j.damping), ("stiffness", j.stiffness)] {
                 if !val.is_finite() || val < 0.0 {

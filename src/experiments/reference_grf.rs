@@ -187,12 +187,12 @@ pub fn stances(t: &[f64], f: &[f64], weight: f64, min_s: f64) -> Vec<StanceProfi
         if is && !was {
             start = Some(i - 1);
         }
-        if was && !is {
-            if let Some(s) = start.take() {
-                if t[i] - t[s] >= min_s {
-                    out.push(profile(t, f, t[s], t[i], weight));
-                }
-            }
+        if was
+            && !is
+            && let Some(s) = start.take()
+            && t[i] - t[s] >= min_s
+        {
+            out.push(profile(t, f, t[s], t[i], weight));
         }
     }
     out

@@ -37,8 +37,11 @@ pub fn candidates(filename: &str, urdf_dir: Option<&Path>, search: &[PathBuf]) -
     out
 }
 
+/// A triangle mesh: vertices, and triangles as vertex indices.
+pub type Triangles = (Vec<Point3<f64>>, Vec<[u32; 3]>);
+
 /// Load a mesh file, scaled, as merged vertices and triangles.
-pub fn load(path: &Path, scale: &Vector3<f64>) -> Result<(Vec<Point3<f64>>, Vec<[u32; 3]>), String> {
+pub fn load(path: &Path, scale: &Vector3<f64>) -> Result<Triangles, String> {
     // Told here: mesh-loader's own message for an unknown type is an unformatted template.
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if !matches!(ext.as_str(), "stl" | "obj" | "dae") {

@@ -197,15 +197,15 @@ impl StartPose {
             if b.joint.mimic.is_some() {
                 return Err(err("a mimic joint follows its leader and cannot be set"));
             }
-            if let Some((lo, hi)) = b.joint.limits {
-                if value < lo || value > hi {
-                    return Err(ModelError::StartPose {
-                        file: model.source.clone(),
-                        joint: name.clone(),
-                        value,
-                        reason: format!("outside the limits [{lo}, {hi}]"),
-                    });
-                }
+            if let Some((lo, hi)) = b.joint.limits
+                && (value < lo || value > hi)
+            {
+                return Err(ModelError::StartPose {
+                    file: model.source.clone(),
+                    joint: name.clone(),
+                    value,
+                    reason: format!("outside the limits [{lo}, {hi}]"),
+                });
             }
         }
         let t = self.base.translation.vector;

@@ -98,11 +98,11 @@ fn apply_passive_forces(mut sim: ResMut<Simulation>) {
 }
 
 fn advance(mut sim: ResMut<Simulation>) {
-    if running(&sim) {
-        if let Err(e) = sim.world.advance() {
-            eprintln!("gaitlab: simulation stopped: {e}");
-            sim.error = Some(e);
-        }
+    if running(&sim)
+        && let Err(e) = sim.world.advance()
+    {
+        eprintln!("gaitlab: simulation stopped: {e}");
+        sim.error = Some(e);
     }
 }
 

@@ -172,10 +172,10 @@ fn write_back_humanoid(mut sim: ResMut<HumanoidSim>, mut bodies: Query<(&SimBody
     sim.reported = sim.stepper.steps.len();
     let h = &sim.humanoid;
     for (body, mut transform) in &mut bodies {
-        if let Some(i) = h.model.body_index(&body.0) {
-            if let Ok(pose) = sim.world.robot_body_pose(h.robot, i) {
-                *transform = to_transform(&pose);
-            }
+        if let Some(i) = h.model.body_index(&body.0)
+            && let Ok(pose) = sim.world.robot_body_pose(h.robot, i)
+        {
+            *transform = to_transform(&pose);
         }
     }
     out.write(StepTelemetry {

@@ -230,14 +230,14 @@ fn levenberg_marquardt(p: &SlipParams, target: CycleTarget, z0: [f64; 3]) -> Res
                 continue;
             };
             let zn = [z[0] + dz[0], z[1] + dz[1], z[2] + dz[2]];
-            if let Ok(rn) = residual(p, target, zn) {
-                if norm4(&rn) < norm4(&r) {
-                    z = zn;
-                    r = rn;
-                    lambda = (lambda * 0.2).max(1e-12);
-                    improved = true;
-                    break;
-                }
+            if let Ok(rn) = residual(p, target, zn)
+                && norm4(&rn) < norm4(&r)
+            {
+                z = zn;
+                r = rn;
+                lambda = (lambda * 0.2).max(1e-12);
+                improved = true;
+                break;
             }
             lambda *= 10.0;
         }

@@ -94,9 +94,12 @@ impl Crossing {
     }
 }
 
+/// An event function `g(t, y)`.
+pub type EventFn<'a> = Box<dyn Fn(f64, &[f64]) -> f64 + 'a>;
+
 /// An event: `g(t, y) = 0` crossed in `direction`.
 pub struct Event<'a> {
-    pub g: Box<dyn Fn(f64, &[f64]) -> f64 + 'a>,
+    pub g: EventFn<'a>,
     pub direction: Crossing,
 }
 

@@ -5,6 +5,7 @@ pub use parry3d as parry;
 pub use rapier3d as rapier;
 
 #[path = "shared/world.rs"]
+#[allow(clippy::duplicate_mod)] // one source compiled for each engine, by design
 mod world;
 pub use world::*;
 
@@ -12,10 +13,12 @@ pub use world::*;
 pub const DIM: usize = lift::DIM;
 
 #[path = "shared/scenes.rs"]
+#[allow(clippy::duplicate_mod)] // one source compiled for each engine, by design
 mod scenes;
 pub use scenes::*;
 
 #[path = "shared/multibody.rs"]
+#[allow(clippy::duplicate_mod)] // one source compiled for each engine, by design
 mod multibody;
 pub use multibody::*;
 

@@ -172,11 +172,7 @@ pub fn run_with(opts: &PushOptions, mut observe: impl FnMut(&World, &Humanoid, &
         if k == 0 {
             h.apply_impulse(&mut world, &impulse)?;
         }
-        let (tel, cmd, app) = match stepper.step(&mut world, &h) {
-            Ok(x) => x,
-            // A blown-up simulation is a failed run, not a fall (the error names the body or joint).
-            Err(e) => return Err(e),
-        };
+        let (tel, cmd, app) = stepper.step(&mut world, &h)?;
         observe(&world, &h, &tel, &stepper.steps);
         let t = tel.time - t_push;
         s.max_torque_ratio = s.max_torque_ratio.max(cmd);

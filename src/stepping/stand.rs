@@ -78,11 +78,7 @@ pub fn run_with(opts: &StandOptions, mut observe: impl FnMut(&World, &Humanoid, 
     let (mut sway2, mut samples, mut load) = (0.0, 0usize, 0.0);
     let mut height = None;
     for k in 0..n {
-        let (tel, ratio, _) = match stepper.step(&mut world, &h) {
-            Ok(x) => x,
-            // A blown-up simulation is a failed run, not a fall (the error names the body or joint).
-            Err(e) => return Err(e),
-        };
+        let (tel, ratio, _) = stepper.step(&mut world, &h)?;
         observe(&world, &h, &tel, &stepper.steps);
         s.max_torque_ratio = s.max_torque_ratio.max(ratio);
         load += h.total_pad_force(&world).z / weight;

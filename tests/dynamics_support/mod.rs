@@ -322,14 +322,10 @@ fn dexp_inv(d: &Dynamics, xi: &DVector<f64>, v: &DVector<f64>) -> DVector<f64> {
 
 /// One 4th-order Runge–Kutta–Munthe-Kaas step: classical RK4 in the exponential chart
 /// `q = q0 ⊕ ξ` around the current configuration, so quaternion joints keep 4th order.
-pub fn rk4_step(
-    d: &Dynamics,
-    q: &DVector<f64>,
-    v: &DVector<f64>,
-    t: f64,
-    h: f64,
-    acc: &dyn Fn(&DVector<f64>, &DVector<f64>, f64) -> DVector<f64>,
-) -> (DVector<f64>, DVector<f64>) {
+/// Generalized accelerations `q̈(q, q̇, t)`.
+pub type Acceleration<'a> = dyn Fn(&DVector<f64>, &DVector<f64>, f64) -> DVector<f64> + 'a;
+
+pub fn rk4_step(d: &Dynamics, q: &DVector<f64>, v: &DVector<f64>, t: f64, h: f64, acc: &Acceleration<'_>) -> (DVector<f64>, DVector<f64>) {
     let at = |xi: &DVector<f64>| d.integrate(q, xi, 1.0).unwrap();
     let a1 = acc(q, v, t);
     let x1 = v.clone();

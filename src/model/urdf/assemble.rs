@@ -26,10 +26,10 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
         }
     }
     let world = link_index.get("world").copied();
-    if let Some(w) = world {
-        if links[w].inertial.as_ref().is_some_and(|i| i.mass > 0.0) {
-            warnings.push("link 'world' has an <inertial>; the world is fixed and its mass is ignored".into());
-        }
+    if let Some(w) = world
+        && links[w].inertial.as_ref().is_some_and(|i| i.mass > 0.0)
+    {
+        warnings.push("link 'world' has an <inertial>; the world is fixed and its mass is ignored".into());
     }
     // Parent joint of every link; children lists.
     let n = links.len();
@@ -284,7 +284,12 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
                     ));
                 }
                 None => {
-                    return Err(cx.invalid(&format!("joint '{}' > mimic", b.joint.name), "joint", &m.joint, "no moving joint of that name"));
+                    return Err(cx.invalid(
+                        &format!("joint '{}' > mimic", b.joint.name),
+                        "joint",
+                        &m.joint,
+                        "no moving joint of that name",
+                    ));
                 }
             }
         }

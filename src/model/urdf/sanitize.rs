@@ -23,10 +23,10 @@ pub fn sanitize(text: &str) -> (String, Vec<String>) {
         }
         binds.push_str(&format!(" xmlns:{p}=\"{uri}\""));
     }
-    if !binds.is_empty() {
-        if let Some(pos) = find_root_tag(&s) {
-            s.insert_str(pos + "<robot".len(), &binds);
-        }
+    if !binds.is_empty()
+        && let Some(pos) = find_root_tag(&s)
+    {
+        s.insert_str(pos + "<robot".len(), &binds);
     }
     (s, warnings)
 }

@@ -283,17 +283,15 @@ fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, S
         .and_then(|id| world.physics.multibody_joints.get_multibody_mut(id))
     {
         mb.damping_mut().fill(0.0);
-        let mut disp = vec![0.0 as Real; mb.ndofs()];
+        let mut disp = vec![0.0_f32; mb.ndofs()];
         for (id, value) in coords {
             if let Some(l) = mb.link(id) {
                 disp[l.assembly_id()] = value as Real;
             }
         }
         // A free root's angle coordinate, which rapier2d does not take from the body pose.
-        if root_floating {
-            if let Some((dof, angle)) = lift::free_root_angle(world.physics.bodies[robot.bodies[0]].position()) {
-                disp[dof] = angle;
-            }
+        if root_floating && let Some((dof, angle)) = lift::free_root_angle(world.physics.bodies[robot.bodies[0]].position()) {
+            disp[dof] = angle;
         }
         mb.apply_displacements(&disp);
         mb.forward_kinematics(&world.physics.bodies, true);
@@ -313,10 +311,10 @@ impl World {
         for (name, value) in &pose.joints {
             let j = self.robot_joint(r, name)?;
             crate::sim::finite("joint coordinate", *value)?;
-            if let Some((lo, hi)) = self.joints[j].limits {
-                if *value < lo || *value > hi {
-                    return Err(SimError::Model(format!("joint '{name}': {value} is outside its limits [{lo}, {hi}]")));
-                }
+            if let Some((lo, hi)) = self.joints[j].limits
+                && (*value < lo || *value > hi)
+            {
+                return Err(SimError::Model(format!("joint '{name}': {value} is outside its limits [{lo}, {hi}]")));
             }
             targets.push((j, *value));
         }
@@ -345,7 +343,7 @@ impl World {
             self.physics.bodies[root].set_position(new_pose, true);
         }
         let mb = self.physics.multibody_joints.get_multibody_mut(link.multibody).expect("robot multibody");
-        let mut disp = vec![0.0 as Real; mb.ndofs()];
+        let mut disp = vec![0.0_f32; mb.ndofs()];
         for (id, value) in moves {
             if let Some(l) = mb.link(id) {
                 disp[l.assembly_id()] = value as Real;

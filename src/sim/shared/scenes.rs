@@ -49,10 +49,10 @@ pub fn add_two_segment_foot(
     let axis = Vector3::y();
     let joint = lift::revolute(&axis, &Point3::from(-foot.hind_com.coords), &Point3::from(-foot.fore_com.coords));
     world.physics.multibody_joints.insert(hind, fore, joint, true);
-    if let Some(link) = world.physics.multibody_joints.rigid_body_link(hind).copied() {
-        if let Some(mb) = world.physics.multibody_joints.get_multibody_mut(link.multibody) {
-            mb.damping_mut().fill(0.0);
-        }
+    if let Some(link) = world.physics.multibody_joints.rigid_body_link(hind).copied()
+        && let Some(mb) = world.physics.multibody_joints.get_multibody_mut(link.multibody)
+    {
+        mb.damping_mut().fill(0.0);
     }
     world.joints.push(WorldJoint {
         name: "tarsal".into(),
