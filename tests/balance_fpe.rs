@@ -405,3 +405,43 @@ fn both_plane_spins_agree_when_the_plane_normal_is_a_principal_axis() {
     assert!((a.planar.spin - b.planar.spin).abs() < 1e-12 && (a.planar.spin - 2.6).abs() < 1e-12);
     assert_eq!(a.step().unwrap().phi, b.step().unwrap().phi);
 }
+
+/// Millard's own implementations (RBDL's balance addon, `addons/balance/tests/
+/// testBalanceToolkit.cc`, and mjhmilla/fpe3d's `main_testFpe3d.m`) test the 3DFPE on one
+/// sit-to-stand state (Sloot et al. 2020, participant E01, `sts_0002_Chest.c3d`,
+/// t = 1.4667 s); their published expected values, fully converged, are the references
+/// here. The thesis's Eq. 7.48 reproduces them; the COM-momentum spin misses φ by 4.8e-5,
+/// twice RBDL's own 2.4e-5 tolerance.
+#[test]
+fn the_3dfpe_matches_millards_published_implementation_on_a_sit_to_stand_state() {
+    use gaitlab::balance::PlaneSpin;
+    #[rustfmt::skip]
+    let jc = M3::new(
+        5.165410000000000e+00, 5.842000000000000e-02, 4.450500000000000e-01,
+        5.842000000000000e-02, 6.110220000000000e+00, -1.848600000000000e-01,
+        4.450500000000000e-01, -1.848600000000000e-01, 2.099090000000000e+00,
+    );
+    let s = BodyState {
+        mass: 100.0,
+        com: V3::new(6.003900000000000e-01, 2.167700000000000e-01, 5.957600000000000e-01),
+        com_velocity: V3::new(3.020800000000000e-01, 2.088000000000000e-02, 2.757000000000000e-02),
+        inertia_about_com: jc,
+        angular_momentum_about_com: V3::new(-2.005000000000000e-02, 6.268060000000000e+00, -8.467000000000000e-02),
+    };
+    let r = fpe_3d(&s, &GroundPlane::z_up(), G, &FpeOptions::default()).unwrap();
+    let step = r.step().expect("a step");
+    assert!((step.phi - 1.551340426396078e-01).abs() < 1e-10, "phi {}", step.phi);
+    let fpe = r.fpe.unwrap();
+    assert!((fpe - V3::new(6.934351408607322e-01, 2.216168923704711e-01, 0.0)).norm() < 1e-10, "{fpe}");
+    assert!((r.w - V3::new(-5.202130399910231e-02, 9.986459752736367e-01, 0.0)).norm() < 1e-12, "{}", r.w);
+    assert!((r.u - V3::new(9.986459752736367e-01, 5.202130399910231e-02, 0.0)).norm() < 1e-12, "{}", r.u);
+    assert!((r.planar.inertia - 6.101593200827201e+00).abs() < 1e-12, "{}", r.planar.inertia);
+    // Their projection error is the out-of-plane fraction of H_GP (our `sin`).
+    assert!((r.projection_error_sin - 3.484674002384912e-03).abs() < 1e-12, "{}", r.projection_error_sin);
+    assert!((r.energy_after.unwrap() - 5.915445196560693e+02).abs() < 1e-7, "{:?}", r.energy_after);
+    let momentum =
+        fpe_3d(&s, &GroundPlane::z_up(), G, &FpeOptions { plane_spin: PlaneSpin::ComMomentum, ..FpeOptions::default() }).unwrap();
+    // RBDL's tolerance, (π/4) 2⁻¹⁵: the momentum form falls outside it.
+    let miss = (momentum.step().unwrap().phi - 1.551340426396078e-01).abs();
+    assert!(miss > std::f64::consts::FRAC_PI_4 / 32768.0, "{miss}");
+}

@@ -24,14 +24,14 @@
     <child link="base_x"/>
     <origin xyz="0 0 0.9656" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="20"/>
+    <limit lower="-100000" upper="100000" effort="0" velocity="20"/>
   </joint>
   <joint name="base_z" type="prismatic">
     <parent link="base_x"/>
     <child link="base_z"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="20"/>
+    <limit lower="-100000" upper="100000" effort="0" velocity="20"/>
   </joint>
   <joint name="base_pitch" type="continuous">
     <parent link="base_z"/>

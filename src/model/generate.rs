@@ -246,6 +246,9 @@ fn planar_moments(j: f64) -> [f64; 3] {
     [j, j, 0.25 * j]
 }
 
+/// How far the planar base may travel from the origin (m): 100 km, a long walk's worth.
+const BASE_TRAVEL_M: f64 = 1e5;
+
 /// The planar floating base and the HAT: world → base_x → base_z → hat.
 fn planar_base(u: &mut Urdf, hip_height: f64, hat: Inertial, hat_top: f64) {
     u.link("world", None, "");
@@ -255,8 +258,8 @@ fn planar_base(u: &mut Urdf, hip_height: f64, hat: Inertial, hat_top: f64) {
     let free = |name: &'static str, kind: &'static str, parent: &'static str, child: &'static str, xyz: [f64; 3], axis: [f64; 3], limit| {
         JointSpec { name, kind, parent, child, xyz, axis, limit, effort: 0.0, damping: 0.0, spring: 0.0 }
     };
-    u.joint(&free("base_x", "prismatic", "world", "base_x", [0.0, 0.0, hip_height], POS_X, Some((-1000.0, 1000.0))));
-    u.joint(&free("base_z", "prismatic", "base_x", "base_z", [0.0; 3], POS_Z, Some((-1000.0, 1000.0))));
+    u.joint(&free("base_x", "prismatic", "world", "base_x", [0.0, 0.0, hip_height], POS_X, Some((-BASE_TRAVEL_M, BASE_TRAVEL_M))));
+    u.joint(&free("base_z", "prismatic", "base_x", "base_z", [0.0; 3], POS_Z, Some((-BASE_TRAVEL_M, BASE_TRAVEL_M))));
     u.joint(&free("base_pitch", "continuous", "base_z", "hat", [0.0; 3], NEG_Y, None));
 }
 
