@@ -117,13 +117,13 @@ pub struct FpeOptions {
 
 /// The spin of the 3DFPE's projected planar model (Sec. 7.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum PlaneSpin {
     /// Eq. 7.48 as printed: the average angular velocity projected onto the plane normal,
     /// `ω⊥ = ω · ŵ`, spinning the plane's inertia `J = ŵᵀ J_C ŵ` (as Millard's own
     /// implementation, RBDL's balance addon, does).
     #[default]
-    #[serde(rename = "eq_7_48")]
+    #[serde(rename = "eq-7-48")]
     Eq748,
     /// The COM angular momentum along the normal, `H_C · ŵ`, the quantity the impact
     /// conserves (7.37). Equal to Eq. 7.48 when `ŵ` is a principal axis of `J_C`.

@@ -185,7 +185,7 @@ pub struct FpeReport {
     pub projection_error: f64,
     /// The fraction of `H_GP` out of the plane, `|H_GP × ŵ| / |H_GP|` (the sine).
     pub projection_error_sin: f64,
-    /// How the plane's spin was taken: `eq_7_48` (`J ω⊥`, the thesis) or `com_momentum`.
+    /// How the plane's spin was taken: `eq-7-48` (`J ω⊥`, the thesis) or `com-momentum`.
     pub plane_spin: PlaneSpin,
     /// Post-contact energy `T_2 + V_2` \[J\].
     pub energy: Option<f64>,
@@ -231,7 +231,7 @@ pub fn fpe_report(input: &FpeInput, opts: &FpeOptions) -> Result<FpeReport> {
     })
 }
 
-/// Parse STATE.json text and run the 3DFPE with default options.
+/// Parse STATE.json text and run the 3DFPE with default options (Eq. 7.48's spin).
 pub fn fpe_report_from_json(text: &str) -> Result<FpeReport> {
     fpe_report(&parse_fpe_state(text)?, &FpeOptions::default())
 }

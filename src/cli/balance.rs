@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use gaitlab::balance::portrait::EulerPortraitOptions;
-use gaitlab::balance::{euler_portrait, fpe_report_from_json};
+use gaitlab::balance::{FpeOptions, PlaneSpin, euler_portrait, fpe_report, parse_fpe_state};
+use gaitlab::range::parse_name;
 
 use super::output::{OutputArgs, Staged};
 
@@ -16,6 +17,11 @@ pub struct FpeArgs {
     /// angular_momentum_about_com, ground_point, ground_normal.
     #[arg(long, value_name = "STATE.json")]
     pub state: PathBuf,
+    /// The projected plane's spin: `eq-7-48`, the thesis's `J ω⊥` with ω the average
+    /// angular velocity (as Millard's own implementation), or `com-momentum`, the COM
+    /// angular momentum along the plane normal (equal when the normal is a principal axis).
+    #[arg(long, value_name = "eq-7-48|com-momentum", value_parser = parse_name::<PlaneSpin>, default_value = "eq-7-48")]
+    pub plane_spin: PlaneSpin,
     /// Print the result as JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -23,7 +29,9 @@ pub struct FpeArgs {
 
 pub fn fpe(a: &FpeArgs) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&a.state).with_context(|| format!("reading {}", a.state.display()))?;
-    let report = fpe_report_from_json(&text).with_context(|| format!("in {}", a.state.display()))?;
+    let options = FpeOptions { plane_spin: a.plane_spin, ..FpeOptions::default() };
+    let report =
+        parse_fpe_state(&text).and_then(|input| fpe_report(&input, &options)).with_context(|| format!("in {}", a.state.display()))?;
     if let Some(reason) = &report.no_step {
         eprintln!("gaitlab: no step can stop this body: {reason}");
     }
