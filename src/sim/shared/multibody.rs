@@ -283,7 +283,7 @@ fn spawn(world: &mut World, model: &Model, start: &StartPose) -> Result<usize, S
         .and_then(|id| world.physics.multibody_joints.get_multibody_mut(id))
     {
         mb.damping_mut().fill(0.0);
-        let mut disp = vec![0.0_f32; mb.ndofs()];
+        let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
         for (id, value) in coords {
             if let Some(l) = mb.link(id) {
                 disp[l.assembly_id()] = value as Real;
@@ -343,7 +343,7 @@ impl World {
             self.physics.bodies[root].set_position(new_pose, true);
         }
         let mb = self.physics.multibody_joints.get_multibody_mut(link.multibody).expect("robot multibody");
-        let mut disp = vec![0.0_f32; mb.ndofs()];
+        let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
         for (id, value) in moves {
             if let Some(l) = mb.link(id) {
                 disp[l.assembly_id()] = value as Real;
