@@ -19,5 +19,7 @@ pub mod range;
 #[cfg(feature = "rerun")]
 pub mod record;
 pub mod reduced;
+pub mod scenario;
 pub mod sim;
 pub mod stepping;
+pub mod sweep;

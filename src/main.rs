@@ -13,17 +13,7 @@ fn main() -> std::process::ExitCode {
             std::process::ExitCode::SUCCESS
         }
         Err(e) => {
-            // The chain of causes, each once: our errors already print their source in
-            // their own message, so a cause that is already in the text is skipped.
-            let mut message = String::new();
-            for cause in e.chain().map(|c| c.to_string()) {
-                if !message.contains(&cause) {
-                    if !message.is_empty() {
-                        message.push_str(": ");
-                    }
-                    message.push_str(&cause);
-                }
-            }
+            let message = gaitlab::scenario::describe(&e);
             eprintln!("gaitlab: error: {message}");
             std::process::ExitCode::FAILURE
         }

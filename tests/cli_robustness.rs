@@ -60,11 +60,11 @@ fn numbers_out_of_their_ranges_are_refused_with_the_range() {
     failed_with(&["heel-drop", "--damping", "1e308"], "pad damping (s/m) = 1e308");
     failed_with(&["drop", "--mass", "1e308"], "mass (kg) = 1e308");
     failed_with(&["drop", "--max-time", "nan"], "max time (s) = NaN");
-    failed_with(&["walk", "--steps", "2", "--dt", "1e-9"], "--dt (s) = 1e-9");
+    failed_with(&["walk", "--steps", "2", "--dt", "1e-9"], "dt (s) = 1e-9");
     failed_with(&["slip", "--steps", "1000000"], "steps = 1e6: must be from 1 to 1000");
     failed_with(&["push", "--impulse", "10", "--direction", "400"], "push direction (degrees) = 400");
     // A negative number is a number, given its range error rather than a parse error.
-    failed_with(&["walk", "--dt", "-0.001"], "--dt (s) = -0.001");
+    failed_with(&["walk", "--dt", "-0.001"], "dt (s) = -0.001");
     let out = gaitlab()
         .args(["push", "--impulse", "10", "--direction", "-45", "--settle", "0.1", "--seconds", "0.2", "--json"])
         .output()

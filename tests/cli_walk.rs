@@ -22,7 +22,7 @@ fn one_step_writes_json_grf_csv_and_recording() {
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, rrd) = (dir.join("grf.csv"), dir.join("walk.rrd"));
     let mut cmd = gaitlab();
-    cmd.args(["walk", "--steps", "1", "--json", "--grf-csv"]).arg(&csv);
+    cmd.args(["walk", "--mode", "step", "--json", "--grf-csv"]).arg(&csv);
     if cfg!(feature = "rerun") {
         cmd.arg("--rrd").arg(&rrd);
     }
@@ -108,7 +108,7 @@ fn one_step_writes_json_grf_csv_and_recording() {
 #[test]
 fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     // Five steps on the default SLIP gait, with the gait it followed.
-    let json = walk_json(["walk", "--steps", "5", "--json"]);
+    let json = walk_json(["walk", "--steps", "5", "--start", "in-motion", "--json"]);
     let gait = &json["slip_gait"];
     let (length, period) = (gait["step_length_m"].as_f64().unwrap(), gait["step_period_s"].as_f64().unwrap());
     assert!((length / period - 0.6).abs() < 1e-6, "the default speed is 0.6 m/s: {gait}");
@@ -122,15 +122,15 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
     assert_eq!(by_step.len(), 6, "{by_step:?}");
     assert_eq!(by_step.iter().fold(0.0f64, |m, e| m.max(*e)), json["max_com_tracking_error_m"].as_f64().unwrap());
     // At 1.2 m/s the walk falls, and says so.
-    let json = walk_json(["walk", "--steps", "20", "--speed", "1.2", "--json"]);
+    let json = walk_json(["walk", "--steps", "20", "--start", "in-motion", "--speed", "1.2", "--json"]);
     if json["fell"].as_bool().unwrap() {
         assert!(json["stop_reason"].as_str().unwrap().contains("fell at t ="), "{json}");
     }
     // Bad values are refused, naming the flag or the joint that cannot follow.
     let out = gaitlab().args(["walk", "--steps", "5", "--speed=0"]).output().unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed 0"));
-    let out = gaitlab().args(["walk", "--steps", "5", "--slip-foot-point", "0.3"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("speed (m/s) = 0"));
+    let out = gaitlab().args(["walk", "--steps", "5", "--start", "in-motion", "--slip-foot-point", "0.3"]).output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     let (limits, reach) = (err.matches("outside the limits").count(), err.matches("cannot reach").count());
@@ -143,7 +143,7 @@ fn walking_on_the_slip_reports_its_gait_and_how_it_ended() {
 #[test]
 fn dt_sets_the_control_and_physics_step() {
     // At 0.5 ms steps the default gait walks landing forefoot first (flat, it falls there).
-    let json = walk_json(["walk", "--steps", "4", "--dt", "0.0005", "--landing-toe-down", "0.03", "--json"]);
+    let json = walk_json(["walk", "--steps", "4", "--start", "in-motion", "--dt", "0.0005", "--landing-toe-down", "0.03", "--json"]);
     assert_eq!(json["steps_completed"], 4, "{json}");
     assert_eq!(json["fell"], false);
     // One hip command per leg and control step: twice the simulated time over the step.
@@ -155,7 +155,7 @@ fn dt_sets_the_control_and_physics_step() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
             !out.status.success()
-                && err.contains(&format!("--dt (s) = {}", gaitlab::range::number(bad.parse::<f64>().unwrap())))
+                && err.contains(&format!("dt (s) = {}", gaitlab::range::number(bad.parse::<f64>().unwrap())))
                 && err.contains("0.005"),
             "--dt {bad}: {err}"
         );
@@ -168,7 +168,6 @@ fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
         "walk",
         "--steps",
         "4",
-        "--from-standing",
         "--speed",
         "0.8",
         "--slip-leg-angle",
@@ -184,15 +183,19 @@ fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
     assert_eq!((json["steps_completed"].as_u64(), json["fell"].as_bool()), (Some(4), Some(false)), "{json}");
     let gait = &json["slip_gait"];
     assert!((gait["step_length_m"].as_f64().unwrap() / gait["step_period_s"].as_f64().unwrap() - 0.8).abs() < 1e-6, "{gait}");
-    for (flag, value) in [("--start-speed", "-0.5"), ("--start-speed", "NaN"), ("--change-steps", "0")] {
-        let mut bad: Vec<&str> = args[..8].to_vec();
+    for (flag, value, key) in [
+        ("--start-speed", "-0.5", "change.from_speed (m/s)"),
+        ("--start-speed", "NaN", "change.from_speed (m/s)"),
+        ("--change-steps", "0", "change.steps"),
+    ] {
+        let mut bad: Vec<&str> = args[..7].to_vec();
         if flag == "--change-steps" {
             bad.extend(["--start-speed", "0.6"]);
         }
         bad.extend([flag, value]);
         let out = gaitlab().args(&bad).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains(&format!("{flag} {value}")), "{flag} {value}: {err}");
+        assert!(!out.status.success() && err.contains(&format!("{key} = {value}")), "{flag} {value}: {err}");
     }
     // A change whose steps have no walking SLIP cycle names the step and its gait.
     let out = gaitlab()
@@ -220,7 +223,7 @@ fn start_speed_begins_on_one_gait_and_changes_to_the_walks() {
 
 #[test]
 fn a_walk_with_stop_ends_standing_and_says_how() {
-    let json = walk_json(["walk", "--steps", "4", "--stop", "--json"]);
+    let json = walk_json(["walk", "--steps", "4", "--start", "in-motion", "--stop", "--json"]);
     let stop = &json["stop"];
     assert_eq!(stop["standing"], true, "{json}");
     assert!(stop["final_com_speed_mps"].as_f64().unwrap() < 0.01, "{stop}");
@@ -229,13 +232,13 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     // `--stop-at capture-point` puts it there instead.
     let (fpe, capture) = (stop["aimed"]["fpe_ahead_of_com_m"].as_f64().unwrap(), stop["aimed"]["capture_ahead_of_com_m"].as_f64().unwrap());
     assert!(fpe > 0.15 && fpe < capture, "{stop}");
-    let json = walk_json(["walk", "--steps", "4", "--stop", "--stop-at", "capture-point", "--json"]);
+    let json = walk_json(["walk", "--steps", "4", "--start", "in-motion", "--stop", "--stop-at", "capture-point", "--json"]);
     assert!(json["stop"]["aimed"]["fpe_ahead_of_com_m"].is_null() && json["stop"]["standing"] == true, "{json}");
     let out = gaitlab().args(["walk", "--steps", "4", "--stop-at", "fpe"]).output().unwrap();
-    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--stop"));
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("`stop_at` does not apply to a walk without `stop`"));
     // The walk's stances against the measured human half cycle.
     let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/referenceGRF.sto");
-    let json = walk_json(["walk", "--steps", "6", "--json", "--reference-grf", reference]);
+    let json = walk_json(["walk", "--steps", "6", "--start", "in-motion", "--json", "--reference-grf", reference]);
     let c = &json["grf_comparison"];
     assert!(c["model_stances"].as_u64().unwrap() >= 4 && c["rms_difference_bw"].as_f64().unwrap() > 0.0, "{c}");
     for who in ["model", "reference"] {
@@ -248,19 +251,19 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
     let out = gaitlab().args(["walk", "--steps", "2", "--reference-grf", "no_such.sto"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no_such.sto"));
     // A plain walk has no stop; `--stop` needs a walk.
-    let out = gaitlab().args(["walk", "--steps", "2", "--json"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--steps", "2", "--start", "in-motion", "--json"]).output().unwrap();
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(json["stop"].is_null(), "{json}");
-    let out = gaitlab().args(["walk", "--steps", "1", "--stop"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--mode", "step", "--stop"]).output().unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--stop"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`stop` does not apply to mode `step`"));
     // From standing, walking, and standing again.
-    let json = walk_json(["walk", "--steps", "4", "--from-standing", "--stop", "--json"]);
+    let json = walk_json(["walk", "--steps", "4", "--stop", "--json"]);
     assert_eq!(json["stop"]["standing"], true, "{json}");
     assert_eq!(json["steps_completed"], 4);
-    let out = gaitlab().args(["walk", "--steps", "0", "--from-standing"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--mode", "stand", "--start", "standing"]).output().unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--from-standing"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`start` does not apply to mode `stand`"));
 }
 
 /// `--contact hunt-crossley` swaps the pads for Table A.2's points: standing still, the
@@ -270,7 +273,7 @@ fn a_walk_with_stop_ends_standing_and_says_how() {
 #[test]
 fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
     let depths = |contact: &str| {
-        let json = walk_json(["walk", "--steps", "0", "--json", "--contact", contact]);
+        let json = walk_json(["walk", "--mode", "stand", "--json", "--contact", contact]);
         assert_eq!(json["fell"], false);
         let weight = json["body_weight_n"].as_f64().unwrap();
         let pads: Vec<(String, f64)> =
@@ -293,7 +296,7 @@ fn hunt_crossley_points_sink_as_eq_3_1_predicts() {
 fn without_json_the_torques_are_tabled_by_phase_beside_human_walking() {
     // Quiet standing: one row for the whole walk and one for the only phase, standing, the
     // same numbers; then the human peaks (Winter's 1.0, 1.0, 1.5 N m/kg).
-    let out = gaitlab().args(["walk", "--steps", "0", "--seconds", "0.5"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--mode", "stand", "--seconds", "0.5"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let row = |name: &str| -> Vec<f64> {
@@ -309,15 +312,16 @@ fn without_json_the_torques_are_tabled_by_phase_beside_human_walking() {
 #[test]
 fn double_stance_forces_choose_the_split_and_need_a_walk() {
     let hip = |forces: &str| {
-        let json = walk_json(["walk", "--steps", "4", "--json", "--double-stance-forces", forces]);
+        let json = walk_json(["walk", "--steps", "4", "--start", "in-motion", "--json", "--double-stance-forces", forces]);
         assert_eq!(json["steps_completed"], 4, "{json}");
         json["joint_torques_by_phase"]["double_stance_trailing"]["hip"]["p95_nm"].as_f64().unwrap()
     };
     // The leaning forces pass nearer the trailing hip (see tests/control_gait.rs).
     assert!(hip("slip-legs") < hip("parallel"));
-    let out = gaitlab().args(["walk", "--steps", "1", "--double-stance-forces", "slip-legs"]).output().unwrap();
+    let out = gaitlab().args(["walk", "--mode", "step", "--double-stance-forces", "slip-legs"]).output().unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--double-stance-forces"), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("`double_stance_forces` does not apply to mode `step`"), "{err}");
 }
 
 #[test]
@@ -332,15 +336,24 @@ fn gait_names_a_gait_ready_to_walk() {
     assert!((speed(&json) - 1.2).abs() < 1e-6, "{json}");
     assert!(json["max_com_tracking_error_m"].as_f64().unwrap() < 0.01, "{json}");
     assert!(json["joint_torques_by_phase"]["standing"]["hip"]["control_steps"].as_u64().unwrap() > 0, "{json}");
-    let json = walk_json(["walk", "--gait", "brisk", "--steps", "4", "--json"]);
-    assert_eq!(json["steps_completed"], 4, "{json}");
+    let json = walk_json(["walk", "--gait", "brisk", "--steps", "8", "--json"]);
+    assert_eq!(json["steps_completed"], 8, "{json}");
     assert!((speed(&json) - 1.0).abs() < 1e-6, "{json}");
     // A named gait replaces the options that shape one, and needs a walk.
-    for extra in [["--speed", "1.0"], ["--slip-stiffness", "20000"], ["--double-stance-forces", "parallel"], ["--start-speed", "0.6"]] {
+    for (extra, key) in [
+        (["--speed", "1.0"], "speed"),
+        (["--slip-stiffness", "20000"], "slip"),
+        (["--double-stance-forces", "parallel"], "double_stance_forces"),
+        (["--start-speed", "0.6"], "change"),
+    ] {
         let out = gaitlab().args(["walk", "--gait", "fast", "--steps", "4"]).args(extra).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains("--gait") && err.contains(extra[0]), "{extra:?}: {err}");
+        assert!(!out.status.success() && err.contains(&format!("`{key}` does not apply to a walk on a named `gait`")), "{extra:?}: {err}");
     }
-    let out = gaitlab().args(["walk", "--gait", "fast", "--steps", "1"]).output().unwrap();
-    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--gait"), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = gaitlab().args(["walk", "--gait", "fast", "--mode", "step"]).output().unwrap();
+    assert!(
+        !out.status.success() && String::from_utf8_lossy(&out.stderr).contains("`gait` does not apply"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -430,6 +430,14 @@ pub struct EulerPortrait {
 
 /// Fig. 7.5: classify a portrait per `θ̇`, draw them into `png`, return the summary + grids.
 pub fn euler_portrait(png: &Path, opts: &EulerPortraitOptions) -> Result<EulerPortrait> {
+    let mut portrait = classify_portraits(opts)?;
+    draw_png(&portrait.grids, png, opts.panel_px)?;
+    portrait.png = png.display().to_string();
+    Ok(portrait)
+}
+
+/// [`euler_portrait`] without the picture (`png` left empty).
+pub fn classify_portraits(opts: &EulerPortraitOptions) -> Result<EulerPortrait> {
     if opts.theta_dots.is_empty() {
         return Err(BalanceError::Empty { name: "theta_dots".into() });
     }
@@ -437,7 +445,6 @@ pub fn euler_portrait(png: &Path, opts: &EulerPortraitOptions) -> Result<EulerPo
     for &td in &opts.theta_dots {
         grids.push(phase_portrait(&PortraitSpec { theta_dot: td, ..opts.spec })?);
     }
-    draw_png(&grids, png, opts.panel_px)?;
     let panels = grids
         .iter()
         .map(|g| PanelSummary {
@@ -466,7 +473,7 @@ pub fn euler_portrait(png: &Path, opts: &EulerPortraitOptions) -> Result<EulerPo
     .map(|(a, b)| (a.to_string(), b.to_string()))
     .collect();
     Ok(EulerPortrait {
-        png: png.display().to_string(),
+        png: String::new(),
         params: opts.spec.params,
         grid: [opts.spec.n_alpha, opts.spec.n_alpha_dot],
         alpha_range: opts.spec.alpha_range,

@@ -5,12 +5,15 @@ mod contact;
 mod finite;
 mod model;
 mod output;
-
-pub use output::StdoutError;
 mod reduced;
+mod scenario;
 mod staged;
 mod stepping;
+mod sweep;
+mod text;
 mod walk;
+
+pub use output::StdoutError;
 
 use clap::{Parser, Subcommand};
 
@@ -41,10 +44,14 @@ pub enum Command {
     Push(stepping::PushArgs),
     /// Quiet standing of the 3D humanoid on its pads.
     Stand(stepping::StandArgs),
-    /// The 11-dof sagittal model on its volumetric feet: quiet standing or one step and
-    /// stop under torso-tracking control (Ch. 5.5); `--steps 2` or more: walking on the
-    /// SLIP (20 steps at the default 0.6 m/s; `--gait fast`: 1.2 m/s from standing, within 1 cm of it).
+    /// The 11-dof sagittal model on its volumetric feet under torso-tracking control
+    /// (Ch. 5.5): quiet standing, one step, or a walk on the SLIP (`--steps N`).
     Walk(walk::WalkArgs),
+    /// Run a scenario file, whatever its command (`command = "walk"` in it).
+    Run(scenario::RunArgs),
+    /// Run a scenario over axes of its keys on every core, resumable (`points.jsonl`,
+    /// `results.csv`).
+    Sweep(sweep::SweepArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -59,5 +66,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Push(a) => stepping::push(&a),
         Command::Stand(a) => stepping::stand(&a),
         Command::Walk(a) => walk::walk(&a),
+        Command::Run(a) => run(Cli::try_parse_from(a.command_line()?)?),
+        Command::Sweep(a) => sweep::sweep(&a),
     }
 }

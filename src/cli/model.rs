@@ -175,7 +175,7 @@ pub fn inspect(a: &InspectArgs) -> anyhow::Result<()> {
         warnings,
     };
     if a.output.json {
-        a.output.finish(&summary, recorder, [])
+        a.output.finish(None::<&gaitlab::scenario::stepping::Stand>, &summary, recorder, [])
     } else {
         super::output::check_finite(&summary)?;
         if let Some(r) = recorder {

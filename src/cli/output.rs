@@ -76,9 +76,11 @@ impl OutputArgs {
     }
 
     /// The end of a successful run: the summary checked, the recording closed and every
-    /// staged file given its name, then the summary printed.
-    pub fn finish<T: serde::Serialize>(
+    /// staged file given its name, then the report printed: with `--json` the summary with
+    /// the effective scenario under `scenario` (the run replays from it), else a short text.
+    pub fn finish<S: gaitlab::scenario::Settings, T: serde::Serialize>(
         &self,
+        scenario: Option<&S>,
         summary: &T,
         recording: Option<Recording>,
         files: impl IntoIterator<Item = Staged>,
@@ -90,22 +92,29 @@ impl OutputArgs {
         for f in files {
             f.commit()?;
         }
-        self.print(summary)
-    }
-
-    /// Prints the summary: JSON, or one `key: value` line per field. A NaN or infinite
-    /// number anywhere in it is an error: serde_json would print it as `null`.
-    pub fn print<T: serde::Serialize>(&self, summary: &T) -> anyhow::Result<()> {
-        check_finite(summary)?;
-        let value = serde_json::to_value(summary)?;
+        let report = match scenario {
+            Some(s) => with_scenario(&s.echo(), summary)?,
+            None => serde_json::to_value(summary)?,
+        };
         if self.json {
-            emit(&format!("{}\n", serde_json::to_string_pretty(&value)?))
-        } else if let serde_json::Value::Object(map) = value {
-            emit(&map.into_iter().map(|(k, v)| format!("{k}: {v}\n")).collect::<String>())
+            emit(&format!("{}\n", serde_json::to_string_pretty(&report)?))
         } else {
-            Ok(())
+            emit(&super::text::render(&report, &["scenario"]))
         }
     }
+}
+
+/// `summary` (an object) with `scenario` as its first key.
+pub fn with_scenario<S: serde::Serialize, T: serde::Serialize>(scenario: &S, summary: &T) -> anyhow::Result<serde_json::Value> {
+    let mut out = serde_json::Map::new();
+    out.insert("scenario".into(), serde_json::to_value(scenario)?);
+    match serde_json::to_value(summary)? {
+        serde_json::Value::Object(m) => out.extend(m),
+        other => {
+            out.insert("summary".into(), other);
+        }
+    }
+    Ok(serde_json::Value::Object(out))
 }
 
 /// A NaN or infinite number anywhere in a summary is a failed computation, not a result.

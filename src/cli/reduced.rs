@@ -1,33 +1,38 @@
 //! `slip`: the reduced gait models of Ch. 5.1–5.4 on their walking limit cycle.
 
 use clap::Args;
-use gaitlab::reduced::{ModelKind, RunOptions, run_gait_with};
+use gaitlab::reduced::ModelKind;
+use gaitlab::scenario::reduced::Slip;
 
 use super::output::OutputArgs;
+use super::scenario::ScenarioArgs;
+use crate::shortcuts;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct SlipArgs {
-    /// slip, aslip or laslip.
-    #[arg(long, default_value = "slip")]
-    pub model: ModelKind,
-    /// Steps to walk on the limit cycle.
-    #[arg(long, default_value_t = 10)]
-    pub steps: usize,
-    /// Target walking speed of the limit cycle (m/s).
-    #[arg(long, default_value_t = 1.2)]
-    pub speed: f64,
+    /// slip, aslip or laslip [default: slip].
+    #[arg(long)]
+    pub model: Option<ModelKind>,
+    /// Steps to walk on the limit cycle, 1–1000 [default: 10].
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Target walking speed of the limit cycle (m/s) [default: 1.2].
+    #[arg(long)]
+    pub speed: Option<f64>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
 }
 
 pub fn slip(a: &SlipArgs) -> anyhow::Result<()> {
-    let options = RunOptions { speed: a.speed, ..RunOptions::default() };
+    let (s, _) = a.scenario.load::<Slip>(shortcuts! { "model" => a.model, "steps" => a.steps, "speed" => a.speed })?;
     let rec = a.output.recorder("gaitlab slip")?;
-    let run = run_gait_with(a.model, a.steps, &options)?;
+    let run = s.run_gait()?;
     #[cfg(feature = "rerun")]
     if let Some(rec) = &rec {
         gaitlab::record::reduced::log_gait(rec, &run.samples)?;
     }
-    a.output.finish(&run, rec, [])
+    a.output.finish(Some(&s), &run, rec, [])
 }

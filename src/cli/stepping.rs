@@ -3,35 +3,40 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use gaitlab::scenario::stepping::{Push, Stand};
 use gaitlab::sim::dim3::World;
-use gaitlab::stepping::push::{self, PushOptions};
-use gaitlab::stepping::stand::{self, StandOptions};
+use gaitlab::stepping::push;
+use gaitlab::stepping::stand;
 use gaitlab::stepping::{BalanceTelemetry, Humanoid, StepEvent};
 
 use super::output::{OutputArgs, Recording};
+use super::scenario::ScenarioArgs;
+use crate::shortcuts;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct PushArgs {
-    /// Humanoid URDF with a floating root and pads (default urdf/humanoid3d.urdf).
+    /// Humanoid URDF with a floating root and pads [default: urdf/humanoid3d.urdf].
     #[arg(long)]
     pub model: Option<PathBuf>,
-    /// Impulse at the torso COM (N s).
+    /// Impulse at the torso COM (N s), 0–1e4 [default: 10].
     #[arg(long, value_name = "NS")]
-    pub impulse: f64,
+    pub impulse: Option<f64>,
     /// Push direction from the model's forward (+x) axis, counter-clockwise about the
-    /// vertical (degrees; 90 pushes to the left).
-    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
-    pub direction: f64,
-    /// Quiet standing before the push (s).
-    #[arg(long, default_value_t = 1.0)]
-    pub settle: f64,
-    /// Longest run after the push (s).
-    #[arg(long, default_value_t = 5.0)]
-    pub seconds: f64,
+    /// vertical (degrees, −360 to 360; 90 pushes to the left) [default: 0].
+    #[arg(long, value_name = "DEG")]
+    pub direction: Option<f64>,
+    /// Quiet standing before the push (s), 0–60 [default: 1].
+    #[arg(long)]
+    pub settle: Option<f64>,
+    /// Longest run after the push (s), up to 600 [default: 5].
+    #[arg(long)]
+    pub seconds: Option<f64>,
     /// Never step: balance by the centre of pressure alone.
     #[arg(long)]
     pub no_step: bool,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -39,12 +44,14 @@ pub struct PushArgs {
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct StandArgs {
-    /// Humanoid URDF with a floating root and pads (default urdf/humanoid3d.urdf).
+    /// Humanoid URDF with a floating root and pads [default: urdf/humanoid3d.urdf].
     #[arg(long)]
     pub model: Option<PathBuf>,
-    /// Simulated time (s).
-    #[arg(long, default_value_t = 10.0)]
-    pub seconds: f64,
+    /// Simulated time (s), up to 3600 [default: 10].
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -86,18 +93,15 @@ fn recorder_observer<'a>(
 }
 
 pub fn push(a: &PushArgs) -> anyhow::Result<()> {
-    let opts = PushOptions {
-        model: a.model.clone(),
-        impulse_ns: a.impulse,
-        direction_deg: a.direction,
-        settle_s: a.settle,
-        max_time_s: a.seconds,
-        stepping: !a.no_step,
-        ..PushOptions::default()
-    };
+    let no_step = a.no_step.then_some(false);
+    let (s, _) = a.scenario.load::<Push>(shortcuts! {
+        "model" => a.model, "impulse" => a.impulse, "direction" => a.direction,
+        "settle" => a.settle, "seconds" => a.seconds, "stepping" => no_step,
+    })?;
+    let opts = s.options();
     let rec = a.output.recorder("gaitlab push")?;
     let mut error = None;
-    let bar = super::output::progress(a.settle + a.seconds, gaitlab::sim::DEFAULT_DT, a.output.json);
+    let bar = super::output::progress(opts.settle_s + opts.max_time_s, gaitlab::sim::DEFAULT_DT, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         push::run_with(&opts, |w, h, t, s| {
@@ -109,14 +113,15 @@ pub fn push(a: &PushArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!("recording failed: {e}");
     }
-    a.output.finish(&summary, rec, [])
+    a.output.finish(Some(&s), &summary, rec, [])
 }
 
 pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
-    let opts = StandOptions { model: a.model.clone(), seconds: a.seconds, ..StandOptions::default() };
+    let (s, _) = a.scenario.load::<Stand>(shortcuts! { "model" => a.model, "seconds" => a.seconds })?;
+    let opts = s.options();
     let rec = a.output.recorder("gaitlab stand")?;
     let mut error = None;
-    let bar = super::output::progress(a.seconds, gaitlab::sim::DEFAULT_DT, a.output.json);
+    let bar = super::output::progress(opts.seconds, gaitlab::sim::DEFAULT_DT, a.output.json);
     let summary = {
         let mut observe = recorder_observer(&rec, &mut error);
         stand::run_with(&opts, |w, h, t, s| {
@@ -128,5 +133,5 @@ pub fn stand(a: &StandArgs) -> anyhow::Result<()> {
     if let Some(e) = error {
         anyhow::bail!("recording failed: {e}");
     }
-    a.output.finish(&summary, rec, [])
+    a.output.finish(Some(&s), &summary, rec, [])
 }

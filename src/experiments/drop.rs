@@ -6,7 +6,7 @@ use crate::contact::{ContactLaw, Friction, HuntCrossley, VolumetricPad};
 use crate::sim::{GroundKind, SimError, SimWorld};
 
 /// Which contact the pad uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactKind {
     /// Gonthier volumetric sphere (Eqs. 4.1–4.2).
@@ -20,12 +20,7 @@ pub enum ContactKind {
 impl FromStr for ContactKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "volumetric" => Ok(ContactKind::Volumetric),
-            "hunt-crossley" => Ok(ContactKind::HuntCrossley),
-            "rigid" => Ok(ContactKind::Rigid),
-            _ => Err(format!("unknown contact '{s}': expected volumetric, hunt-crossley or rigid")),
-        }
+        crate::range::parse_name(s)
     }
 }
 

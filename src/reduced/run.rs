@@ -21,12 +21,7 @@ pub enum ModelKind {
 impl std::str::FromStr for ModelKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "slip" => Ok(Self::Slip),
-            "aslip" => Ok(Self::Aslip),
-            "laslip" => Ok(Self::Laslip),
-            o => Err(format!("unknown model '{o}' (slip, aslip, laslip)")),
-        }
+        crate::range::parse_name(s)
     }
 }
 

@@ -25,7 +25,7 @@ pub const DEFAULT_DT: f64 = 1.0e-3;
 pub const GRAVITY: f64 = 9.81;
 
 /// The ground shapes a pad can stand on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GroundKind {
     HalfSpace,
