@@ -29,11 +29,22 @@ fn a_ray_sweep_writes_what_a_local_sweep_writes() {
     std::fs::write(&spec, "[base]\ncommand = \"heel-drop\"\n[[axes]]\nkey = \"damping\"\nvalues = [0.03, 0.05, 1e7]\n[[axes]]\nkey = \"body_mass\"\nvalues = [60.0, 80.0]\n")
         .unwrap();
     let (local, ray) = (dir.join("local"), dir.join("ray"));
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab")).args(["sweep", &spec.display().to_string(), "--out", &local.display().to_string()]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+        .args(["sweep", &spec.display().to_string(), "--out", &local.display().to_string()])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let out = Command::new(&python)
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/ray_sweep.py"))
-        .args([&spec.display().to_string(), "--out", &ray.display().to_string(), "--num-cpus", "2", "--gaitlab", env!("CARGO_BIN_EXE_gaitlab")])
+        .args([
+            &spec.display().to_string(),
+            "--out",
+            &ray.display().to_string(),
+            "--num-cpus",
+            "2",
+            "--gaitlab",
+            env!("CARGO_BIN_EXE_gaitlab"),
+        ])
         .output()
         .unwrap();
     assert!(out.status.success(), "ray_sweep.py: {}", String::from_utf8_lossy(&out.stderr));
