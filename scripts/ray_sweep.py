@@ -88,6 +88,8 @@ def main():
     summary = json.loads(table.stdout)
     summary.update({
         "ran": len(points),
+        # The local sweep saw every point done; those done before this run were resumed.
+        "resumed": summary["points"] - len(points),
         "ray_start_s": ready - started,
         "wall_s": ended - ready,
         "points_per_second": len(points) / max(ended - ready, 1e-9),

@@ -413,6 +413,8 @@ fn both_plane_spins_agree_when_the_plane_normal_is_a_principal_axis() {
 /// here. The thesis's Eq. 7.48 reproduces them; the COM-momentum spin misses φ by 4.8e-5,
 /// twice RBDL's own 2.4e-5 tolerance.
 #[test]
+// The published values, digit for digit as printed there.
+#[allow(clippy::excessive_precision)]
 fn the_3dfpe_matches_millards_published_implementation_on_a_sit_to_stand_state() {
     use gaitlab::balance::PlaneSpin;
     #[rustfmt::skip]

@@ -40,7 +40,10 @@ fn every_shipped_scenario_and_sweep_is_valid() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let text = std::fs::read_to_string(&path).unwrap();
-        if name.contains("sweep") || name.contains("pattern") {
+        if name.contains("pattern") {
+            let p = gaitlab::sweep::pattern::Pattern::read(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(p.start().unwrap().len(), p.spec.parameters.len(), "{name}");
+        } else if name.contains("sweep") {
             let sweep = gaitlab::sweep::Sweep::read(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert!(sweep.points().unwrap().len() >= 4, "{name}: fewer than 4 points");
             gaitlab::scenario::check_text(&sweep.base_text, &sweep.base_name).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -74,6 +77,7 @@ fn a_run_replays_from_the_scenario_its_json_echoes() {
         vec!["walk", "--mode", "stand", "--seconds", "0.4", "--json"],
         vec!["walk", "--steps", "3", "--start", "in-motion", "--set", "slip.stiffness=36000", "--json"],
         vec!["push", "--impulse", "15", "--direction", "-30", "--settle", "0.2", "--seconds", "0.5", "--json"],
+        vec!["trajectory-walk", "--steps", "3", "--json"],
     ];
     for (k, args) in runs.iter().enumerate() {
         let first = json(args);

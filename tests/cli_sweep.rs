@@ -117,3 +117,45 @@ fn a_bad_spec_is_named() {
     assert!(!out.status.success() && err.contains("spec.toml") && err.contains("axis `damping`"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `gaitlab pattern-search`: within its budget, never worse than its start, every
+/// evaluation logged, and its best scenario replays to its best cost.
+#[test]
+fn a_pattern_search_improves_within_its_budget_and_its_best_replays() {
+    let dir = scratch("pattern");
+    let spec = dir.join("pattern.toml");
+    let base = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/trajectory-walk.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "base_file = {:?}\ncost = \"cost\"\nevaluations = 9\n\
+             [[parameters]]\nkey = \"gait.legs.ankle.c0\"\nstep = 0.02\nmin_step = 0.005\n\
+             [[parameters]]\nkey = \"gains.hip.k\"\nstep = 200.0\nmin_step = 50.0\n",
+            base.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run =
+        gaitlab().args(["pattern-search", &spec.display().to_string(), "--out", &out.display().to_string(), "--json"]).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let evaluations = s["evaluations"].as_u64().unwrap();
+    assert!((3..=9).contains(&evaluations), "{s}");
+    assert!(s["best_cost"].as_f64().unwrap() <= s["initial_cost"].as_f64().unwrap(), "{s}");
+    let log = std::fs::read_to_string(out.join("evaluations.jsonl")).unwrap();
+    assert_eq!(log.lines().count() as u64, evaluations);
+    let falls = log.lines().filter(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["fell"] == true).count();
+    assert_eq!(falls as u64, s["falls"].as_u64().unwrap());
+    let replay = gaitlab().args(["run", &out.join("best.toml").display().to_string(), "--json"]).output().unwrap();
+    assert!(replay.status.success(), "{}", String::from_utf8_lossy(&replay.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&replay.stdout).unwrap();
+    assert_eq!(r["cost"], s["best_cost"], "best.toml replays to another cost");
+    assert_eq!(r["fell"], false);
+    // A parameter that is not a number of the scenario is named.
+    std::fs::write(&spec, format!("base_file = {:?}\ncost = \"cost\"\nevaluations = 9\n[[parameters]]\nkey = \"gait.legs.elbow.c0\"\nstep = 0.1\nmin_step = 0.1\n", base.display().to_string())).unwrap();
+    let bad = gaitlab().args(["pattern-search", &spec.display().to_string(), "--out", &out.display().to_string()]).output().unwrap();
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains("gait.legs.elbow.c0"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

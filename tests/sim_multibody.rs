@@ -660,6 +660,34 @@ in_both_dims! {
         assert!(rate.abs() < 1e-4 && residual.abs() < 1e-3, "q {q}, q̇ {rate}, residual {residual}");
     }
 
+    implicit_drive_settles_where_it_balances_gravity_and_lets_go {
+        // Rapier's own spring–damper (`drive_joint`): at rest k (target − q) balances
+        // gravity, m g l cos q, with either axis sign; stiff gains on a light link stay
+        // stable; released, the link falls at q̈ = τ_g / (I_c + m l²).
+        let (m, l, ic) = (0.2, 0.1, 1e-4);
+        for (axis, a) in [("0 -1 0", -Vector3::y()), ("0 1 0", Vector3::y())] {
+            let model = inline(&horizontal_pendulum(axis, m, l, ic, 1000.0));
+            let mut world = sim::World::new(1e-3).unwrap();
+            sim::spawn_model(&mut world, &model, &StartPose::default()).unwrap();
+            let pivot = world.joint_index("pivot").unwrap();
+            let (target, k, d) = (0.3, 2000.0, 27.5);
+            for _ in 0..3000 {
+                world.drive_joint(pivot, target, 0.0, k, d, f64::MAX).unwrap();
+                world.step().unwrap();
+            }
+            let (q, rate) = world.joint_position_velocity("pivot").unwrap();
+            let gravity = gravity_torque(a, m, l) * q.cos();
+            let residual = k * (target - q) + gravity;
+            assert!(rate.abs() < 1e-4 && residual.abs() < 0.01 * m * G * l, "axis {axis}: q {q}, q̇ {rate}, residual {residual}");
+            world.release_joint(pivot).unwrap();
+            let before = world.joint_position_velocity("pivot").unwrap().1;
+            world.step().unwrap();
+            let qdd = (world.joint_position_velocity("pivot").unwrap().1 - before) / 1e-3;
+            let expected = gravity / (ic + m * l * l);
+            assert!((qdd - expected).abs() < 0.02 * expected.abs(), "axis {axis}: released q̈ {qdd} vs {expected}");
+        }
+    }
+
     unknown_joints_and_bad_input_are_errors {
         let model = inline(&horizontal_pendulum("0 -1 0", 1.0, 0.3, 0.01, 10.0));
         let mut world = sim::World::new(1e-3).unwrap();

@@ -101,10 +101,10 @@ pub fn drop(a: &DropArgs) -> anyhow::Result<()> {
     // Record at 200 Hz: every fifth 1 kHz step.
     let summary = gaitlab::experiments::drop::run_observed(&s.params(), &mut |world| -> anyhow::Result<()> {
         #[cfg(feature = "rerun")]
-        if let Some(rec) = &recorder {
-            if world.steps() % 5 == 0 {
-                rec.log_snapshot(&world.snapshot())?;
-            }
+        if let Some(rec) = &recorder
+            && world.steps() % 5 == 0
+        {
+            rec.log_snapshot(&world.snapshot())?;
         }
         let _ = (&recorder, world);
         Ok(())

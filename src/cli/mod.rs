@@ -11,6 +11,7 @@ mod staged;
 mod stepping;
 mod sweep;
 mod text;
+mod trajectory;
 mod walk;
 
 pub use output::StdoutError;
@@ -47,11 +48,17 @@ pub enum Command {
     /// The 11-dof sagittal model on its volumetric feet under torso-tracking control
     /// (Ch. 5.5): quiet standing, one step, or a walk on the SLIP (`--steps N`).
     Walk(walk::WalkArgs),
+    /// The thesis's Ch. 3 walker: Fourier joint trajectories (Eq. 3.3) under PD control
+    /// with a pitch controller, on two-point Hunt–Crossley feet (Sec. 3.1–3.4).
+    TrajectoryWalk(trajectory::TrajectoryArgs),
     /// Run a scenario file, whatever its command (`command = "walk"` in it).
     Run(scenario::RunArgs),
     /// Run a scenario over axes of its keys on every core, resumable (`points.jsonl`,
     /// `results.csv`).
     Sweep(sweep::SweepArgs),
+    /// The greedy pattern search of thesis Sec. 3.5 over numeric keys of a scenario,
+    /// minimising a summary key (`evaluations.jsonl`, `best.toml`).
+    PatternSearch(sweep::PatternArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -66,7 +73,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Push(a) => stepping::push(&a),
         Command::Stand(a) => stepping::stand(&a),
         Command::Walk(a) => walk::walk(&a),
+        Command::TrajectoryWalk(a) => trajectory::trajectory_walk(&a),
         Command::Run(a) => run(Cli::try_parse_from(a.command_line()?)?),
         Command::Sweep(a) => sweep::sweep(&a),
+        Command::PatternSearch(a) => sweep::pattern_search(&a),
     }
 }

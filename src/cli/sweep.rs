@@ -76,3 +76,39 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<()> {
         emit(&super::text::render(&serde_json::to_value(&summary)?, &[]))
     }
 }
+
+#[derive(Args, Debug)]
+pub struct PatternArgs {
+    /// The search specification (TOML: a base scenario, the `cost` key to minimise, the
+    /// evaluation budget and [[parameters]] with their grid sizes).
+    #[arg(value_name = "SPEC.toml")]
+    pub spec: PathBuf,
+    /// At most this many evaluations [default: the spec's].
+    #[arg(long)]
+    pub evaluations: Option<usize>,
+    /// Where `evaluations.jsonl` and `best.toml` go [default: the spec's name, `.out`].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn pattern_search(a: &PatternArgs) -> anyhow::Result<()> {
+    let p = gaitlab::sweep::pattern::Pattern::read(&a.spec)?;
+    let out = a.out.clone().unwrap_or_else(|| a.spec.with_extension("out"));
+    let bar = if a.json { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} evaluations {elapsed_precise} (eta {eta})").expect("valid template"),
+    );
+    let summary = gaitlab::sweep::pattern::search(&p, &out, a.evaluations, &|done, of| {
+        bar.set_length(of as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    if a.json {
+        emit(&format!("{}\n", serde_json::to_string_pretty(&summary)?))
+    } else {
+        emit(&super::text::render(&serde_json::to_value(&summary)?, &[]))
+    }
+}

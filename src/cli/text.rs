@@ -35,10 +35,10 @@ const SHORT_LIST: usize = 6;
 /// `key` without its unit suffix, and the unit.
 fn split_unit(key: &str) -> (&str, Option<&'static str>) {
     for (suffix, unit) in UNITS {
-        if let Some(stem) = key.strip_suffix(suffix) {
-            if !stem.is_empty() {
-                return (stem, Some(unit));
-            }
+        if let Some(stem) = key.strip_suffix(suffix)
+            && !stem.is_empty()
+        {
+            return (stem, Some(unit));
         }
     }
     (key, None)

@@ -66,12 +66,14 @@
 //! feed back on themselves, and quiet standing tipped onto one foot.
 
 pub mod feedback;
+pub mod fourier;
 pub mod gait;
 pub mod phase;
 pub mod start;
 pub mod stop;
 pub mod swing;
 pub mod torques;
+pub mod trajectory;
 pub mod walk;
 
 use thiserror::Error;

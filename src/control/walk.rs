@@ -969,12 +969,8 @@ pub fn standing_start(model: &Model, d: &Dynamics, ankle_back: f64, knee: f64) -
         }
     }
     let poses = d.forward_kinematics(&q)?;
-    let lowest = model
-        .bodies
-        .iter()
-        .zip(&poses)
-        .flat_map(|(b, p)| b.pads.iter().map(move |pad| (p * pad.center).z - pad.radius))
-        .fold(f64::INFINITY, f64::min);
+    let lowest = crate::model::pads::lowest_pad_point(model, &poses)
+        .ok_or_else(|| ControlError::Model(format!("{}: no pads to stand on", model.source)))?;
     // Sink the feet to the static pad compression that carries the body
     // weight (Eq. 4.1 at rest, f = k V, all four pads at one depth since the
     // feet are flat), so the controller starts from loaded feet.

@@ -28,6 +28,9 @@ use std::str::FromStr;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelKind {
     Peasgood7,
+    /// peasgood7's body on the two-segment feet of Table B.1 (volumetric heel and forefoot
+    /// pads, the flexible midfoot): what the Ch. 4 foot changes in the Ch. 3 walker.
+    Peasgood7TwoSegmentFoot,
     Sagittal11,
     Humanoid3d,
 }
@@ -36,13 +39,14 @@ impl ModelKind {
     /// Default person: Table A.1 LifeMod body for `peasgood7`, else 1.80 m, 80 kg (Ch. 5.3).
     pub fn default_size(self) -> (f64, f64) {
         match self {
-            ModelKind::Peasgood7 => (lifemod::BODY_HEIGHT, lifemod::BODY_MASS),
+            ModelKind::Peasgood7 | ModelKind::Peasgood7TwoSegmentFoot => (lifemod::BODY_HEIGHT, lifemod::BODY_MASS),
             _ => (1.80, 80.0),
         }
     }
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Peasgood7 => "peasgood7",
+            ModelKind::Peasgood7TwoSegmentFoot => "peasgood7-two-segment-foot",
             ModelKind::Sagittal11 => "sagittal11",
             ModelKind::Humanoid3d => "humanoid3d",
         }
@@ -54,12 +58,13 @@ impl FromStr for ModelKind {
     fn from_str(s: &str) -> Result<Self, ModelError> {
         match s {
             "peasgood7" => Ok(ModelKind::Peasgood7),
+            "peasgood7-two-segment-foot" => Ok(ModelKind::Peasgood7TwoSegmentFoot),
             "sagittal11" => Ok(ModelKind::Sagittal11),
             "humanoid3d" => Ok(ModelKind::Humanoid3d),
             _ => Err(ModelError::BadParameter {
                 name: "kind".into(),
                 value: s.into(),
-                reason: "expected peasgood7, sagittal11 or humanoid3d".into(),
+                reason: "expected peasgood7, peasgood7-two-segment-foot, sagittal11 or humanoid3d".into(),
             }),
         }
     }
@@ -70,7 +75,8 @@ pub fn generate(kind: ModelKind, height_m: f64, mass_kg: f64) -> Result<String, 
     check("height_m", height_m, 0.5, 2.5)?;
     check("mass_kg", mass_kg, 10.0, 300.0)?;
     Ok(match kind {
-        ModelKind::Peasgood7 => peasgood7(height_m, mass_kg),
+        ModelKind::Peasgood7 => peasgood7(height_m, mass_kg, false),
+        ModelKind::Peasgood7TwoSegmentFoot => peasgood7(height_m, mass_kg, true),
         ModelKind::Sagittal11 => sagittal11(height_m, mass_kg),
         ModelKind::Humanoid3d => humanoid3d(height_m, mass_kg),
     })
@@ -273,21 +279,33 @@ fn sides() -> [(&'static str, f64); 2] {
     [("l", 1.0), ("r", -1.0)]
 }
 
-fn peasgood7(h: f64, m: f64) -> String {
+/// peasgood7, on its two-point feet or (`two_segment_feet`) on Table B.1's feet.
+fn peasgood7(h: f64, m: f64, two_segment_feet: bool) -> String {
     let ls = h / lifemod::BODY_HEIGHT;
     let ms = m / lifemod::BODY_MASS;
     let js = ms * ls * ls;
     let (tl, sl) = (lifemod::THIGH_LENGTH * ls, lifemod::SHANK_LENGTH * ls);
     let fs = h / 1.80; // LASLIP foot estimate is for 1.80 m
     let (ankle_y, heel_x, toe_x) = (lifemod::ANKLE_Y_180 * fs, lifemod::HEEL_X_180 * fs, lifemod::TOE_X_180 * fs);
-    let mut u = Urdf::new(
-        "peasgood7",
-        &format!(
-            "Peasgood et al.'s 7-segment, 9-dof planar gait model (thesis Fig. 3.1, Table A.1 LifeMod parameters, Table A.2 contact), height {h} m, mass {m} kg"
-        ),
-    );
+    let b1 = foot_geometry(h / foot_b1::REFERENCE_HEIGHT);
+    let b1_ankle = -(b1.heel[2] - b1.heel_radius);
+    let mut u = if two_segment_feet {
+        Urdf::new(
+            "peasgood7-two-segment-foot",
+            &format!(
+                "Peasgood et al.'s planar gait model (thesis Fig. 3.1, Table A.1 LifeMod parameters) on the two-segment feet of Table B.1 (volumetric pads, flexible midfoot), height {h} m, mass {m} kg"
+            ),
+        )
+    } else {
+        Urdf::new(
+            "peasgood7",
+            &format!(
+                "Peasgood et al.'s 7-segment, 9-dof planar gait model (thesis Fig. 3.1, Table A.1 LifeMod parameters, Table A.2 contact), height {h} m, mass {m} kg"
+            ),
+        )
+    };
     let hat = Inertial { mass: lifemod::HAT_MASS * ms, com: [0.0, 0.0, lifemod::HAT_COM * ls], i: planar_moments(lifemod::HAT_J * js) };
-    planar_base(&mut u, tl + sl + ankle_y, hat, lifemod::HAT_LENGTH * ls);
+    planar_base(&mut u, tl + sl + if two_segment_feet { b1_ankle } else { ankle_y }, hat, lifemod::HAT_LENGTH * ls);
     for (side, sy) in sides() {
         let thigh = format!("thigh_{side}");
         let shank = format!("shank_{side}");
@@ -310,27 +328,55 @@ fn peasgood7(h: f64, m: f64) -> String {
             }),
             &rod_visual([0.0; 3], [0.0, 0.0, -sl], 0.045),
         );
-        let hc = PadParams::HUNT_CROSSLEY;
-        let mut pads = pad_xml(&format!("pad_{side}_heel"), [-heel_x, 0.0, -ankle_y], 0.0, &hc);
-        pads.push_str(&pad_xml(&format!("pad_{side}_metatarsal"), [toe_x, 0.0, -ankle_y], 0.0, &hc));
-        pads.push_str(&rod_visual([-heel_x, 0.0, -ankle_y], [toe_x, 0.0, -ankle_y], 0.02));
-        // Foot COM midway between heel and metatarsal points, at half ankle height (our choice).
-        u.link(
-            &foot,
-            Some(Inertial {
-                mass: lifemod::FOOT_MASS * ms,
-                com: [(toe_x - heel_x) / 2.0, 0.0, -ankle_y / 2.0],
-                i: planar_moments(lifemod::FOOT_J * js),
-            }),
-            &pads,
-        );
+        // The foot's child body, the ankle's; with Table B.1's feet, the forefoot hangs
+        // from it on the midfoot joint.
+        let ankle_child = if two_segment_feet { format!("hindfoot_{side}") } else { foot.clone() };
+        if two_segment_feet {
+            // LifeMod's foot mass and inertia split equally between hind- and forefoot, as
+            // Table B.1 splits sagittal11's.
+            let half = Inertial { mass: lifemod::FOOT_MASS * ms / 2.0, com: b1.hind_com, i: planar_moments(lifemod::FOOT_J * js / 2.0) };
+            let fore = format!("forefoot_{side}");
+            let mut hx = pad_xml(&format!("pad_{side}_heel"), b1.heel, b1.heel_radius, &PadParams::HEEL);
+            hx.push_str(&rod_visual(b1.heel, b1.tarsal, 0.02));
+            u.link(&ankle_child, Some(half), &hx);
+            let mut fxml = pad_xml(&format!("pad_{side}_forefoot"), b1.fore, b1.fore_radius, &PadParams::FOREFOOT);
+            fxml.push_str(&rod_visual([0.0; 3], b1.fore, 0.015));
+            u.link(&fore, Some(Inertial { com: b1.fore_com, ..half }), &fxml);
+            u.joint(&JointSpec {
+                name: &format!("midfoot_{side}"),
+                kind: "revolute",
+                parent: &ankle_child,
+                child: &fore,
+                xyz: b1.tarsal,
+                axis: NEG_Y,
+                limit: Some(MIDFOOT_LIMIT),
+                effort: 0.0,
+                damping: foot_b1::MIDFOOT_DAMPING,
+                spring: foot_b1::MIDFOOT_STIFFNESS,
+            });
+        } else {
+            let hc = PadParams::HUNT_CROSSLEY;
+            let mut pads = pad_xml(&format!("pad_{side}_heel"), [-heel_x, 0.0, -ankle_y], 0.0, &hc);
+            pads.push_str(&pad_xml(&format!("pad_{side}_metatarsal"), [toe_x, 0.0, -ankle_y], 0.0, &hc));
+            pads.push_str(&rod_visual([-heel_x, 0.0, -ankle_y], [toe_x, 0.0, -ankle_y], 0.02));
+            // Foot COM midway between heel and metatarsal points, at half ankle height (our choice).
+            u.link(
+                &foot,
+                Some(Inertial {
+                    mass: lifemod::FOOT_MASS * ms,
+                    com: [(toe_x - heel_x) / 2.0, 0.0, -ankle_y / 2.0],
+                    i: planar_moments(lifemod::FOOT_J * js),
+                }),
+                &pads,
+            );
+        }
         let hip_y = sy * winter::HIP_HALF_WIDTH * h;
         let j =
             |name: String, parent: &str, child: &str, xyz, limit, effort| (name, parent.to_string(), child.to_string(), xyz, limit, effort);
         for (name, parent, child, xyz, limit, effort) in [
             j(format!("hip_{side}"), "hat", &thigh, [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m),
             j(format!("knee_{side}"), &thigh, &shank, [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m),
-            j(format!("ankle_{side}"), &shank, &foot, [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m),
+            j(format!("ankle_{side}"), &shank, &ankle_child, [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m),
         ] {
             u.joint(&JointSpec {
                 name: &name,

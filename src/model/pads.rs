@@ -161,3 +161,10 @@ impl PointPadRule {
         self.links.is_empty() || self.links.iter().any(|n| n == link)
     }
 }
+
+/// The height of the lowest point of any pad (sphere bottom, or Hunt–Crossley point) of
+/// `model` with its bodies at `poses` (one per body, world frame): how far a start pose
+/// must be lifted to rest on the ground. `None` without pads.
+pub fn lowest_pad_point(model: &super::Model, poses: &[nalgebra::Isometry3<f64>]) -> Option<f64> {
+    model.bodies.iter().zip(poses).flat_map(|(b, p)| b.pads.iter().map(move |pad| (p * pad.center).z - pad.radius)).min_by(f64::total_cmp)
+}

@@ -226,6 +226,5 @@ impl StartPose {
 /// (their base chain already stands them on the ground); for a floating root, raising
 /// the base by `-lowest_pad_z` stands the model on z = 0. `None` without pads.
 pub fn lowest_pad_z(model: &Model) -> Option<f64> {
-    let poses = zero_poses(model);
-    model.bodies.iter().zip(&poses).flat_map(|(b, p)| b.pads.iter().map(move |pad| (p * pad.center).z - pad.radius)).min_by(f64::total_cmp)
+    super::pads::lowest_pad_point(model, &zero_poses(model))
 }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Given, Result, Run, ScenarioError, Settings, check_command, command_name};
+use super::{Given, Result, Run, ScenarioError, Settings};
 use crate::balance::portrait::{EulerPortrait, EulerPortraitOptions, PortraitSpec, classify_portraits};
 use crate::balance::{FpeOptions, FpeReport, PlaneSpin, fpe_report, parse_fpe_state};
 
@@ -12,7 +12,6 @@ use crate::balance::{FpeOptions, FpeReport, PlaneSpin, fpe_report, parse_fpe_sta
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Fpe {
-    pub command: String,
     /// The STATE.json file (keys in `balance::state_json`).
     pub state: PathBuf,
     /// `eq-7-48` (the thesis, as Millard's own implementation) or `com-momentum`.
@@ -21,14 +20,13 @@ pub struct Fpe {
 
 impl Default for Fpe {
     fn default() -> Self {
-        Fpe { command: command_name::<Self>(), state: PathBuf::new(), plane_spin: PlaneSpin::default() }
+        Fpe { state: PathBuf::new(), plane_spin: PlaneSpin::default() }
     }
 }
 
 impl Settings for Fpe {
     const COMMAND: &'static str = "fpe";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         if self.state.as_os_str().is_empty() {
             return Err(ScenarioError::Invalid("fpe: `state` names no STATE.json file".into()));
         }
@@ -42,7 +40,7 @@ impl Fpe {
         let name = self.state.display();
         let text = std::fs::read_to_string(&self.state).with_context(|| format!("reading {name}"))?;
         let options = FpeOptions { plane_spin: self.plane_spin, ..FpeOptions::default() };
-        Ok(parse_fpe_state(&text).and_then(|input| fpe_report(&input, &options)).with_context(|| format!("in {name}"))?)
+        parse_fpe_state(&text).and_then(|input| fpe_report(&input, &options)).with_context(|| format!("in {name}"))
     }
 }
 
@@ -56,7 +54,6 @@ impl Run for Fpe {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EulerPendulum {
-    pub command: String,
     /// One panel per initial spin θ̇ (rad/s); Fig. 7.5 has 0 and 5.
     pub theta_dots: Vec<f64>,
     /// Cells along α and along α̇.
@@ -66,14 +63,13 @@ pub struct EulerPendulum {
 impl Default for EulerPendulum {
     fn default() -> Self {
         let spec = PortraitSpec::fig_7_5(0.0);
-        EulerPendulum { command: command_name::<Self>(), theta_dots: vec![0.0, 5.0], cells: [spec.n_alpha, spec.n_alpha_dot] }
+        EulerPendulum { theta_dots: vec![0.0, 5.0], cells: [spec.n_alpha, spec.n_alpha_dot] }
     }
 }
 
 impl Settings for EulerPendulum {
     const COMMAND: &'static str = "euler-pendulum";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         crate::range::count("panels (theta_dots)", self.theta_dots.len(), 1, 8)?;
         for &t in &self.theta_dots {
             crate::range::within("theta_dot (rad/s)", t, -100.0, 100.0)?;

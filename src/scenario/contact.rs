@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Given, Result, Run, Settings, check_command, command_name};
+use super::{Given, Result, Run, Settings};
 use crate::contact::VolumetricPad;
 use crate::experiments::drop::{self, ContactKind, DropParams};
 use crate::experiments::heel_drop::{HeelDropParams, HeelDropSummary, LoadCycle};
@@ -12,7 +12,6 @@ use crate::sim::GroundKind;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HeelDrop {
-    pub command: String,
     /// Pad damping a (s/m); Table B.1's heel: 0.0648.
     pub damping: f64,
     /// Pad stiffness k (N/m³); Table B.1's heel: 3.72e7.
@@ -32,7 +31,6 @@ impl Default for HeelDrop {
     fn default() -> Self {
         let heel = VolumetricPad::HEEL;
         HeelDrop {
-            command: command_name::<Self>(),
             damping: heel.damping,
             stiffness: heel.stiffness,
             radius: heel.radius,
@@ -46,7 +44,6 @@ impl Default for HeelDrop {
 impl Settings for HeelDrop {
     const COMMAND: &'static str = "heel-drop";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         crate::range::above("body mass (kg)", self.body_mass, 0.0, 1e4)?;
         if let Some(p) = self.fit_damping_percent {
             crate::range::above("fit damping (percent lost)", p, 0.0, 99.9)?;
@@ -85,7 +82,6 @@ impl Run for HeelDrop {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Drop {
-    pub command: String,
     /// 2 (rapier2d, sagittal plane) or 3 (rapier3d).
     pub dim: u8,
     pub ground: GroundKind,
@@ -108,7 +104,6 @@ impl Default for Drop {
     fn default() -> Self {
         let d = DropParams::default();
         Drop {
-            command: command_name::<Self>(),
             dim: d.dim,
             ground: d.ground,
             contact: d.contact,
@@ -128,7 +123,6 @@ impl Settings for Drop {
         if self.contact == ContactKind::HuntCrossley { vec!["stiffness", "damping"] } else { Vec::new() }
     }
     fn validate(&self, given: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         given.refuse(&self.inapplicable(), "a Hunt–Crossley pad (Table A.2's law)")?;
         self.params().validate().map_err(|e| super::ScenarioError::Invalid(e.to_string()))
     }

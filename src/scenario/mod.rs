@@ -17,6 +17,7 @@ pub mod balance;
 pub mod contact;
 pub mod reduced;
 pub mod stepping;
+pub mod trajectory;
 pub mod walk;
 
 use std::collections::BTreeSet;
@@ -61,13 +62,15 @@ pub trait Settings: Serialize + DeserializeOwned + Default + Clone {
     fn inapplicable(&self) -> Vec<&'static str> {
         Vec::new()
     }
-    /// The effective settings as the run's JSON `scenario` echoes them.
+    /// The effective settings as the run's JSON `scenario` echoes them, with their
+    /// `command`.
     fn echo(&self) -> serde_json::Value {
         let mut v = serde_json::to_value(self).unwrap_or_default();
         if let Some(m) = v.as_object_mut() {
             for k in self.inapplicable() {
                 m.remove(k);
             }
+            m.insert("command".into(), serde_json::Value::String(Self::COMMAND.into()));
         }
         v
     }
@@ -165,18 +168,20 @@ pub fn load<S: Settings>(text: Option<(&str, &str)>, overrides: &[Override]) -> 
                 message: e.to_string().trim_end().to_string(),
             };
             let table: toml::Table = toml::from_str(text).map_err(parse)?;
-            if let Some(found) = table.get("command").and_then(|c| c.as_str()) {
-                if found != S::COMMAND {
-                    return Err(ScenarioError::WrongCommand {
-                        source_name: source_name.to_string(),
-                        found: found.to_string(),
-                        expected: S::COMMAND.to_string(),
-                    });
-                }
+            if let Some(found) = table.get("command").and_then(|c| c.as_str())
+                && found != S::COMMAND
+            {
+                return Err(ScenarioError::WrongCommand {
+                    source_name: source_name.to_string(),
+                    found: found.to_string(),
+                    expected: S::COMMAND.to_string(),
+                });
             }
             key_paths(&table, "", &mut given.keys);
-            // Parsed from the text, not the table, so that errors carry the line.
-            toml::from_str::<S>(text).map_err(parse)?
+            given.keys.remove("command");
+            // Parsed from the text, not the table, so that errors carry the line; the
+            // `command` line is blanked (the settings hold no command of their own).
+            toml::from_str::<S>(&without_command(text)).map_err(parse)?
         }
     };
     if !overrides.is_empty() {
@@ -200,6 +205,20 @@ pub fn load<S: Settings>(text: Option<(&str, &str)>, overrides: &[Override]) -> 
     }
     settings.validate(&given)?;
     Ok((settings, given))
+}
+
+/// `text` with its top-level `command = ...` line blanked, every other line where it was.
+fn without_command(text: &str) -> String {
+    let mut in_table = false;
+    text.lines()
+        .map(|line| {
+            let t = line.trim_start();
+            in_table |= t.starts_with('[');
+            let key = t.split(['=', ' ', '\t']).next().unwrap_or("");
+            if !in_table && key == "command" && t[key.len()..].trim_start().starts_with('=') { "" } else { line }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// [`load`] from a file.
@@ -227,78 +246,63 @@ pub fn command_of(text: &str, source_name: &str) -> Result<String> {
 }
 
 /// The commands a scenario can run.
-pub const COMMANDS: [&str; 8] = ["heel-drop", "drop", "slip", "fpe", "euler-pendulum", "push", "stand", "walk"];
+pub const COMMANDS: [&str; 9] = ["heel-drop", "drop", "slip", "fpe", "euler-pendulum", "push", "stand", "walk", "trajectory-walk"];
 
 /// The settings as TOML, the form `--config` reads back.
 pub fn to_toml<S: Serialize>(settings: &S) -> String {
     toml::to_string(settings).unwrap_or_default()
 }
 
-/// A command's default `command` key.
-pub(crate) fn command_name<S: Settings>() -> String {
-    S::COMMAND.to_string()
-}
-
-/// Checks a settings struct's `command` key against its command.
-pub(crate) fn check_command<S: Settings>(command: &str) -> Result<()> {
-    if command == S::COMMAND {
-        Ok(())
-    } else {
-        Err(ScenarioError::WrongCommand { source_name: "scenario".into(), found: command.to_string(), expected: S::COMMAND.to_string() })
-    }
+/// Calls `$f!(T)` with the settings type `T` of the command `$command` names.
+macro_rules! for_command {
+    ($command:expr, $source:expr, $f:ident) => {
+        match $command {
+            "heel-drop" => $f!(contact::HeelDrop),
+            "drop" => $f!(contact::Drop),
+            "slip" => $f!(reduced::Slip),
+            "fpe" => $f!(balance::Fpe),
+            "euler-pendulum" => $f!(balance::EulerPendulum),
+            "push" => $f!(stepping::Push),
+            "stand" => $f!(stepping::Stand),
+            "walk" => $f!(walk::Walk),
+            "trajectory-walk" => $f!(crate::control::trajectory::TrajectoryOptions),
+            other => {
+                return Err(ScenarioError::Parse {
+                    source_name: $source.to_string(),
+                    message: format!("unknown command `{other}` (expected one of {})", COMMANDS.join(", ")),
+                })
+            }
+        }
+    };
 }
 
 /// Runs any scenario (its text names the command) without output files: what a sweep does
 /// for each point. Returns the effective settings and the summary, both as JSON.
 pub fn run_text(text: &str, source_name: &str, overrides: &[Override]) -> Result<(serde_json::Value, serde_json::Value)> {
     let command = command_of(text, source_name)?;
-    let src = Some((text, source_name));
     macro_rules! run {
         ($t:ty) => {{
-            let (s, _) = load::<$t>(src, overrides)?;
+            let (s, _) = load::<$t>(Some((text, source_name)), overrides)?;
             let summary = s.run().map_err(|e| ScenarioError::Invalid(describe(&e)))?;
             (s.echo(), summary)
         }};
     }
-    Ok(match command.as_str() {
-        "heel-drop" => run!(contact::HeelDrop),
-        "drop" => run!(contact::Drop),
-        "slip" => run!(reduced::Slip),
-        "fpe" => run!(balance::Fpe),
-        "euler-pendulum" => run!(balance::EulerPendulum),
-        "push" => run!(stepping::Push),
-        "stand" => run!(stepping::Stand),
-        "walk" => run!(walk::Walk),
-        other => {
-            return Err(ScenarioError::Parse {
-                source_name: source_name.to_string(),
-                message: format!("unknown command `{other}` (expected one of {})", COMMANDS.join(", ")),
-            });
-        }
-    })
+    Ok(for_command!(command.as_str(), source_name, run))
+}
+
+/// The effective settings of a scenario's text (its echo), checked, without running it;
+/// and its command.
+pub fn echo_text(text: &str, source_name: &str) -> Result<(serde_json::Value, String)> {
+    let command = command_of(text, source_name)?;
+    macro_rules! echo {
+        ($t:ty) => {{ load::<$t>(Some((text, source_name)), &[])?.0.echo() }};
+    }
+    Ok((for_command!(command.as_str(), source_name, echo), command))
 }
 
 /// Checks a scenario's text (its command's keys, ranges and modes) without running it.
 pub fn check_text(text: &str, source_name: &str) -> Result<String> {
-    let command = command_of(text, source_name)?;
-    let src = Some((text, source_name));
-    match command.as_str() {
-        "heel-drop" => load::<contact::HeelDrop>(src, &[]).map(drop)?,
-        "drop" => load::<contact::Drop>(src, &[]).map(drop)?,
-        "slip" => load::<reduced::Slip>(src, &[]).map(drop)?,
-        "fpe" => load::<balance::Fpe>(src, &[]).map(drop)?,
-        "euler-pendulum" => load::<balance::EulerPendulum>(src, &[]).map(drop)?,
-        "push" => load::<stepping::Push>(src, &[]).map(drop)?,
-        "stand" => load::<stepping::Stand>(src, &[]).map(drop)?,
-        "walk" => load::<walk::Walk>(src, &[]).map(drop)?,
-        other => {
-            return Err(ScenarioError::Parse {
-                source_name: source_name.to_string(),
-                message: format!("unknown command `{other}` (expected one of {})", COMMANDS.join(", ")),
-            });
-        }
-    }
-    Ok(command)
+    echo_text(text, source_name).map(|(_, command)| command)
 }
 
 /// An error and its causes, each told once: our errors already carry their source's text,

@@ -2,13 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Given, Result, Run, Settings, check_command, command_name};
+use super::{Given, Result, Run, Settings};
 use crate::reduced::{GaitRun, ModelKind, RunOptions, run_gait_with};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Slip {
-    pub command: String,
     /// `slip`, `aslip` or `laslip`.
     pub model: ModelKind,
     /// Steps to walk on the limit cycle (1 to 1000: the open-loop cycle is unstable).
@@ -19,14 +18,13 @@ pub struct Slip {
 
 impl Default for Slip {
     fn default() -> Self {
-        Slip { command: command_name::<Self>(), model: ModelKind::Slip, steps: 10, speed: 1.2 }
+        Slip { model: ModelKind::Slip, steps: 10, speed: 1.2 }
     }
 }
 
 impl Settings for Slip {
     const COMMAND: &'static str = "slip";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         crate::range::count("steps", self.steps, 1, 1000)?;
         crate::range::above("speed (m/s)", self.speed, 0.0, 10.0)?;
         Ok(())

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Given, Result, Run, Settings, check_command, command_name};
+use super::{Given, Result, Run, Settings};
 use crate::stepping::push::{self, PushOptions};
 use crate::stepping::stand::{self, StandOptions};
 
@@ -12,7 +12,6 @@ use crate::stepping::stand::{self, StandOptions};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Push {
-    pub command: String,
     /// Humanoid URDF with a floating root and pads (none: `urdf/humanoid3d.urdf`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<PathBuf>,
@@ -32,22 +31,13 @@ pub struct Push {
 impl Default for Push {
     fn default() -> Self {
         let d = PushOptions::default();
-        Push {
-            command: command_name::<Self>(),
-            model: None,
-            impulse: d.impulse_ns,
-            direction: 0.0,
-            settle: d.settle_s,
-            seconds: d.max_time_s,
-            stepping: true,
-        }
+        Push { model: None, impulse: d.impulse_ns, direction: 0.0, settle: d.settle_s, seconds: d.max_time_s, stepping: true }
     }
 }
 
 impl Settings for Push {
     const COMMAND: &'static str = "push";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         self.options().validate().map_err(|e| super::ScenarioError::Invalid(e.to_string()))
     }
 }
@@ -76,7 +66,6 @@ impl Run for Push {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Stand {
-    pub command: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<PathBuf>,
     /// Simulated time (s).
@@ -85,14 +74,13 @@ pub struct Stand {
 
 impl Default for Stand {
     fn default() -> Self {
-        Stand { command: command_name::<Self>(), model: None, seconds: 10.0 }
+        Stand { model: None, seconds: 10.0 }
     }
 }
 
 impl Settings for Stand {
     const COMMAND: &'static str = "stand";
     fn validate(&self, _: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         crate::range::above("stand time (s)", self.seconds, 0.0, 3600.0)?;
         Ok(())
     }

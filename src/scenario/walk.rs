@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Given, Result, Run, ScenarioError, Settings, check_command, command_name};
+use super::{Given, Result, Run, ScenarioError, Settings};
 use crate::control::gait::GaitSpec;
 use crate::control::stop::StopPlacement;
 use crate::control::walk::{self, DoubleStanceForces, GaitChange, WalkOptions, WalkSample, WalkSummary};
@@ -107,7 +107,6 @@ impl Default for Change {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Walk {
-    pub command: String,
     pub mode: Mode,
     /// Planar gait model URDF (none: `urdf/sagittal11.urdf`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -150,7 +149,6 @@ impl Default for Walk {
     fn default() -> Self {
         let g = GaitSpec::default();
         Walk {
-            command: command_name::<Self>(),
             mode: Mode::Walk,
             model: None,
             dt: WalkOptions::default().dt,
@@ -194,7 +192,6 @@ impl Settings for Walk {
         }
     }
     fn validate(&self, given: &Given) -> Result<()> {
-        check_command::<Self>(&self.command)?;
         match self.mode {
             Mode::Stand => given.refuse(&WALK_KEYS, "mode `stand` (quiet standing)")?,
             Mode::Step => given.refuse(&WALK_KEYS, "mode `step` (one step from standing and stop)")?,

@@ -32,6 +32,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::{Deserialize, Serialize};
 
+pub mod pattern;
+
 use crate::scenario::{self, Override, ScenarioError};
 
 #[derive(Debug, thiserror::Error)]
@@ -140,6 +142,26 @@ impl Axis {
     }
 }
 
+/// A spec's base scenario, as its text and its name in messages: the file `base_file`
+/// (relative to the spec) or the inline `[base]` table, one of them.
+pub(crate) fn base_of(spec: &Path, file: &str, base_file: Option<&PathBuf>, base: &toml::Table) -> Result<(String, String)> {
+    match (base_file, base.is_empty()) {
+        (Some(b), true) => {
+            let p = spec.parent().unwrap_or(Path::new(".")).join(b);
+            let name = p.display().to_string();
+            Ok((
+                std::fs::read_to_string(&p).map_err(|e| SweepError::Io { file: name.clone(), message: format!("cannot read: {e}") })?,
+                name,
+            ))
+        }
+        (None, false) => Ok((toml::to_string(base).unwrap_or_default(), format!("{file} [base]"))),
+        _ => Err(SweepError::Spec {
+            file: file.to_string(),
+            message: "give the base scenario as `base_file` or as a [base] table, one of them".into(),
+        }),
+    }
+}
+
 /// One point of a sweep: its index and the value of each axis key.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
@@ -167,23 +189,7 @@ impl Sweep {
         let text =
             std::fs::read_to_string(path).map_err(|e| SweepError::Io { file: file.clone(), message: format!("cannot read: {e}") })?;
         let spec: Spec = toml::from_str(&text).map_err(|e| SweepError::Spec { file: file.clone(), message: e.to_string() })?;
-        let (base_text, base_name) = match (&spec.base_file, spec.base.is_empty()) {
-            (Some(b), true) => {
-                let p = path.parent().unwrap_or(Path::new(".")).join(b);
-                let name = p.display().to_string();
-                (
-                    std::fs::read_to_string(&p).map_err(|e| SweepError::Io { file: name.clone(), message: format!("cannot read: {e}") })?,
-                    name,
-                )
-            }
-            (None, false) => (toml::to_string(&spec.base).unwrap_or_default(), format!("{file} [base]")),
-            _ => {
-                return Err(SweepError::Spec {
-                    file,
-                    message: "give the base scenario as `base_file` or as a [base] table, one of them".into(),
-                });
-            }
-        };
+        let (base_text, base_name) = base_of(path, &file, spec.base_file.as_ref(), &spec.base)?;
         if spec.axes.is_empty() {
             return Err(SweepError::Spec { file, message: "no [[axes]]".into() });
         }

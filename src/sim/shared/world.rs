@@ -360,6 +360,46 @@ impl World {
         Ok(applied)
     }
 
+    /// Drives joint `index` to `target` (rad or m) moving at `rate` by an implicit
+    /// spring–damper (stiffness `k`, damping `d`, force up to `max_force`) that Rapier solves
+    /// with the step: stable at gains an explicit torque (`apply_joint_torque`) would blow up
+    /// with on a light link at 1 ms. It stays on until [`World::release_joint`].
+    pub fn drive_joint(&mut self, index: usize, target: f64, rate: f64, k: f64, d: f64, max_force: f64) -> Result<(), SimError> {
+        for (what, v) in [("drive target", target), ("drive rate", rate)] {
+            finite(what, v)?;
+        }
+        let j = self.joints.get(index).ok_or_else(|| SimError::UnknownJoint(format!("#{index}")))?;
+        let sign = lift::coordinate_sign(&j.axis_in_parent, j.motion);
+        let axis = if j.motion == JointMotion::Revolute { JointAxis::AngX } else { JointAxis::LinX };
+        let link = self
+            .physics
+            .multibody_joints
+            .rigid_body_link(j.child)
+            .copied()
+            .ok_or_else(|| SimError::Model(format!("joint '{}' is not a multibody joint", j.name)))?;
+        let mb = self
+            .physics
+            .multibody_joints
+            .get_multibody_mut(link.multibody)
+            .ok_or_else(|| SimError::Model(format!("joint '{}' has no multibody", j.name)))?;
+        let data = &mut mb.link_mut(link.id).ok_or_else(|| SimError::Model(format!("joint '{}' has no link", j.name)))?.joint.data;
+        data.set_motor_model(axis, MotorModel::ForceBased);
+        data.set_motor(axis, (sign * target) as Real, (sign * rate) as Real, k as Real, d as Real);
+        data.set_motor_max_force(axis, max_force as Real);
+        Ok(())
+    }
+
+    /// Stops driving joint `index` (see [`World::drive_joint`]).
+    pub fn release_joint(&mut self, index: usize) -> Result<(), SimError> {
+        let j = self.joints.get(index).ok_or_else(|| SimError::UnknownJoint(format!("#{index}")))?;
+        if let Some(link) = self.physics.multibody_joints.rigid_body_link(j.child).copied()
+            && let Some(l) = self.physics.multibody_joints.get_multibody_mut(link.multibody).and_then(|mb| mb.link_mut(link.id))
+        {
+            l.joint.data.motor_axes = JointAxesMask::empty();
+        }
+        Ok(())
+    }
+
     /// A PD servo on a named joint: `kp (target − q) − kd q̇`, saturated.
     pub fn servo_joint(&mut self, name: &str, target: f64, kp: f64, kd: f64) -> Result<f64, SimError> {
         let (q, rate) = self.joint_position_velocity(name)?;
