@@ -1,5 +1,6 @@
-//! A user's own Bevy app: adds `GaitPlugin`, drops the two-segment foot of
-//! Table B.1 on its volumetric pads, and prints the pad loads as it settles.
+//! A user's own Bevy app: adds `GaitPlugin` with its own engine world (the two-segment
+//! foot of Table B.1 dropped on its volumetric pads) and prints the pad loads as it
+//! settles.
 //!
 //! ```text
 //! cargo run --release --example foot_drop            # headless, prints loads
@@ -9,7 +10,7 @@
 use bevy::app::ScheduleRunnerPlugin;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use gaitlab::plugin::{GaitPlugin, GaitSet, PadTelemetry, SimBody, Simulation};
+use gaitlab::plugin::{GaitPlugin, GaitWorld, PadTelemetry};
 use gaitlab::sim::dim3;
 
 /// Simulated seconds to run.
@@ -20,36 +21,30 @@ fn main() -> AppExit {
     let rrd = std::env::args().nth(1);
     let mut app = App::new();
     app.add_plugins(MinimalPlugins.set(ScheduleRunnerPlugin::run_loop(std::time::Duration::ZERO)))
+        // Headless: 10 ms of game time per frame, ten engine steps, as fast as the CPU allows.
+        .insert_resource(TimeUpdateStrategy::ManualDuration(std::time::Duration::from_millis(10)))
+        // The app's own world: inserted before the plugin, it replaces the default one.
+        .insert_resource(GaitWorld::from_world(world))
         .add_plugins(GaitPlugin::default())
-        // Headless: advance ten fixed steps per frame, as fast as the CPU allows.
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(10))
-        .insert_resource(Simulation::new(world))
-        .add_systems(Startup, spawn_links)
-        .add_systems(FixedUpdate, report.after(GaitSet::WriteBack));
+        .add_systems(Update, report);
     #[cfg(feature = "rerun")]
     if let Some(path) = rrd {
         let rec =
             gaitlab::record::Recorder::to_file("gaitlab foot_drop example", std::path::Path::new(&path)).expect("can create the recording");
-        app.insert_resource(Recording(rec)).add_systems(FixedUpdate, record.after(GaitSet::WriteBack));
+        app.insert_resource(Recording(rec)).add_systems(Update, record);
     }
     #[cfg(not(feature = "rerun"))]
     let _ = rrd;
     app.run()
 }
 
-/// The user's entities for the foot's two links; the plugin keeps their
-/// `Transform`s in step with the engine.
-fn spawn_links(mut commands: Commands) {
-    commands.spawn((Name::new("hind foot"), SimBody("hind foot".into()), Transform::default()));
-    commands.spawn((Name::new("forefoot"), SimBody("forefoot".into()), Transform::default()));
-}
-
-fn report(mut telemetry: MessageReader<PadTelemetry>, links: Query<(&Name, &Transform)>, mut exit: MessageWriter<AppExit>) {
+fn report(mut telemetry: MessageReader<PadTelemetry>, gait: Res<GaitWorld>, mut exit: MessageWriter<AppExit>) {
     for t in telemetry.read() {
         let step = (t.time * 1000.0).round() as u64;
         if step.is_multiple_of(100) {
             let loads: Vec<String> = t.names.iter().zip(&t.pads).map(|(n, f)| format!("{n} {:6.2} N", f.normal_force.norm())).collect();
-            let heights: Vec<String> = links.iter().map(|(n, tr)| format!("{n} z={:.4}", tr.translation.z)).collect();
+            let snapshot = gait.world.snapshot();
+            let heights: Vec<String> = snapshot.bodies.iter().map(|b| format!("{} z={:.4}", b.name, b.pose.translation.z)).collect();
             println!("t = {:.2} s  {}  {}", t.time, loads.join("  "), heights.join("  "));
         }
         if t.time >= SECONDS {
@@ -63,8 +58,8 @@ fn report(mut telemetry: MessageReader<PadTelemetry>, links: Query<(&Name, &Tran
 struct Recording(gaitlab::record::Recorder);
 
 #[cfg(feature = "rerun")]
-fn record(sim: Res<Simulation>, rec: Res<Recording>) {
-    if let Err(e) = rec.0.log_snapshot(&sim.world.snapshot()) {
+fn record(gait: Res<GaitWorld>, rec: Res<Recording>) {
+    if let Err(e) = rec.0.log_snapshot(&gait.world.snapshot()) {
         eprintln!("recording failed: {e}");
     }
 }

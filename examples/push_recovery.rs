@@ -1,8 +1,8 @@
-//! A user's own Bevy app: adds `HumanoidPlugin`, stands `humanoid3d` on its pads, pushes
-//! it every few seconds from a plain user system (15 N s, the direction turning 135° each
-//! time; the second of a 20 N s series, from the staggered stance the first step leaves,
-//! still falls) and records the bodies, pads and balance telemetry (3DFPE, capture point,
-//! support polygon, steps; thesis Sec. 7.4) to Rerun.
+//! A user's own Bevy app: adds `GaitPlugin`, stands `humanoid3d` on its pads as a
+//! character entity, pushes it every three seconds from a plain user system (20 N s, the
+//! direction turning 135° each time; up to three recovery steps after each) and records
+//! the bodies, pads and balance telemetry (3DFPE, capture point, support polygon, steps;
+//! thesis Sec. 7.4) to Rerun.
 //!
 //! ```text
 //! cargo run --release --example push_recovery                      # target/push_recovery.rrd
@@ -13,9 +13,12 @@
 use bevy::app::ScheduleRunnerPlugin;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use gaitlab::plugin::{GaitSet, HumanoidPlugin, HumanoidSim, Push, StepTelemetry};
+use gaitlab::plugin::{
+    Character, CharacterEngine, CharacterError, Controller, GaitPlugin, GaitSet, GaitStep, GaitWorld, Push, StepTelemetry, vec_to_bevy,
+};
 use gaitlab::record::Recorder;
 use gaitlab::record::stepping::{log_balance, log_skeleton, log_step_event};
+use gaitlab::stepping::push::horizontal_impulse;
 
 /// First push, time between pushes, number of pushes (s, s, -).
 const FIRST_PUSH: f64 = 1.0;
@@ -23,7 +26,7 @@ const PUSH_EVERY: f64 = 3.0;
 const PUSHES: usize = 4;
 const IMPULSE_NS: f64 = 20.0;
 const TURN_DEG: f64 = 135.0;
-/// Bodies and pads are recorded every this many fixed steps (the telemetry every step).
+/// Bodies and pads are recorded every this many engine steps (the telemetry every step).
 const SNAPSHOT_EVERY: u64 = 10;
 
 fn main() -> AppExit {
@@ -32,33 +35,44 @@ fn main() -> AppExit {
         Some(i) => args.get(i + 1).expect("--rrd needs a file name").into(),
         None => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/push_recovery.rrd"),
     };
-    let sim = HumanoidSim::humanoid3d().expect("humanoid3d stands");
+    let humanoid = Character::humanoid3d(Controller::PushRecovery { steps_per_push: 3 }).expect("humanoid3d loads");
     let rec = Recorder::to_file("gaitlab push_recovery example", &rrd).expect("can create the recording");
     println!("recording to {}", rrd.display());
-    App::new()
-        .add_plugins(MinimalPlugins.set(ScheduleRunnerPlugin::run_loop(std::time::Duration::ZERO)))
-        .add_plugins(HumanoidPlugin)
-        // Headless: ten fixed steps per frame, as fast as the CPU allows.
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(10))
-        .insert_resource(sim)
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins.set(ScheduleRunnerPlugin::run_loop(std::time::Duration::ZERO)))
+        // Headless: 10 ms of game time per frame, as fast as the CPU allows.
+        .insert_resource(TimeUpdateStrategy::ManualDuration(std::time::Duration::from_millis(10)))
+        .add_plugins(GaitPlugin::default())
         .insert_resource(Recording(rec))
-        .add_systems(FixedUpdate, push_now_and_then.before(GaitSet::Control))
-        .add_systems(FixedUpdate, (report, record).after(GaitSet::WriteBack))
-        .run()
+        .add_systems(GaitStep, (report, record).after(GaitSet::WriteBack))
+        .add_systems(Update, push_now_and_then);
+    let entity = app.world_mut().spawn((humanoid, Transform::default())).id();
+    app.insert_resource(Subject(entity));
+    app.run()
 }
 
+#[derive(Resource)]
+struct Subject(Entity);
+
 /// Ordinary game code: a push every `PUSH_EVERY` seconds.
-fn push_now_and_then(sim: Res<HumanoidSim>, mut pushes: MessageWriter<Push>, mut given: Local<usize>) {
+fn push_now_and_then(gait: Res<GaitWorld>, who: Res<Subject>, mut pushes: MessageWriter<Push>, mut given: Local<usize>) {
     let due = FIRST_PUSH + PUSH_EVERY * *given as f64;
-    if *given < PUSHES && sim.world.time() >= due {
+    if *given < PUSHES && gait.world.time() >= due {
         let deg = (TURN_DEG * *given as f64) % 360.0;
-        println!("t = {:5.2} s  push {IMPULSE_NS} N s toward {deg}°", sim.world.time());
-        pushes.write(Push::horizontal(IMPULSE_NS, deg));
+        println!("t = {:5.2} s  push {IMPULSE_NS} N s toward {deg}°", gait.world.time());
+        pushes.write(Push { character: who.0, impulse: vec_to_bevy(&horizontal_impulse(IMPULSE_NS, deg)) });
         *given += 1;
     }
 }
 
-fn report(sim: Res<HumanoidSim>, mut telemetry: MessageReader<StepTelemetry>, mut exit: MessageWriter<AppExit>, mut done: Local<bool>) {
+fn report(
+    gait: Res<GaitWorld>,
+    who: Res<Subject>,
+    characters: Query<(&CharacterEngine, Option<&CharacterError>)>,
+    mut telemetry: MessageReader<StepTelemetry>,
+    mut exit: MessageWriter<AppExit>,
+    mut done: Local<bool>,
+) {
     for t in telemetry.read() {
         for e in &t.new_steps {
             println!(
@@ -68,18 +82,18 @@ fn report(sim: Res<HumanoidSim>, mut telemetry: MessageReader<StepTelemetry>, mu
         }
     }
     let end = FIRST_PUSH + PUSH_EVERY * PUSHES as f64;
+    let Ok((CharacterEngine::Humanoid { humanoid: h, .. }, error)) = characters.get(who.0) else { return };
     if *done {
         return;
     }
-    *done = sim.error.is_some() || sim.world.time() >= end;
-    if let Some(e) = &sim.error {
-        println!("stopped: {e}");
+    *done = error.is_some() || gait.world.time() >= end;
+    if let Some(e) = error {
+        println!("stopped: {}", e.message);
         exit.write(AppExit::error());
-    } else if sim.world.time() >= end {
-        let h = &sim.humanoid;
-        let (q, v) = h.state(&sim.world).expect("state");
+    } else if gait.world.time() >= end {
+        let (q, v) = h.state(&gait.world).expect("state");
         let body = h.dynamics.whole_body(&q, &v).expect("whole body");
-        println!("t = {:5.2} s  COM height {:.3} m, speed {:.3} m/s", sim.world.time(), body.com.z, body.com_velocity.norm());
+        println!("t = {:5.2} s  COM height {:.3} m, speed {:.3} m/s", gait.world.time(), body.com.z, body.com_velocity.norm());
         exit.write(AppExit::Success);
     }
 }
@@ -87,13 +101,20 @@ fn report(sim: Res<HumanoidSim>, mut telemetry: MessageReader<StepTelemetry>, mu
 #[derive(Resource)]
 struct Recording(Recorder);
 
-fn record(sim: Res<HumanoidSim>, rec: Res<Recording>, mut telemetry: MessageReader<StepTelemetry>) {
+fn record(
+    gait: Res<GaitWorld>,
+    who: Res<Subject>,
+    characters: Query<&CharacterEngine>,
+    rec: Res<Recording>,
+    mut telemetry: MessageReader<StepTelemetry>,
+) {
+    let Ok(CharacterEngine::Humanoid { humanoid, stepper, .. }) = characters.get(who.0) else { return };
     let result = telemetry.read().try_for_each(|t| {
         t.new_steps.iter().try_for_each(|e| log_step_event(&rec.0, e))?;
-        log_balance(&rec.0, &t.telemetry, &sim.stepper.steps)
+        log_balance(&rec.0, &t.telemetry, &stepper.steps)
     });
-    let result = result.and_then(|_| match sim.world.steps() % SNAPSHOT_EVERY {
-        0 => rec.0.log_snapshot(&sim.world.snapshot()).and_then(|_| log_skeleton(&rec.0, &sim.world, &sim.humanoid)),
+    let result = result.and_then(|_| match gait.world.steps() % SNAPSHOT_EVERY {
+        0 => rec.0.log_snapshot(&gait.world.snapshot()).and_then(|_| log_skeleton(&rec.0, &gait.world, humanoid)),
         _ => Ok(()),
     });
     if let Err(e) = result {

@@ -5,53 +5,72 @@
 //! `walk::run_with` steps; a `ChangeGait` message changes the walk's speed.
 #![cfg(feature = "bevy")]
 
+use std::time::Duration;
+
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use gaitlab::control::walk::{self, WalkOptions, WalkSample};
-use gaitlab::plugin::{ChangeGait, GaitSet, WalkTelemetry, WalkerPlugin, WalkerSim};
+use gaitlab::control::walk::{self, WalkOptions, WalkSample, Walker};
+use gaitlab::plugin::{
+    Character, CharacterEngine, CharacterError, CharacterTelemetry, CommandRefused, Controller, GaitPlugin, GaitSet, GaitStep, WalkCommand,
+    WalkTelemetry,
+};
+use gaitlab::sim::dim2;
 
-/// Fixed steps per `app.update()`.
+/// Engine steps per `app.update()` (ms of virtual time at 1 kHz).
 const BATCH: u32 = 100;
 
 #[derive(Resource, Default)]
 struct Seen(Vec<WalkSample>);
 
 fn collect(mut reader: MessageReader<WalkTelemetry>, mut seen: ResMut<Seen>) {
-    seen.0.extend(reader.read().map(|m| m.0.clone()));
+    seen.0.extend(reader.read().map(|m| m.sample.clone()));
 }
 
-/// Runs `o` in a headless Bevy app to its end: the sim and the telemetry seen.
-fn run_in_app(o: &WalkOptions) -> App {
-    let end = (o.duration_s / o.dt).round() as u64;
+fn app_with(o: &WalkOptions) -> (App, Entity) {
     let mut app = App::new();
     app.add_plugins(MinimalPlugins)
-        .add_plugins(WalkerPlugin)
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(BATCH))
-        .insert_resource(WalkerSim::new(o).unwrap())
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(BATCH as u64)))
+        .add_plugins(GaitPlugin::default())
         .init_resource::<Seen>()
-        .add_systems(FixedUpdate, collect.after(GaitSet::WriteBack));
-    app.update(); // zero delta: no fixed step
-    while app.world().resource::<WalkerSim>().world.steps() < end {
+        .add_systems(GaitStep, collect.after(GaitSet::WriteBack));
+    let model = gaitlab::model::load_file(&o.urdf, &Default::default()).unwrap();
+    let e = app.world_mut().spawn((Character::new(model, Controller::PlanarWalk(Box::new(o.clone()))), Transform::default())).id();
+    app.update(); // zero delta: spawned, no engine step
+    (app, e)
+}
+
+fn walker(app: &App, e: Entity) -> (&Walker, &dim2::World) {
+    match app.world().get::<CharacterEngine>(e) {
+        Some(CharacterEngine::Planar { walker, world, .. }) => (walker, world),
+        _ => panic!("a planar walker: {:?}", app.world().get::<CharacterError>(e)),
+    }
+}
+
+/// Runs `o` in a headless Bevy app to its end.
+fn run_in_app(o: &WalkOptions) -> (App, Entity) {
+    let end = (o.duration_s / o.dt).round() as u64;
+    let (mut app, e) = app_with(o);
+    while walker(&app, e).1.steps() < end && app.world().get::<CharacterError>(e).is_none() {
         app.update();
     }
-    app
+    (app, e)
 }
 
 /// The app's walker, checked to have run without error or fall and taken `steps` steps.
-fn completed(app: &App, steps: usize) -> &WalkerSim {
-    let sim = app.world().resource::<WalkerSim>();
-    assert!(sim.error.is_none(), "{:?}", sim.error);
-    let summary = sim.summary();
+fn completed(app: &App, e: Entity, steps: usize) -> (&Walker, &dim2::World) {
+    assert!(app.world().get::<CharacterError>(e).is_none(), "{:?}", app.world().get::<CharacterError>(e));
+    let (w, world) = walker(app, e);
+    let summary = w.summary();
     assert!(summary.stop_reason.is_none() && !summary.fell, "{:?}", summary.stop_reason);
     assert_eq!(summary.steps_completed, steps);
-    sim
+    (w, world)
 }
 
 /// The app stepped exactly what a plain `walk::run_with` steps, one telemetry per step.
 fn equals_plain_runner(app: &App, o: &WalkOptions) {
     let end = (o.duration_s / o.dt).round() as u64;
     let seen = &app.world().resource::<Seen>().0;
-    assert_eq!(seen.len() as u64, end, "one WalkTelemetry per fixed step");
+    assert_eq!(seen.len() as u64, end, "one WalkTelemetry per engine step");
     let mut plain = Vec::new();
     walk::run_with(o, |_, s| plain.push(s.clone())).unwrap();
     assert_eq!(plain.len(), seen.len());
@@ -63,12 +82,15 @@ fn equals_plain_runner(app: &App, o: &WalkOptions) {
 #[test]
 fn one_step_in_a_bevy_app_equals_the_plain_runner() {
     let o = WalkOptions::one_step();
-    let app = run_in_app(&o);
-    let sim = completed(&app, 1);
-    // Standing still on both feet at the end: the pads carry the body weight.
-    let weight = sim.summary().body_weight_n;
-    let carried: f64 = sim.world.pad_forces().iter().map(|f| f.force().z).sum();
+    let (app, e) = run_in_app(&o);
+    let (w, world) = completed(&app, e, 1);
+    // Standing still on both feet at the end: the pads carry the body weight, upward in
+    // Bevy's axes in the character's telemetry.
+    let weight = w.summary().body_weight_n;
+    let carried: f64 = world.pad_forces().iter().map(|f| f.force().z).sum();
     assert!((carried - weight).abs() < 0.02 * weight, "pads carry {carried} N of {weight} N");
+    let tel = app.world().get::<CharacterTelemetry>(e).unwrap();
+    assert!((tel.ground_force.y as f64 - carried).abs() < 1e-3 * weight, "{}", tel.ground_force);
     equals_plain_runner(&app, &o);
 }
 
@@ -77,8 +99,8 @@ fn walking_on_the_slip_in_a_bevy_app_equals_the_plain_runner() {
     let mut o = WalkOptions::walk(gaitlab::control::gait::GaitSpec::default(), 4).unwrap();
     // A whole number of the app's batches of fixed steps.
     o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
-    let app = run_in_app(&o);
-    completed(&app, 4);
+    let (app, e) = run_in_app(&o);
+    completed(&app, e, 4);
     equals_plain_runner(&app, &o);
 }
 
@@ -88,9 +110,9 @@ fn starting_from_standing_walking_and_stopping_in_a_bevy_app() {
     // fixed-step systems, step for step as the plain runner.
     let mut o = WalkOptions::walk_and_stop(gaitlab::control::gait::GaitSpec::default(), 3).unwrap().starting_from_standing().unwrap();
     o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
-    let app = run_in_app(&o);
-    let sim = completed(&app, 3);
-    assert!(sim.summary().stop.is_some_and(|s| s.standing), "{:?}", sim.summary().stop);
+    let (app, e) = run_in_app(&o);
+    let (w, _) = completed(&app, e, 3);
+    assert!(w.summary().stop.is_some_and(|s| s.standing), "{:?}", w.summary().stop);
     equals_plain_runner(&app, &o);
 }
 
@@ -101,28 +123,23 @@ fn a_change_gait_message_changes_the_walks_speed() {
     let mut o = WalkOptions::walk(GaitSpec::default(), 12).unwrap();
     o.duration_s = (o.duration_s / (BATCH as f64 * o.dt)).ceil() * BATCH as f64 * o.dt;
     let end = (o.duration_s / o.dt).round() as u64;
-    let mut app = App::new();
-    app.add_plugins(MinimalPlugins)
-        .add_plugins(WalkerPlugin)
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(BATCH))
-        .insert_resource(WalkerSim::new(&o).unwrap())
-        .init_resource::<Seen>()
-        .add_systems(FixedUpdate, collect.after(GaitSet::WriteBack));
-    app.update();
+    let (mut app, e) = app_with(&o);
     // A refused change (no steps) says why and leaves the gait; then 0.8 m/s over 4 steps.
-    while app.world().resource::<WalkerSim>().world.steps() < 2000 {
+    while walker(&app, e).1.steps() < 2000 && app.world().get::<CharacterError>(e).is_none() {
         app.update();
     }
-    app.world_mut().write_message(ChangeGait { to: fast, steps: 0 });
+    app.world_mut().write_message(WalkCommand { character: e, gait: fast, steps: 0 });
     app.update();
-    assert!(app.world().resource::<WalkerSim>().gait_change_refused.is_some());
-    app.world_mut().write_message(ChangeGait { to: fast, steps: 4 });
-    while app.world().resource::<WalkerSim>().world.steps() < end {
+    let refused = app.world().get::<CommandRefused>(e).expect("the refusal on the character");
+    assert!(refused.message.contains("change of gait steps"), "{refused:?}");
+    assert!(app.world().get::<CharacterError>(e).is_none(), "a refused command does not stop the walk");
+    app.world_mut().write_message(WalkCommand { character: e, gait: fast, steps: 4 });
+    while walker(&app, e).1.steps() < end && app.world().get::<CharacterError>(e).is_none() {
         app.update();
     }
-    let sim = app.world().resource::<WalkerSim>();
-    assert!(sim.error.is_none() && sim.gait_change_refused.is_none(), "{:?} {:?}", sim.error, sim.gait_change_refused);
-    let s = sim.summary();
+    assert!(app.world().get::<CharacterError>(e).is_none(), "{:?}", app.world().get::<CharacterError>(e));
+    assert!(app.world().get::<CommandRefused>(e).is_none(), "the second command was taken");
+    let s = walker(&app, e).0.summary();
     assert!(!s.fell && s.stop_reason.is_none(), "{:?}", s.stop_reason);
     let gait = s.slip_gait.unwrap();
     assert!((gait.step_length_m / gait.step_period_s - 0.8).abs() < 1e-6, "{gait:?}");

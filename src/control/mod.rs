@@ -30,7 +30,7 @@
 //!   parameters (COM within 2.8 mm, both feet flat and sharing the load
 //!   after the step) but is fragile: some neighbouring parameters fall when
 //!   both feet leave flat at once. `gaitlab walk` runs standing and this
-//!   step (JSON, GRF CSV, Rerun), and `plugin::WalkerPlugin` runs the same
+//!   step (JSON, GRF CSV, Rerun), and a `plugin::Character` with `Controller::PlanarWalk` runs the same
 //!   `walk::Walker` in a Bevy app.
 //! - Walking on the SLIP ([`gait`], `walk::Scenario::Walk`): from a start in motion at
 //!   mid-stance, 0.6 m/s for 200 steps and more, each step through a double stance, the

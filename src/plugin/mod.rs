@@ -1,59 +1,124 @@
-//! `GaitPlugin`: a gaitlab world stepped inside a user's Bevy app.
+//! `GaitPlugin`: gaitlab characters inside a user's Bevy app, on the plugin's own clock.
 //!
-//! The plugin owns the engine world as the [`Simulation`] resource and steps it
-//! in `FixedUpdate` (1 kHz by default) through ordered [`GaitSet`]s:
-//! `Sense → Control → Contact → Step → WriteBack`. Controllers of later stages
-//! add their systems to `Sense` and `Control`; the plugin fills `Contact`
-//! (pad forces, joint springs), `Step` (the Rapier step) and `WriteBack`
-//! (`Transform`s of [`SimBody`] entities, [`PadTelemetry`] messages).
-//! It adds no `MinimalPlugins`/`DefaultPlugins`: the app brings its own time.
-//! [`stepping`] hosts a balancing, stepping humanoid ([`HumanoidPlugin`]).
+//! The clock: each frame, in `PostUpdate` before transform propagation, the plugin adds
+//! the frame's virtual time (`Time<Virtual>`, so pausing or slowing the game's time
+//! pauses or slows the characters) to an accumulator and runs its [`GaitStep`] schedule
+//! once per engine step that fits (1 kHz by default, at most
+//! `max_steps_per_update` a frame; the rest is dropped, so a slow frame does not
+//! snowball). It never touches the host's `Time<Fixed>` or `FixedUpdate`. Rendered
+//! `Transform`s are interpolated between the last two engine steps by the time left in
+//! the accumulator.
+//!
+//! One engine step is [`GaitStep`], its sets chained: `Command` (messages to the
+//! characters: [`Push`], [`WalkCommand`]), `Control` (each character's controller, then
+//! its [`JointDrives`]; user systems that apply their own control go here), `Step` (the
+//! shared 3D world's contact, springs and Rapier step; planar walkers' own worlds), and
+//! `WriteBack` (poses, [`CharacterTelemetry`], [`StepTelemetry`] / [`WalkTelemetry`]).
+//!
+//! Characters are entities ([`character`]): an entity with a [`Character`] (a model and a
+//! [`Controller`]) and a `Transform` is spawned into the engine at the next frame; it
+//! gets one child entity per body with a [`CharacterLink`] and [`LinkShapes`] (the URDF's
+//! geometry as plain data, for any renderer), and its own `Transform` follows the root
+//! body. 3D characters share one engine world, [`GaitWorld`] (they touch each other);
+//! the planar walker keeps its own plane. Axes: engine z-up is converted to Bevy y-up at
+//! this edge, both ways ([`axes`]).
+//!
+//! Failures never print: a character that stops gets a [`CharacterError`] component, a
+//! [`CharacterStopped`] message and an `error!` log record (Bevy's `LogPlugin` shows it).
 
-pub mod stepping;
-pub mod walk;
+pub mod axes;
+pub mod character;
+mod systems;
 
-pub use stepping::{HumanoidPlugin, HumanoidSim, Push, StepTelemetry};
-pub use walk::{ChangeGait, WalkTelemetry, WalkerPlugin, WalkerSim};
+pub use axes::{from_bevy, to_bevy, vec_from_bevy, vec_to_bevy};
+pub use character::{
+    Character, CharacterEngine, CharacterError, CharacterLink, CharacterStopped, CharacterTelemetry, CommandRefused, Controller,
+    JointDrive, JointDrives, LinkShapes, PadReading, Push, StepTelemetry, WalkCommand, WalkTelemetry,
+};
 
+use std::time::Duration;
+
+use bevy::app::PostUpdate;
+use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
 
 use crate::contact::PadForce;
-use crate::sim::{SimError, SimWorld};
+use crate::sim::dim3;
+use crate::sim::{GroundKind, SimError};
 
-/// The stages of one fixed step, in order.
+/// One engine step: the schedule the plugin runs as often as its clock says.
+#[derive(ScheduleLabel, Debug, Clone, PartialEq, Eq, Hash)]
+pub struct GaitStep;
+
+/// The stages of one engine step, in order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum GaitSet {
-    /// Read the multibody state into plain data.
-    Sense,
-    /// Controllers apply joint torques.
+    /// Messages to characters are taken.
+    Command,
+    /// Controllers and joint drives apply their torques.
     Control,
-    /// Pad contact forces and passive joint forces.
-    Contact,
-    /// The Rapier step.
+    /// The engine steps.
     Step,
-    /// Transforms and telemetry out to the ECS.
+    /// Poses and telemetry out to the ECS.
     WriteBack,
 }
 
-/// The engine world (planar or spatial) the plugin steps.
-#[derive(Resource)]
-pub struct Simulation {
-    pub world: Box<dyn SimWorld>,
-    /// Set when a step failed (blow-up); stepping stops there.
-    pub error: Option<SimError>,
+/// The plugin's clock.
+#[derive(Resource, Debug, Clone)]
+pub struct GaitClock {
+    /// One engine step.
+    pub step: Duration,
+    /// At most this many engine steps a frame.
+    pub max_steps_per_update: u32,
+    /// Engine steps the last frame ran, and the time it dropped (over the maximum).
+    pub steps_last_update: u32,
+    pub dropped: Duration,
+    accumulated: Duration,
 }
 
-impl Simulation {
-    pub fn new(world: impl SimWorld + 'static) -> Simulation {
-        Simulation { world: Box::new(world), error: None }
+impl GaitClock {
+    /// Adds a frame's time; the engine steps due now.
+    fn advance(&mut self, delta: Duration) -> u32 {
+        self.accumulated += delta;
+        let due = self.accumulated.as_nanos() / self.step.as_nanos().max(1);
+        let run = due.min(self.max_steps_per_update as u128) as u32;
+        // Steps over the maximum are dropped, so that a slow frame does not snowball.
+        let dropped = self.step * (due - run as u128) as u32;
+        self.accumulated -= self.step * run + dropped;
+        self.dropped += dropped;
+        self.steps_last_update = run;
+        run
+    }
+
+    /// How far past the last engine step the frame is, in steps (0–1).
+    pub fn overstep(&self) -> f32 {
+        (self.accumulated.as_secs_f64() / self.step.as_secs_f64()).clamp(0.0, 1.0) as f32
     }
 }
 
-/// Marks an entity whose `Transform` follows the engine body of this name.
-#[derive(Component, Debug, Clone, PartialEq, Eq)]
-pub struct SimBody(pub String);
+/// The engine world the 3D characters share, with the ground.
+#[derive(Resource)]
+pub struct GaitWorld {
+    pub world: dim3::World,
+    /// Set when a step failed (a blow-up); the world stops there.
+    pub error: Option<SimError>,
+}
 
-/// Every pad's telemetry after one fixed step.
+impl GaitWorld {
+    /// A world of step `dt` (s) on a half-space ground.
+    pub fn new(dt: f64) -> Result<GaitWorld, SimError> {
+        let mut world = dim3::World::new(dt)?;
+        world.add_ground(GroundKind::HalfSpace);
+        Ok(GaitWorld { world, error: None })
+    }
+
+    /// A world built by the caller (another ground, a scene of its own).
+    pub fn from_world(world: dim3::World) -> GaitWorld {
+        GaitWorld { world, error: None }
+    }
+}
+
+/// Every pad's forces in the shared world after one engine step.
 #[derive(Message, Debug, Clone, PartialEq)]
 pub struct PadTelemetry {
     pub time: f64,
@@ -61,65 +126,62 @@ pub struct PadTelemetry {
     pub pads: Vec<PadForce>,
 }
 
-/// Adds the fixed-step schedule of a gaitlab world. Insert a [`Simulation`]
-/// resource to give it a world to step.
+/// The engine clock and schedule; a [`GaitWorld`] on a half-space ground unless the app
+/// inserts its own first.
 pub struct GaitPlugin {
-    /// Fixed-step rate (Hz); the engine world's `dt` should match it.
-    pub hz: f64,
+    /// Engine steps per second of virtual time.
+    pub rate_hz: f64,
+    /// At most this many engine steps a frame.
+    pub max_steps_per_update: u32,
 }
 
 impl Default for GaitPlugin {
     fn default() -> Self {
-        GaitPlugin { hz: 1.0 / crate::sim::DEFAULT_DT }
+        GaitPlugin { rate_hz: 1.0 / crate::sim::DEFAULT_DT, max_steps_per_update: 250 }
     }
 }
 
 impl Plugin for GaitPlugin {
     fn build(&self, app: &mut App) {
-        app.insert_resource(Time::<Fixed>::from_hz(self.hz))
+        let rate = if self.rate_hz.is_finite() && self.rate_hz > 0.0 { self.rate_hz } else { 1.0 / crate::sim::DEFAULT_DT };
+        let step = Duration::from_secs_f64(1.0 / rate);
+        app.insert_resource(GaitClock {
+            step,
+            max_steps_per_update: self.max_steps_per_update.max(1),
+            steps_last_update: 0,
+            dropped: Duration::ZERO,
+            accumulated: Duration::ZERO,
+        });
+        if !app.world().contains_resource::<GaitWorld>() {
+            match GaitWorld::new(step.as_secs_f64()) {
+                Ok(w) => {
+                    app.insert_resource(w);
+                }
+                Err(e) => tracing::error!("gaitlab: no engine world: {e}"),
+            }
+        }
+        app.init_schedule(GaitStep)
             .add_message::<PadTelemetry>()
-            .configure_sets(FixedUpdate, (GaitSet::Sense, GaitSet::Control, GaitSet::Contact, GaitSet::Step, GaitSet::WriteBack).chain())
+            .add_message::<Push>()
+            .add_message::<WalkCommand>()
+            .add_message::<StepTelemetry>()
+            .add_message::<WalkTelemetry>()
+            .add_message::<CharacterStopped>()
+            .configure_sets(GaitStep, (GaitSet::Command, GaitSet::Control, GaitSet::Step, GaitSet::WriteBack).chain())
             .add_systems(
-                FixedUpdate,
-                (apply_passive_forces.in_set(GaitSet::Contact), advance.in_set(GaitSet::Step), write_back.in_set(GaitSet::WriteBack))
-                    .run_if(resource_exists::<Simulation>),
+                GaitStep,
+                (
+                    systems::take_commands.in_set(GaitSet::Command),
+                    (systems::control_characters, systems::apply_joint_drives).chain().in_set(GaitSet::Control),
+                    systems::step_worlds.in_set(GaitSet::Step),
+                    systems::write_back.in_set(GaitSet::WriteBack),
+                ),
+            )
+            .add_systems(
+                PostUpdate,
+                (systems::spawn_characters, systems::run_engine, systems::interpolate)
+                    .chain()
+                    .before(bevy::transform::TransformSystems::Propagate),
             );
     }
-}
-
-fn running(sim: &Simulation) -> bool {
-    sim.error.is_none()
-}
-
-fn apply_passive_forces(mut sim: ResMut<Simulation>) {
-    if running(&sim) {
-        sim.world.apply_passive_forces();
-    }
-}
-
-fn advance(mut sim: ResMut<Simulation>) {
-    if running(&sim)
-        && let Err(e) = sim.world.advance()
-    {
-        eprintln!("gaitlab: simulation stopped: {e}");
-        sim.error = Some(e);
-    }
-}
-
-/// Converts an engine pose (lifted 3D, z up) into a Bevy `Transform`.
-pub fn to_transform(pose: &nalgebra::Isometry3<f64>) -> Transform {
-    let t = pose.translation.vector;
-    let q = pose.rotation.quaternion();
-    Transform::from_xyz(t.x as f32, t.y as f32, t.z as f32).with_rotation(Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32))
-}
-
-/// One snapshot per step feeds both the link `Transform`s and the telemetry.
-fn write_back(sim: Res<Simulation>, mut bodies: Query<(&SimBody, &mut Transform)>, mut out: MessageWriter<PadTelemetry>) {
-    let s = sim.world.snapshot();
-    for (body, mut transform) in &mut bodies {
-        if let Some(state) = s.bodies.iter().find(|b| b.name == body.0) {
-            *transform = to_transform(&state.pose);
-        }
-    }
-    out.write(PadTelemetry { time: s.time, names: s.pad_names, pads: s.pad_forces });
 }
