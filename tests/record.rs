@@ -47,7 +47,7 @@ fn logged_series_equals_the_simulation() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("foot.rrd");
     let computed = record_foot_drop(&path);
-    let read = read_series(&path, "/pads/heel/normal_force_n");
+    let read = read_series(&path, "/pads/normal_force_n/heel");
     assert_eq!(read.len(), computed.len());
     for ((t0, v0), (t1, v1)) in computed.iter().zip(&read) {
         assert!((t0 - t1).abs() < 1e-9);

@@ -51,6 +51,11 @@ pub fn heel_drop(a: &HeelDropArgs) -> anyhow::Result<()> {
             rec.scalar("heel/rate_mps", cycle.rate[i])?;
             rec.scalar("heel/normal_force_n", cycle.force[i])?;
         }
+        // Fig. 4.3's loop: force (N, up) against compression (mm, right), loading above
+        // unloading; 2D views draw y downward, so the force is negated.
+        let points: Vec<[f32; 2]> =
+            cycle.compression.iter().zip(&cycle.force).map(|(c, f)| [(*c * 1e3) as f32, -(*f as f32) * 0.01]).collect();
+        rec.stream.log_static("heel/loop", &rerun::LineStrips2D::new([points]).with_radii([0.05]))?;
     }
     let _ = cycle;
     a.output.finish(Some(&s), &summary, rec, [])

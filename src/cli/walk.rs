@@ -103,8 +103,8 @@ pub struct WalkArgs {
     pub output: OutputArgs,
 }
 
-/// Bodies and pads are recorded every this many steps; tracking and forces every step.
-const SNAPSHOT_EVERY: usize = 10;
+/// Bodies and pads are recorded every this many steps (50 Hz, a display rate); tracking and forces every step.
+const SNAPSHOT_EVERY: usize = 20;
 
 pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let (stop, on_default) = (a.stop.then_some(true), a.start_on_default_slip.then_some(true));

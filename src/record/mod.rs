@@ -7,9 +7,15 @@
 //! - `world/pads/<pad>`: the pad sphere, coloured from green (unloaded) to red
 //!   (compressed to half its radius); `world/grf/<pad>`: the pad's ground
 //!   reaction force as an arrow at its centre of pressure (1 mm per N);
-//! - `pads/<pad>/<quantity>`: time series of every telemetry quantity;
+//! - `pads/<quantity>/<pad>`: time series of every telemetry quantity, grouped by
+//!   quantity so that a plot of one quantity takes a subtree;
 //! - `slip/...`: reduced-model gaits ([`reduced`]); `euler/...`: phase portraits ([`portrait`]).
+//!
+//! `world` carries the engine's axes (`ViewCoordinates`, z up); each command's recording
+//! opens on its own default layout ([`layout`]). Scalars are buffered and sent in
+//! columns; bodies are logged at a display rate by the callers.
 
+pub mod layout;
 pub mod portrait;
 pub mod reduced;
 pub mod stepping;
@@ -39,6 +45,8 @@ pub enum Sink {
 pub enum RecordError {
     #[error("rerun: {0}")]
     Rerun(#[from] rerun::RecordingStreamError),
+    #[error("rerun: {0}")]
+    Serialize(#[from] rerun::SerializationError),
     #[error("no Rerun viewer at {url}: {reason} (start one with `rerun`, or record to a file with --rrd)")]
     NoViewer { url: String, reason: String },
     #[error("rerun: the recording was not delivered within {seconds} s: {reason}")]
@@ -70,6 +78,45 @@ fn probe_viewer(url: &str) -> Result<(), RecordError> {
 #[derive(Clone)]
 pub struct Recorder {
     pub stream: RecordingStream,
+    /// Scalars are sent in columns (one chunk per series per [`SERIES_BATCH`] samples):
+    /// a chunk per sample costs the run several times its simulation.
+    series: std::sync::Arc<std::sync::Mutex<Series>>,
+}
+
+/// Samples a series holds before it is sent as one chunk.
+const SERIES_BATCH: usize = 2000;
+
+/// The current time, and each scalar series' samples not yet sent.
+struct Series {
+    stream: RecordingStream,
+    time: f64,
+    pending: std::collections::BTreeMap<String, (Vec<f64>, Vec<f64>)>,
+    /// Bodies whose shapes are logged (once, static: they move with the body's transform).
+    shaped: std::collections::BTreeSet<String>,
+}
+
+impl Series {
+    fn send(&mut self, path: &str) -> Result<(), RecordError> {
+        let Some((times, values)) = self.pending.get_mut(path) else { return Ok(()) };
+        if times.is_empty() {
+            return Ok(());
+        }
+        let time = rerun::TimeColumn::new_duration_secs(TIMELINE, std::mem::take(times));
+        let columns = rerun::Scalars::new(std::mem::take(values)).columns_of_unit_batches()?;
+        Ok(self.stream.send_columns(path, [time], columns)?)
+    }
+
+    fn send_all(&mut self) -> Result<(), RecordError> {
+        let paths: Vec<String> = self.pending.keys().cloned().collect();
+        paths.iter().try_for_each(|p| self.send(p))
+    }
+}
+
+impl Drop for Series {
+    fn drop(&mut self) {
+        // A recorder dropped without `finish` still writes what it buffered.
+        let _ = self.send_all();
+    }
 }
 
 /// A sagittal-plane point `[x, y]` (y up) in the 3D z-up frame.
@@ -107,7 +154,10 @@ pub(crate) fn log_skeleton_lines(
 
 impl Recorder {
     pub fn new(app: &'static str, sink: &Sink) -> Result<Recorder, RecordError> {
-        let builder = RecordingStreamBuilder::new(app);
+        let mut builder = RecordingStreamBuilder::new(app);
+        if let Some(blueprint) = layout::blueprint(app) {
+            builder = builder.with_default_blueprint(blueprint);
+        }
         let stream = match sink {
             Sink::File(path) => builder.save(path)?,
             Sink::Viewer(url) => {
@@ -117,12 +167,20 @@ impl Recorder {
             }
         };
         stream.set_log_time_enabled(false);
-        Ok(Recorder { stream })
+        // The engine's axes: z up, x forward, y left.
+        stream.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+        let series = Series { stream: stream.clone(), time: 0.0, pending: Default::default(), shaped: Default::default() };
+        Ok(Recorder { stream, series: std::sync::Arc::new(std::sync::Mutex::new(series)) })
+    }
+
+    fn series(&self) -> std::sync::MutexGuard<'_, Series> {
+        self.series.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// Delivers what is still buffered, within [`VIEWER_TIMEOUT`] for a viewer that stopped
     /// answering, and closes the recording (a file gets its footer once the last clone drops).
     pub fn finish(self) -> Result<(), RecordError> {
+        self.series().send_all()?;
         let result = self.stream.flush_with_timeout(VIEWER_TIMEOUT);
         if let Err(e) = result {
             // Whatever is left goes nowhere: dropping must not wait for the viewer.
@@ -138,11 +196,21 @@ impl Recorder {
 
     pub fn set_time(&self, seconds: f64) {
         self.stream.set_duration_secs(TIMELINE, seconds);
+        self.series().time = seconds;
     }
 
-    /// One scalar sample on the `sim_time` timeline (time set by the caller).
+    /// One scalar sample on the `sim_time` timeline at the time last set, buffered and
+    /// sent with its series' next column.
     pub fn scalar(&self, path: &str, value: f64) -> Result<(), RecordError> {
-        Ok(self.stream.log(path, &rerun::Scalars::single(value))?)
+        let mut series = self.series();
+        let time = series.time;
+        let full = {
+            let (times, values) = series.pending.entry(path.to_string()).or_default();
+            times.push(time);
+            values.push(value);
+            times.len() >= SERIES_BATCH
+        };
+        if full { series.send(path) } else { Ok(()) }
     }
 
     /// Bodies, pads, GRF arrows and pad telemetry of one snapshot.
@@ -159,13 +227,16 @@ impl Recorder {
                     rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32]),
                 ),
             )?;
+            if !self.series().shaped.insert(path.clone()) {
+                continue;
+            }
             for (i, shape) in body.shapes.iter().enumerate() {
                 let shape_path = format!("{path}/shape_{i}");
                 match shape {
                     DrawShape::Sphere { center, radius } => self
                         .stream
-                        .log(shape_path.as_str(), &rerun::Ellipsoids3D::from_centers_and_radii([v3(center)], [*radius as f32]))?,
-                    DrawShape::Box { center, half_extents } => self.stream.log(
+                        .log_static(shape_path.as_str(), &rerun::Ellipsoids3D::from_centers_and_radii([v3(center)], [*radius as f32]))?,
+                    DrawShape::Box { center, half_extents } => self.stream.log_static(
                         shape_path.as_str(),
                         &rerun::Boxes3D::from_centers_and_half_sizes(
                             [v3(center)],
@@ -191,7 +262,7 @@ impl Recorder {
                     .with_origins([v3(&f.cop)]),
             )?;
             for (quantity, value) in pad_series(f) {
-                self.scalar(&format!("pads/{name}/{quantity}"), value)?;
+                self.scalar(&format!("pads/{quantity}/{name}"), value)?;
             }
         }
         Ok(())

@@ -30,10 +30,10 @@ pub fn log_gait(rec: &Recorder, samples: &[GaitSample]) -> Result<(), RecordErro
             } else {
                 s.log(format!("slip/grf/{name}"), &rerun::Clear::flat())?;
             }
-            rec.scalar(&format!("slip/{name}/grf_vertical_n"), x.grf[leg][1])?;
-            rec.scalar(&format!("slip/{name}/grf_horizontal_n"), x.grf[leg][0])?;
+            rec.scalar(&format!("slip/grf/{name}_vertical_n"), x.grf[leg][1])?;
+            rec.scalar(&format!("slip/grf/{name}_horizontal_n"), x.grf[leg][0])?;
             for (j, joint) in ["hip", "knee", "ankle"].iter().enumerate() {
-                rec.scalar(&format!("slip/{name}/{joint}_torque_nm"), x.torques[leg][j])?;
+                rec.scalar(&format!("slip/torque/{name}_{joint}_nm"), x.torques[leg][j])?;
             }
         }
         rec.scalar("slip/torso_rad", x.torso)?;
