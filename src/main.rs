@@ -6,6 +6,8 @@ mod cli;
 fn main() -> std::process::ExitCode {
     use clap::Parser;
     let args = cli::Cli::parse();
+    #[cfg(feature = "rerun")]
+    cli::interrupt::install();
     match cli::run(args) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         // A reader that stopped reading (`| head`) is not an error of ours.

@@ -146,3 +146,38 @@ fn walks_and_pushes_repeat_bit_for_bit() {
         assert_eq!(a, b, "{args:?} differs between two runs");
     }
 }
+
+/// SIGTERM during a recorded walk: the process exits 130, and the recording up to then is
+/// in place and whole (Rerun's chunk store reads it; `rerun rrd verify` passes).
+#[cfg(all(feature = "rerun", unix))]
+#[test]
+fn an_interrupted_recording_is_closed_and_kept() {
+    let dir = scratch("interrupt");
+    let file = dir.join("walk.rrd");
+    let mut child = gaitlab()
+        .args(["walk", "--steps", "200", "--json", "--rrd"])
+        .arg(&file)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough to be walking and recording.
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    assert!(child.try_wait().unwrap().is_none(), "the walk ended before the signal");
+    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted") && err.contains("walk.rrd"), "{err}");
+    let mut f = std::fs::File::open(&file).unwrap_or_else(|e| panic!("no recording after the interrupt: {e}; {err}"));
+    let stores = rerun::ChunkStore::from_rrd_reader(&rerun::ChunkStoreConfig::COMPACTION_DISABLED, &mut f).unwrap();
+    assert!(stores.values().any(|s| s.iter_physical_chunks().any(|c| c.entity_path().to_string().starts_with("/walk/grf"))));
+    match Command::new("rerun").args(["rrd", "verify"]).arg(&file).output() {
+        Ok(out) => assert!(out.status.success(), "rerun rrd verify: {}", String::from_utf8_lossy(&out.stderr)),
+        Err(e) if std::env::var_os("GAITLAB_REQUIRE_RERUN_CLI").is_some() => panic!("rerun CLI required but not runnable: {e}"),
+        Err(_) => eprintln!("note: `rerun` CLI not installed; skipped `rerun rrd verify`"),
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,6 +3,8 @@
 mod balance;
 mod contact;
 mod finite;
+#[cfg(feature = "rerun")]
+pub mod interrupt;
 mod model;
 mod output;
 mod reduced;

@@ -28,6 +28,16 @@ pub type Recorder = ();
 pub struct Recording {
     pub recorder: Recorder,
     file: Option<Staged>,
+    /// Its registration with the interrupt handler.
+    #[cfg(feature = "rerun")]
+    watched: u64,
+}
+
+#[cfg(feature = "rerun")]
+impl Drop for Recording {
+    fn drop(&mut self) {
+        super::interrupt::unwatch(self.watched);
+    }
 }
 
 impl std::ops::Deref for Recording {
@@ -39,10 +49,13 @@ impl std::ops::Deref for Recording {
 
 impl Recording {
     /// Closes the recording and gives its file its name.
-    pub fn finish(self) -> anyhow::Result<()> {
+    pub fn finish(mut self) -> anyhow::Result<()> {
         #[cfg(feature = "rerun")]
-        self.recorder.finish()?;
-        if let Some(file) = self.file {
+        {
+            super::interrupt::unwatch(self.watched);
+            self.recorder.clone().finish()?;
+        }
+        if let Some(file) = self.file.take() {
             file.commit()?;
         }
         Ok(())
@@ -63,7 +76,9 @@ impl OutputArgs {
                 (None, Some(addr)) => Sink::Viewer(Some(addr.clone())),
                 (None, None) => return Ok(None),
             };
-            Ok(Some(Recording { recorder: gaitlab::record::Recorder::new(app, &sink)?, file }))
+            let recorder = gaitlab::record::Recorder::new(app, &sink)?;
+            let watched = super::interrupt::watch(&recorder, file.as_ref().map(|f| (f.path().to_path_buf(), f.target().to_path_buf())));
+            Ok(Some(Recording { recorder, file, watched }))
         }
         #[cfg(not(feature = "rerun"))]
         {

@@ -190,6 +190,16 @@ impl Recorder {
         Ok(())
     }
 
+    /// Closes the recording from any thread while other clones live (an interrupt): the
+    /// buffered series sent, everything flushed, and the sink swapped for a buffer, which
+    /// drops the file sink and so writes the file's footer. Later logs go nowhere.
+    pub fn close_now(&self) -> Result<(), RecordError> {
+        self.series().send_all()?;
+        let flushed = self.stream.flush_with_timeout(VIEWER_TIMEOUT);
+        self.stream.set_sink(Box::new(rerun::sink::BufferedSink::new()));
+        flushed.map_err(|e| RecordError::Flush { seconds: VIEWER_TIMEOUT.as_secs(), reason: e.to_string() })
+    }
+
     pub fn to_file(app: &'static str, path: &Path) -> Result<Recorder, RecordError> {
         Recorder::new(app, &Sink::File(path.to_path_buf()))
     }
