@@ -36,7 +36,8 @@ pub enum Controller {
     /// Quiet standing on the stance controller; it never steps.
     Stand,
     /// Standing that steps to recover from pushes (Sec. 7.4): at most `steps_per_push`
-    /// steps after each push.
+    /// steps after each push (before the first, the stepper's own budget). The spawn
+    /// `Transform` places it by its translation; its heading is the engine's +x.
     PushRecovery { steps_per_push: usize },
     /// The planar torso-tracking walker (Ch. 5.5) on its own sagittal plane, placed in the
     /// scene by the character's `Transform`. Its model is `options.urdf`.
