@@ -28,6 +28,22 @@ fn read(path: &std::path::Path) -> (BTreeSet<String>, bool, bool) {
     (entities, blueprint, axes)
 }
 
+/// The distinct colours of the skeleton's line strips.
+fn skeleton_colours(path: &std::path::Path) -> BTreeSet<u32> {
+    let mut file = std::fs::File::open(path).unwrap();
+    let stores = rerun::ChunkStore::from_rrd_reader(&rerun::ChunkStoreConfig::COMPACTION_DISABLED, &mut file).unwrap();
+    let component = rerun::LineStrips3D::descriptor_colors().component;
+    let mut out = BTreeSet::new();
+    for store in stores.values() {
+        for chunk in store.iter_physical_chunks().filter(|c| c.entity_path().to_string() == "/world/skeleton") {
+            for colours in chunk.iter_component::<rerun::components::Color>(component) {
+                out.extend(colours.iter().map(|c| c.0.0));
+            }
+        }
+    }
+    out
+}
+
 #[test]
 fn every_recording_opens_on_its_layout_with_its_series() {
     let dir = std::env::temp_dir().join(format!("gaitlab-layout-{}", std::process::id()));
@@ -71,6 +87,9 @@ fn every_recording_opens_on_its_layout_with_its_series() {
         if name == "walk" {
             // The body geometry is there, once per body (static).
             assert!(entities.iter().any(|x| x.starts_with("/world/bodies/") && x.contains("/shape_")), "{entities:?}");
+            // The stick figure's legs differ in colour: left, right and the trunk.
+            let colours = skeleton_colours(&file);
+            assert!(colours.len() >= 3, "skeleton colours {colours:?}");
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();

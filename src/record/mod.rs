@@ -138,18 +138,33 @@ pub(crate) fn log_skeleton_lines(
     pose: impl Fn(usize) -> Option<nalgebra::Isometry3<f64>>,
 ) -> Result<(), RecordError> {
     let origin = |x: &nalgebra::Isometry3<f64>| v3(&x.translation.vector.into());
-    let mut segments = Vec::new();
+    let (mut segments, mut colours) = (Vec::new(), Vec::new());
     for (i, b) in model.bodies.iter().enumerate() {
         let Some(me) = pose(i) else { continue };
+        let colour = side_colour(&b.name);
         if let Some(parent) = b.parent.and_then(&pose) {
             segments.push(vec![origin(&parent), origin(&me)]);
+            colours.push(colour);
         }
         if !model.bodies.iter().any(|c| c.parent == Some(i)) {
             segments.push(vec![origin(&me), v3(&(me * b.inertia.com))]);
+            colours.push(colour);
         }
     }
     rec.set_time(time);
-    Ok(rec.stream.log("world/skeleton", &rerun::LineStrips3D::new(segments).with_radii([0.012]))?)
+    Ok(rec.stream.log("world/skeleton", &rerun::LineStrips3D::new(segments).with_radii([0.012]).with_colors(colours))?)
+}
+
+/// Left limbs blue, right limbs orange, the rest grey: by the URDF's `_l`/`_r` naming.
+fn side_colour(body: &str) -> rerun::Color {
+    let name = body.to_ascii_lowercase();
+    if name.ends_with("_l") || name.starts_with("l_") || name.contains("_l_") || name.contains("left") {
+        rerun::Color::from_rgb(50, 110, 230)
+    } else if name.ends_with("_r") || name.starts_with("r_") || name.contains("_r_") || name.contains("right") {
+        rerun::Color::from_rgb(240, 130, 30)
+    } else {
+        rerun::Color::from_rgb(150, 150, 150)
+    }
 }
 
 impl Recorder {
