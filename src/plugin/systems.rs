@@ -13,7 +13,7 @@ use super::character::*;
 use super::{GaitClock, GaitStep, GaitWorld, PadTelemetry};
 use crate::dynamics::Dynamics;
 use crate::model::StartPose;
-use crate::sim::{SimError, dim2, dim3};
+use crate::sim::{dim2, dim3};
 use crate::stepping::{Humanoid, Stepper, standing_joints};
 
 /// Builds every new [`Character`] in the engine, with its link entities.
@@ -287,6 +287,18 @@ fn push_body(world: &mut dim3::World, robot: usize, impulse: &Vector3<f64>) -> R
     Ok(())
 }
 
+/// One joint drive on a world, planar or spatial (the same calls on either).
+macro_rules! drive {
+    ($world:expr, $index:expr, $drive:expr) => {
+        match *$drive {
+            JointDrive::Torque(tau) => $world.apply_joint_torque_at($index, tau).map(|_| ()),
+            JointDrive::Target { position, velocity, stiffness, damping } => {
+                $world.drive_joint($index, position, velocity, stiffness, damping, f64::MAX)
+            }
+        }
+    };
+}
+
 /// Every character's [`JointDrives`], after its controller.
 pub(super) fn apply_joint_drives(
     mut commands: Commands,
@@ -302,31 +314,13 @@ pub(super) fn apply_joint_drives(
                 break;
             };
             let done = match &mut *engine {
-                CharacterEngine::Planar { world, .. } => drive_joint(world, index, drive),
-                _ => drive_3d(&mut gait.world, index, drive),
+                CharacterEngine::Planar { world, .. } => drive!(world, index, drive),
+                _ => drive!(gait.world, index, drive),
             };
             if let Err(e) = done {
                 stop(&mut commands, &mut stopped, entity, format!("JointDrives '{name}': {e}"));
                 break;
             }
-        }
-    }
-}
-
-fn drive_3d(world: &mut dim3::World, index: usize, drive: &JointDrive) -> Result<(), SimError> {
-    match *drive {
-        JointDrive::Torque(tau) => world.apply_joint_torque_at(index, tau).map(|_| ()),
-        JointDrive::Target { position, velocity, stiffness, damping } => {
-            world.drive_joint(index, position, velocity, stiffness, damping, f64::MAX)
-        }
-    }
-}
-
-fn drive_joint(world: &mut dim2::World, index: usize, drive: &JointDrive) -> Result<(), SimError> {
-    match *drive {
-        JointDrive::Torque(tau) => world.apply_joint_torque_at(index, tau).map(|_| ()),
-        JointDrive::Target { position, velocity, stiffness, damping } => {
-            world.drive_joint(index, position, velocity, stiffness, damping, f64::MAX)
         }
     }
 }
