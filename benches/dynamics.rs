@@ -28,6 +28,7 @@ fn chain(n: usize) -> Model {
                 },
                 shapes: vec![],
                 pads: vec![],
+                visuals: vec![],
                 merged_frames: vec![],
             }
         })

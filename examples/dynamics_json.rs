@@ -40,6 +40,7 @@ fn body(
         inertia: SpatialInertia { mass, com: Point3::from(com), inertia_com: inertia },
         shapes: vec![],
         pads: vec![],
+        visuals: vec![],
         merged_frames: vec![],
     }
 }

@@ -26,8 +26,8 @@ const PUSH_EVERY: f64 = 3.0;
 const PUSHES: usize = 4;
 const IMPULSE_NS: f64 = 20.0;
 const TURN_DEG: f64 = 135.0;
-/// Bodies and pads are recorded every this many engine steps (the telemetry every step).
-const SNAPSHOT_EVERY: u64 = 10;
+/// Bodies and pads are recorded every this many engine steps (50 Hz; the telemetry every step).
+const SNAPSHOT_EVERY: u64 = 20;
 
 fn main() -> AppExit {
     let args: Vec<String> = std::env::args().collect();

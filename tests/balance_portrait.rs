@@ -94,7 +94,27 @@ fn portrait_png_and_summary() {
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!((width, height), (400, 160));
+    // Each 200 × 160 panel gets margins for its ticks and labels; a title above, a legend below.
+    assert!(width > 400 && height > 160 + 60, "{width} × {height}");
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let ink = |x0: u32, x1: u32, y0: u32, y1: u32| {
+        (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let i = (y * width + x) as usize * channels;
+                buf[i] < 80 && buf[i + 1] < 80 && buf[i + 2] < 80
+            })
+            .count()
+    };
+    // Text is drawn: the title band, the first panel's left margin (tick labels, the α̇ label)
+    // and the band under the panels (tick labels, the α label, the legend) hold black strokes.
+    assert!(ink(0, width, 0, 30) > 100, "no title");
+    assert!(ink(0, 60, 60, 220) > 100, "no α̇ ticks or label");
+    assert!(ink(0, width, height - 60, height) > 200, "no legend");
     assert_eq!(s.panels.len(), 2);
     assert_eq!(s.grids.len(), 2);
     for (panel, g) in s.panels.iter().zip(&s.grids) {

@@ -140,6 +140,7 @@ fn meshes_resolve_through_search_paths_and_missing_ones_are_skipped() {
         <collision><geometry><mesh filename="tet.obj"/></geometry></collision>
         <collision><geometry><mesh filename="package://mypkg/meshes/absent.dae"/></geometry></collision>
         <visual><geometry><mesh filename="package://nowhere/v.stl"/></geometry></visual>
+        <visual><geometry><mesh filename="tet.obj"/></geometry></visual>
       </link></robot>"#;
     let opts = LoadOptions { mesh_search_paths: vec![dir.clone()], base_dir: Some(dir.clone()), ..LoadOptions::default() };
     let m = load_str(text, &opts).unwrap();
@@ -151,8 +152,12 @@ fn meshes_resolve_through_search_paths_and_missing_ones_are_skipped() {
         let max = vertices.iter().map(|v| v.x.max(v.y).max(v.z)).fold(0.0, f64::max);
         assert!((max - scale).abs() < 1e-6, "{max}");
     }
-    assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
+    // The visual mesh that exists is drawn; the missing one is one summary warning.
+    assert_eq!(m.bodies[0].visuals.len(), 1);
+    assert!(matches!(&m.bodies[0].visuals[0].geometry, Geometry::Mesh { triangles, .. } if triangles.len() == 4));
+    assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
     assert!(m.warnings[0].contains("absent.dae") && m.warnings[0].contains("skipped"));
+    assert!(m.warnings[1].contains("v.stl") && m.warnings[1].contains("not drawn"), "{}", m.warnings[1]);
     std::fs::remove_dir_all(&dir).ok();
 }
 

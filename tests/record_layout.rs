@@ -84,9 +84,28 @@ fn every_recording_opens_on_its_layout_with_its_series() {
         for p in shown {
             assert!(entities.iter().any(|x| x == p || x.starts_with(&format!("{p}/"))), "{name}: the layout shows {p}, which is empty");
         }
+        if let Some(urdf) = match name {
+            "walk" => Some("sagittal11.urdf"),
+            "push" | "stand" => Some("humanoid3d.urdf"),
+            _ => None,
+        } {
+            // The model's own look: every body's URDF visuals, under the body that moves them.
+            let model = gaitlab::model::load_file(format!("{}/urdf/{urdf}", env!("CARGO_MANIFEST_DIR")), &Default::default()).unwrap();
+            for b in model.bodies.iter().filter(|b| !b.visuals.is_empty()) {
+                for i in 0..b.visuals.len() {
+                    let path = format!("/world/bodies/{}/visual/{i}", b.name);
+                    assert!(entities.contains(&path), "{name}: no {path}; entities: {entities:?}");
+                }
+            }
+            // Each pad is drawn once, by its own entry: never again as a body's collision shape.
+            for b in &model.bodies {
+                for p in &b.pads {
+                    assert!(entities.contains(&format!("/world/pads/{}", p.name)), "{name}: pad {} not drawn", p.name);
+                }
+            }
+            assert!(!entities.iter().any(|x| x.starts_with("/world/bodies/") && x.contains("/shape_")), "{name}: {entities:?}");
+        }
         if name == "walk" {
-            // The body geometry is there, once per body (static).
-            assert!(entities.iter().any(|x| x.starts_with("/world/bodies/") && x.contains("/shape_")), "{entities:?}");
             // The stick figure's legs differ in colour: left, right and the trunk.
             let colours = skeleton_colours(&file);
             assert!(colours.len() >= 3, "skeleton colours {colours:?}");

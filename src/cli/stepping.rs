@@ -56,8 +56,9 @@ pub struct StandArgs {
     pub output: OutputArgs,
 }
 
-/// Bodies and pads are recorded every this many steps; the balance telemetry every step.
-const SNAPSHOT_EVERY: usize = 10;
+/// Bodies and pads are recorded every this many steps (50 Hz at 1 ms, a display rate, as
+/// the walk's); the balance telemetry every step.
+const SNAPSHOT_EVERY: usize = 20;
 
 /// A per-step observer that records to Rerun (if asked) and keeps the first error.
 fn recorder_observer<'a>(

@@ -34,6 +34,8 @@ pub struct Body {
     pub inertia: SpatialInertia,
     /// Collision geometry, in this body's frame.
     pub shapes: Vec<Shape>,
+    /// Visual geometry (URDF `<visual>`), in this body's frame: drawn, never collided.
+    pub visuals: Vec<Shape>,
     /// Volumetric foot pads, in this body's frame.
     pub pads: Vec<PadSpec>,
     /// Frames of links merged into this body by fixed joints, in this body's frame.
@@ -140,7 +142,7 @@ pub struct Mimic {
     pub offset: f64,
 }
 
-/// Collision geometry in a body frame.
+/// Collision or visual geometry in a body frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
     pub name: Option<String>,

@@ -116,8 +116,9 @@ pub struct CharacterLink {
     pub name: String,
 }
 
-/// A body's collision geometry from its URDF, in the body's engine frame (place it with
-/// [`super::axes::shape_transform`]): what a renderer draws.
+/// A body's geometry from its URDF (its `<visual>`s, else its `<collision>`s), in the
+/// body's engine frame (place it with [`super::axes::shape_transform`]): what a renderer
+/// draws ([`super::render`] does, with the `render` feature).
 #[derive(Component, Debug, Clone, PartialEq)]
 pub struct LinkShapes(pub Vec<Shape>);
 

@@ -18,7 +18,8 @@
 //! Characters are entities ([`character`]): an entity with a [`Character`] (a model and a
 //! [`Controller`]) and a `Transform` is spawned into the engine at the next frame; it
 //! gets one child entity per body with a [`CharacterLink`] and [`LinkShapes`] (the URDF's
-//! geometry as plain data, for any renderer), and its own `Transform` follows the root
+//! geometry as plain data, for any renderer; with the `render` feature, `render` draws
+//! it and the telemetry), and its own `Transform` follows the root
 //! body. 3D characters share one engine world, [`GaitWorld`] (they touch each other);
 //! the planar walker keeps its own plane. Axes: engine z-up is converted to Bevy y-up at
 //! this edge, both ways ([`axes`]).
@@ -28,6 +29,8 @@
 
 pub mod axes;
 pub mod character;
+#[cfg(feature = "render")]
+pub mod render;
 mod systems;
 
 pub use axes::{from_bevy, to_bevy, vec_from_bevy, vec_to_bevy};

@@ -90,7 +90,9 @@ type Seed = (String, Vec<crate::model::Shape>, Isometry3<f64>);
 
 /// The bodies of `model` in robot `robot` of a world, placed by `placement`.
 fn seeds<W: BodyPoses>(model: &crate::model::Model, world: &W, robot: usize, placement: &Isometry3<f64>) -> Result<Vec<Seed>, String> {
-    model.bodies.iter().enumerate().map(|(i, b)| Ok((b.name.clone(), b.shapes.clone(), placement * world.pose(robot, i)?))).collect()
+    // What a renderer draws: the URDF's visual geometry, else its collision geometry.
+    let look = |b: &crate::model::Body| if b.visuals.is_empty() { b.shapes.clone() } else { b.visuals.clone() };
+    model.bodies.iter().enumerate().map(|(i, b)| Ok((b.name.clone(), look(b), placement * world.pose(robot, i)?))).collect()
 }
 
 /// A world's body poses, planar or spatial.

@@ -3,7 +3,8 @@
 //! simulated time); wall-clock log time is off so files are deterministic.
 //!
 //! Entity layout:
-//! - `world/bodies/<body>`: a `Transform3D` per body, its collision shapes below it;
+//! - `world/bodies/<body>`: a `Transform3D` per body, its collision shapes below it and
+//!   its URDF visual geometry under `visual/` ([`visuals`]);
 //! - `world/pads/<pad>`: the pad sphere, coloured from green (unloaded) to red
 //!   (compressed to half its radius); `world/grf/<pad>`: the pad's ground
 //!   reaction force as an arrow at its centre of pressure (1 mm per N);
@@ -19,6 +20,7 @@ pub mod layout;
 pub mod portrait;
 pub mod reduced;
 pub mod stepping;
+pub mod visuals;
 pub mod walk;
 
 use std::path::Path;
@@ -137,6 +139,7 @@ pub(crate) fn log_skeleton_lines(
     model: &crate::model::Model,
     pose: impl Fn(usize) -> Option<nalgebra::Isometry3<f64>>,
 ) -> Result<(), RecordError> {
+    visuals::log_visuals(rec, model)?;
     let origin = |x: &nalgebra::Isometry3<f64>| v3(&x.translation.vector.into());
     let (mut segments, mut colours) = (Vec::new(), Vec::new());
     for (i, b) in model.bodies.iter().enumerate() {
@@ -156,7 +159,7 @@ pub(crate) fn log_skeleton_lines(
 }
 
 /// Left limbs blue, right limbs orange, the rest grey: by the URDF's `_l`/`_r` naming.
-fn side_colour(body: &str) -> rerun::Color {
+pub(crate) fn side_colour(body: &str) -> rerun::Color {
     let name = body.to_ascii_lowercase();
     if name.ends_with("_l") || name.starts_with("l_") || name.contains("_l_") || name.contains("left") {
         rerun::Color::from_rgb(50, 110, 230)

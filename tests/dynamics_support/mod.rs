@@ -58,6 +58,7 @@ pub fn body(s: BodySpec) -> Body {
         inertia: SpatialInertia { mass: s.mass, com: Point3::new(s.com[0], s.com[1], s.com[2]), inertia_com: s.inertia },
         shapes: vec![],
         pads: vec![],
+        visuals: vec![],
         merged_frames: vec![],
     }
 }

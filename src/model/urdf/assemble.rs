@@ -172,6 +172,7 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
 
     // Bodies.
     let mut bodies: Vec<Body> = Vec::new();
+    let mut skipped_visuals: Vec<String> = Vec::new();
     let mut parts: Vec<Vec<SpatialInertia>> = Vec::new();
     let mut body_of = vec![usize::MAX; n];
     let mut in_body = vec![Isometry3::identity(); n]; // link frame in its body frame
@@ -223,6 +224,7 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
                 joint,
                 inertia: SpatialInertia::ZERO,
                 shapes: Vec::new(),
+                visuals: Vec::new(),
                 pads: Vec::new(),
                 merged_frames: Vec::new(),
             });
@@ -240,7 +242,7 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
             p.center = t * pad.center;
             bodies[b].pads.push(p);
         }
-        for col in &link.collisions {
+        for (col, visual) in link.collisions.iter().map(|c| (c, false)).chain(link.visuals.iter().map(|v| (v, true))) {
             let geometry = match &col.geometry {
                 RawGeometry::Box(s) => Geometry::Box { half_extents: s / 2.0 },
                 RawGeometry::Sphere(r) => Geometry::Sphere { radius: *r },
@@ -248,14 +250,24 @@ pub(super) fn assemble(cx: &Cx<'_>, raw: RawRobot, opts: &LoadOptions, mut warni
                 RawGeometry::Capsule(r, len) => Geometry::Capsule { radius: *r, length: *len },
                 RawGeometry::Mesh(fname, scale) => match load_mesh(fname, scale, opts) {
                     Ok(g) => g,
+                    // Missing visual meshes are common (packages shipped without them) and
+                    // change no dynamics: one summary warning, below.
+                    Err(why) if visual => {
+                        skipped_visuals.push(format!("'{fname}' ({why})"));
+                        continue;
+                    }
                     Err(why) => {
                         warnings.push(format!("link '{}': collision mesh '{fname}' skipped: {why}", link.name));
                         continue;
                     }
                 },
             };
-            bodies[b].shapes.push(Shape { name: col.name.clone(), pose: t * col.origin, geometry });
+            let shape = Shape { name: col.name.clone(), pose: t * col.origin, geometry };
+            if visual { bodies[b].visuals.push(shape) } else { bodies[b].shapes.push(shape) }
         }
+    }
+    if let Some(first) = skipped_visuals.first() {
+        warnings.push(format!("{} visual mesh(es) not drawn; the first: {first}", skipped_visuals.len()));
     }
     for (b, p) in parts.iter().enumerate() {
         bodies[b].inertia = mass::combine(p);

@@ -10,17 +10,19 @@
 //!
 //! # What is read
 //! `<link>`: `<inertial>` (origin xyz + rpy; the tensor is rotated into the link frame),
-//! `<collision>` (box, sphere, cylinder, capsule, mesh), pads (see [`pads`](super::pads)).
-//! `<joint>`: revolute, continuous, prismatic, fixed, floating, planar, spherical
-//! (non-standard); origin, axis, `<limit>`, `<dynamics>`, `<mimic>`, `<gaitlab:spring k>`
-//! (a parallel spring, rest at 0). Drake `<frame>`s become named frames. `<visual>` and
-//! `<material>` are skipped; other elements are ignored with one warning per tag name.
+//! `<collision>` (box, sphere, cylinder, capsule, mesh), pads (see [`pads`](super::pads)),
+//! `<visual>` geometry (drawn only: a broken visual is a warning and is left out, missing
+//! visual meshes are one summary warning). `<joint>`: revolute, continuous, prismatic,
+//! fixed, floating, planar, spherical (non-standard); origin, axis, `<limit>`,
+//! `<dynamics>`, `<mimic>`, `<gaitlab:spring k>` (a parallel spring, rest at 0). Drake
+//! `<frame>`s become named frames. `<material>` is skipped; other elements are ignored
+//! with one warning per tag name.
 //!
 //! # Tree rules
 //! * A link named `world` (declared or not) is the world; its one child is the root. A
 //!   root with no parent gets [`JointKind::Floating`] with an identity origin.
 //! * Fixed joints are merged exactly (mass, COM, inertia by the parallel-axis theorem;
-//!   collisions, pads and frames move into the parent body).
+//!   collisions, visuals, pads and frames move into the parent body).
 //! * Massless links that carry massive descendants become zero-mass bodies. A massless
 //!   link on a moving joint with no massive descendant (a finger, a sensor frame) has no
 //!   dynamics of its own: it is welded to its parent with a warning, or refused

@@ -14,6 +14,8 @@ pub(super) struct RawLink {
     pub name: String,
     pub inertial: Option<RawInertial>,
     pub collisions: Vec<RawCollision>,
+    /// `<visual>` geometry: drawn only, never collided with.
+    pub visuals: Vec<RawCollision>,
     pub pads: Vec<PadSpec>,
     pub frames: Vec<(String, Isometry3<f64>)>,
 }
@@ -178,7 +180,7 @@ impl Cx<'_> {
                 continue;
             }
             match e.tag_name().name() {
-                "link" => links.push(self.read_link(e, &mut ignored)?),
+                "link" => links.push(self.read_link(e, &mut ignored, warnings)?),
                 "joint" => joints.push(self.read_joint(e, warnings)?),
                 "frame" => {
                     let el = "frame";
@@ -203,10 +205,17 @@ impl Cx<'_> {
         Ok(RawRobot { name, links, joints })
     }
 
-    fn read_link(&self, e: El<'_>, ignored: &mut BTreeMap<String, usize>) -> Result<RawLink, ModelError> {
+    fn read_link(&self, e: El<'_>, ignored: &mut BTreeMap<String, usize>, warnings: &mut Vec<String>) -> Result<RawLink, ModelError> {
         let name = self.req_attr(e, "link", "name")?.to_string();
         let el = format!("link '{name}'");
-        let mut link = RawLink { name: name.clone(), inertial: None, collisions: Vec::new(), pads: Vec::new(), frames: Vec::new() };
+        let mut link = RawLink {
+            name: name.clone(),
+            inertial: None,
+            collisions: Vec::new(),
+            visuals: Vec::new(),
+            pads: Vec::new(),
+            frames: Vec::new(),
+        };
         let mut pad_elems = Vec::new();
         for c in elements(e) {
             if is_gaitlab(c) && c.tag_name().name() == "pad" {
@@ -240,27 +249,35 @@ impl Cx<'_> {
                     }
                     link.inertial = Some(RawInertial { origin, mass, values });
                 }
-                "collision" => {
-                    let cname = c.attribute("name").map(str::to_string);
-                    let cel = match &cname {
-                        Some(n) => format!("{el} > collision '{n}'"),
-                        None => format!("{el} > collision"),
-                    };
-                    let origin = self.origin(c, &cel)?;
-                    let g = self.child(c, "geometry").ok_or_else(|| ModelError::MissingElement {
-                        file: self.file.into(),
-                        element: cel.clone(),
-                        child: "geometry".into(),
-                    })?;
-                    let geometry = self.read_geometry(g, &format!("{cel} > geometry"))?;
-                    link.collisions.push(RawCollision { name: cname, origin, geometry });
-                }
-                "visual" | "self_collision_checking" => {}
+                "collision" => link.collisions.push(self.read_shape(c, &el, "collision")?),
+                // A broken visual changes no dynamics: the model loads without it.
+                "visual" => match self.read_shape(c, &el, "visual") {
+                    Ok(v) => link.visuals.push(v),
+                    Err(e) => warnings.push(format!("{e}; visual skipped")),
+                },
+                "self_collision_checking" => {}
                 other => *ignored.entry(format!("link/{other}")).or_default() += 1,
             }
         }
         self.read_pads(&mut link, &pad_elems, &el)?;
         Ok(link)
+    }
+
+    /// A `<collision>` or `<visual>`: name, origin and geometry.
+    fn read_shape(&self, c: El<'_>, link_el: &str, tag: &str) -> Result<RawCollision, ModelError> {
+        let name = c.attribute("name").map(str::to_string);
+        let el = match &name {
+            Some(n) => format!("{link_el} > {tag} '{n}'"),
+            None => format!("{link_el} > {tag}"),
+        };
+        let origin = self.origin(c, &el)?;
+        let g = self.child(c, "geometry").ok_or_else(|| ModelError::MissingElement {
+            file: self.file.into(),
+            element: el.clone(),
+            child: "geometry".into(),
+        })?;
+        let geometry = self.read_geometry(g, &format!("{el} > geometry"))?;
+        Ok(RawCollision { name, origin, geometry })
     }
 
     fn read_geometry(&self, g: El<'_>, el: &str) -> Result<RawGeometry, ModelError> {

@@ -585,9 +585,11 @@ impl World {
             .filter_map(|(h, name)| {
                 let rb = self.physics.bodies.get(*h)?;
                 let pose = lift::pose(rb.position());
+                // Pads are drawn by their own entries (`pad_centers`, coloured by load): not twice.
                 let shapes = rb
                     .colliders()
                     .iter()
+                    .filter(|ch| !self.pads.iter().any(|p| p.collider == **ch))
                     .filter_map(|ch| {
                         let c = &self.physics.colliders[*ch];
                         let local = pose.inverse() * lift::pose(c.position());

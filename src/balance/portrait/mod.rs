@@ -3,8 +3,8 @@
 //! Each cell centre is simulated with [`super::euler::simulate`] and classified; the analytic
 //! region boundaries (Eqs. 7.21, 7.27/7.33, 7.32) and the 3DFPE line (states whose 3DFPE lies
 //! exactly on the current contact point) are computed as curves. [`draw_png`] writes them with
-//! `plotters`; no text can be rendered (no font backend), so the picture follows this
-//! **colour legend**:
+//! `plotters`: a title, a panel per `θ̇` with its axes, ticks and labels, and a legend, in a
+//! stroke font of our own (`font`), so no font file is needed. The **colours**:
 //!
 //! * cells: white = [`CellClass::Stable`] (proved by energy), light grey (200) =
 //!   [`CellClass::NotFallen`] (still upright at `t_max`), dark grey (90) =
@@ -12,11 +12,16 @@
 //!   [`CellClass::Undecided`] (integrator gave up or ended beyond the top);
 //! * blue = region 1 boundary (7.21, both signs of `α̇`); green = region 2 / region 3 upper
 //!   bound (7.27 = 7.33); magenta = region 3 lower bound (7.32); orange vertical =
-//!   `α = atan(a/c)`; black dots = 3DFPE line; thin light-blue lines = grid every 0.1 rad in
-//!   `α` and every 0.5 rad/s in `α̇`, with the `α̇ = 0` line drawn darker;
+//!   `α = atan(a/c)`; black dots = 3DFPE line; thin light-blue lines = grid at the ticks,
+//!   with the `α̇ = 0` line drawn darker;
 //! * panels left to right in the order of the grids given (for [`euler_portrait`]: the
 //!   `theta_dots` in order, Fig. 7.5 uses `θ̇ = 0` then `θ̇ = 5`). `α` runs left to right,
 //!   `α̇` bottom to top.
+
+mod font;
+mod png;
+
+pub use png::draw_png;
 
 use std::path::Path;
 
@@ -304,67 +309,6 @@ pub fn class_rgb(c: CellClass) -> [u8; 3] {
         CellClass::LiftOff => [220, 30, 30],
         CellClass::Undecided => [240, 220, 40],
     }
-}
-
-fn class_colour(c: CellClass) -> plotters::style::RGBColor {
-    let [r, g, b] = class_rgb(c);
-    plotters::style::RGBColor(r, g, b)
-}
-
-/// Writes the grids side by side as a PNG (legend in the module doc).
-pub fn draw_png(grids: &[PhaseGrid], path: &Path, panel_px: (u32, u32)) -> Result<()> {
-    use plotters::prelude::*;
-    let pstr = path.display().to_string();
-    let err = |e: &dyn std::fmt::Display| BalanceError::Plot { path: pstr.clone(), message: e.to_string() };
-    if grids.is_empty() {
-        return Err(BalanceError::Empty { name: "phase grids".into() });
-    }
-    if panel_px.0 < 50 || panel_px.1 < 50 {
-        return Err(BalanceError::Invalid(format!("panel size must be >= 50x50 px, got {panel_px:?}")));
-    }
-    let root = BitMapBackend::new(path, (panel_px.0 * grids.len() as u32, panel_px.1)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let panels = root.split_evenly((1, grids.len()));
-    for (area, g) in panels.iter().zip(grids) {
-        let (a0, a1) = g.spec.alpha_range;
-        let (d0, d1) = g.spec.alpha_dot_range;
-        let mut chart = ChartBuilder::on(area).margin(14).build_cartesian_2d(a0..a1, d0..d1).map_err(|e| err(&e))?;
-        let da = (a1 - a0) / g.spec.n_alpha as f64;
-        let dd = (d1 - d0) / g.spec.n_alpha_dot as f64;
-        chart
-            .draw_series(g.cells.iter().map(|c| {
-                Rectangle::new(
-                    [(c.alpha - 0.5 * da, c.alpha_dot - 0.5 * dd), (c.alpha + 0.5 * da, c.alpha_dot + 0.5 * dd)],
-                    class_colour(c.class).filled(),
-                )
-            }))
-            .map_err(|e| err(&e))?;
-        let grid_col = RGBColor(170, 200, 235);
-        let mut k = (a0 / 0.1).ceil() as i64;
-        while (k as f64) * 0.1 <= a1 + 1e-12 {
-            let x = k as f64 * 0.1;
-            chart.draw_series(LineSeries::new(vec![(x, d0), (x, d1)], &grid_col)).map_err(|e| err(&e))?;
-            k += 1;
-        }
-        let mut k = (d0 / 0.5).ceil() as i64;
-        while (k as f64) * 0.5 <= d1 + 1e-12 {
-            let y = k as f64 * 0.5;
-            let col = if k == 0 { RGBColor(60, 90, 160) } else { grid_col };
-            chart.draw_series(LineSeries::new(vec![(a0, y), (a1, y)], &col)).map_err(|e| err(&e))?;
-            k += 1;
-        }
-        let colours = [RGBColor(20, 60, 230), RGBColor(20, 160, 40), RGBColor(200, 0, 200), RGBColor(255, 140, 0)];
-        for (curve, col) in g.curves.iter().zip(colours) {
-            let pts: Vec<(f64, f64)> = curve.points.iter().map(|p| (p[0], p[1].clamp(d0, d1))).filter(|p| p.0 >= a0 && p.0 <= a1).collect();
-            chart.draw_series(LineSeries::new(pts, ShapeStyle::from(&col).stroke_width(2))).map_err(|e| err(&e))?;
-        }
-        chart
-            .draw_series(g.fpe_line.iter().filter(|p| p[1] >= d0 && p[1] <= d1).map(|p| Circle::new((p[0], p[1]), 2, BLACK.filled())))
-            .map_err(|e| err(&e))?;
-        chart.draw_series(std::iter::once(Rectangle::new([(a0, d0), (a1, d1)], BLACK.stroke_width(1)))).map_err(|e| err(&e))?;
-    }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
 }
 
 /// Options of `gaitlab euler-pendulum --portrait`.
