@@ -131,7 +131,7 @@ fn main() -> AppExit {
     .insert_resource(Selected(args.humanoids.min(2).saturating_sub(1)))
     .insert_resource(Run { started: Instant::now(), frames: 0, warm: None, shot_at: None })
     .add_systems(Startup, setup)
-    .add_systems(Update, (select_and_push, toggle_gizmos, quit_on_escape, report_failures))
+    .add_systems(Update, (select_and_push, click_to_push, toggle_gizmos, quit_on_escape, report_failures))
     .add_systems(PostUpdate, (follow_camera, scripted_run).chain().after(bevy::transform::TransformSystems::Propagate));
     if args.frames.is_some() {
         // Every frame is 1/60 s of game time, however long it takes to render.
@@ -190,12 +190,8 @@ fn push(pushes: &mut MessageWriter<Push>, character: Entity, engine_direction: V
 
 fn select_and_push(
     keys: Res<ButtonInput<KeyCode>>,
-    mouse: Res<ButtonInput<MouseButton>>,
     humanoids: Option<Res<Humanoids>>,
     mut selected: ResMut<Selected>,
-    telemetry: Query<&CharacterTelemetry>,
-    window: Query<&Window, With<PrimaryWindow>>,
-    camera: Query<(&Camera, &GlobalTransform)>,
     mut pushes: MessageWriter<Push>,
 ) {
     let Some(humanoids) = humanoids else { return };
@@ -223,6 +219,19 @@ fn select_and_push(
             push(&mut pushes, who, direction);
         }
     }
+}
+
+/// A left click on a humanoid selects it and pushes it away from the camera.
+fn click_to_push(
+    mouse: Res<ButtonInput<MouseButton>>,
+    humanoids: Option<Res<Humanoids>>,
+    mut selected: ResMut<Selected>,
+    telemetry: Query<&CharacterTelemetry>,
+    window: Query<&Window, With<PrimaryWindow>>,
+    camera: Query<(&Camera, &GlobalTransform)>,
+    mut pushes: MessageWriter<Push>,
+) {
+    let Some(humanoids) = humanoids else { return };
     if !mouse.just_pressed(MouseButton::Left) {
         return;
     }

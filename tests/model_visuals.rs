@@ -31,6 +31,9 @@ fn key(g: &Geometry) -> (&'static str, Vec<f64>) {
     }
 }
 
+/// A visual's kind and sizes, and its world pose at zero joint coordinates.
+type Placed = ((&'static str, Vec<f64>), Isometry3<f64>);
+
 /// Every visual's world pose at zero joint coordinates, by both readers, matched one to one.
 fn visuals_match(path: &str) {
     let robot = urdf_rs::read_file(path).unwrap();
@@ -44,7 +47,7 @@ fn visuals_match(path: &str) {
             }
         }
     }
-    let mut expected: Vec<((&str, Vec<f64>), Isometry3<f64>)> = Vec::new();
+    let mut expected: Vec<Placed> = Vec::new();
     for l in &robot.links {
         for v in &l.visual {
             expected.push((key_urdf_rs(&v.geometry), link_world[&l.name] * pose(&v.origin)));
@@ -59,7 +62,7 @@ fn visuals_match(path: &str) {
         body_world.push(parent * b.joint.origin);
     }
     // The root's base pose is the root link frame (identity here).
-    let mut got: Vec<((&str, Vec<f64>), Isometry3<f64>)> = Vec::new();
+    let mut got: Vec<Placed> = Vec::new();
     for (i, b) in model.bodies.iter().enumerate() {
         for v in &b.visuals {
             got.push((key(&v.geometry), body_world[i] * v.pose));
@@ -122,4 +125,26 @@ fn a_broken_visual_is_a_warning_that_names_it() {
     assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
     assert!(m.warnings[0].contains("link 'a' > visual 'shell'") && m.warnings[0].contains("-0.1"), "{}", m.warnings[0]);
     assert!(m.warnings[1].contains("link 'a' > visual") && m.warnings[1].contains("visual skipped"), "{}", m.warnings[1]);
+}
+
+#[test]
+fn sides_are_read_from_the_usual_names() {
+    for (name, side) in [
+        ("thigh_l", BodySide::Left),
+        ("l_knee_link", BodySide::Left),
+        ("shank_l_lower", BodySide::Left),
+        ("LeftFoot", BodySide::Left),
+        ("foot_r", BodySide::Right),
+        ("R_HIP", BodySide::Right),
+        ("right_ankle", BodySide::Right),
+        ("pelvis", BodySide::Centre),
+        ("torso", BodySide::Centre),
+        ("hat", BodySide::Centre),
+    ] {
+        assert_eq!(body_side(name), side, "{name}");
+    }
+    // Every leg body of the shipped humanoid has a side, and the two legs mirror each other.
+    let m = load_file(format!("{}/urdf/humanoid3d.urdf", env!("CARGO_MANIFEST_DIR")), &LoadOptions::default()).unwrap();
+    let count = |s| m.bodies.iter().filter(|b| body_side(&b.name) == s).count();
+    assert!(count(BodySide::Left) >= 3 && count(BodySide::Left) == count(BodySide::Right));
 }

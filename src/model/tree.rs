@@ -220,3 +220,26 @@ impl Model {
         self.bodies.iter().map(|b| b.inertia.mass).sum()
     }
 }
+
+/// Which side of the body a link is on, by the usual URDF naming (`thigh_l`, `l_knee`,
+/// `shank_r_lower`, `left_foot`): what drawings colour the two sides by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodySide {
+    Left,
+    Right,
+    Centre,
+}
+
+pub fn body_side(name: &str) -> BodySide {
+    let n = name.to_ascii_lowercase();
+    let named = |s: char, word: &str| {
+        n.ends_with(&format!("_{s}")) || n.starts_with(&format!("{s}_")) || n.contains(&format!("_{s}_")) || n.contains(word)
+    };
+    if named('l', "left") {
+        BodySide::Left
+    } else if named('r', "right") {
+        BodySide::Right
+    } else {
+        BodySide::Centre
+    }
+}

@@ -55,17 +55,12 @@ impl Plugin for GaitRenderPlugin {
 
 /// Left limbs lighter, right limbs darker than the character's colour; the rest as it is.
 pub fn side_shade(colour: Color, body: &str) -> Color {
-    let name = body.to_ascii_lowercase();
-    let left = name.ends_with("_l") || name.starts_with("l_") || name.contains("_l_") || name.contains("left");
-    let right = name.ends_with("_r") || name.starts_with("r_") || name.contains("_r_") || name.contains("right");
     let c = colour.to_srgba();
     let mix = |t: f32, to: f32| Color::srgb(c.red + (to - c.red) * t, c.green + (to - c.green) * t, c.blue + (to - c.blue) * t);
-    if left {
-        mix(0.45, 1.0)
-    } else if right {
-        mix(0.45, 0.0)
-    } else {
-        colour
+    match crate::model::body_side(body) {
+        crate::model::BodySide::Left => mix(0.45, 1.0),
+        crate::model::BodySide::Right => mix(0.45, 0.0),
+        crate::model::BodySide::Centre => colour,
     }
 }
 

@@ -160,13 +160,10 @@ pub(crate) fn log_skeleton_lines(
 
 /// Left limbs blue, right limbs orange, the rest grey: by the URDF's `_l`/`_r` naming.
 pub(crate) fn side_colour(body: &str) -> rerun::Color {
-    let name = body.to_ascii_lowercase();
-    if name.ends_with("_l") || name.starts_with("l_") || name.contains("_l_") || name.contains("left") {
-        rerun::Color::from_rgb(50, 110, 230)
-    } else if name.ends_with("_r") || name.starts_with("r_") || name.contains("_r_") || name.contains("right") {
-        rerun::Color::from_rgb(240, 130, 30)
-    } else {
-        rerun::Color::from_rgb(150, 150, 150)
+    match crate::model::body_side(body) {
+        crate::model::BodySide::Left => rerun::Color::from_rgb(50, 110, 230),
+        crate::model::BodySide::Right => rerun::Color::from_rgb(240, 130, 30),
+        crate::model::BodySide::Centre => rerun::Color::from_rgb(150, 150, 150),
     }
 }
 
