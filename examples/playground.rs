@@ -11,7 +11,8 @@
 //!
 //! Keys: `1`–`9` select a humanoid (the camera follows it); arrows push it (20 N s:
 //! `↑` toward the camera, `↓` away, `←`/`→` sideways); a left click on a humanoid selects it
-//! and pushes it away from the camera; `G` toggles the gizmos; `Esc` quits.
+//! and pushes it away from the camera; `G` toggles the gizmos; `Esc` quits. Pushes and each
+//! humanoid's phase changes ("swing left", "standing", …) are logged.
 //!
 //! `--frames N` runs N frames at 1/60 s of game time each and quits, printing a JSON
 //! report (frames, wall and simulated seconds, real-time factor, engine time dropped);
@@ -131,7 +132,7 @@ fn main() -> AppExit {
     .insert_resource(Selected(args.humanoids.min(2).saturating_sub(1)))
     .insert_resource(Run { started: Instant::now(), frames: 0, warm: None, shot_at: None })
     .add_systems(Startup, setup)
-    .add_systems(Update, (select_and_push, click_to_push, toggle_gizmos, quit_on_escape, report_failures))
+    .add_systems(Update, (select_and_push, click_to_push, toggle_gizmos, quit_on_escape, report_phases, report_failures))
     .add_systems(PostUpdate, (follow_camera, scripted_run).chain().after(bevy::transform::TransformSystems::Propagate));
     if args.frames.is_some() {
         // Every frame is 1/60 s of game time, however long it takes to render.
@@ -171,7 +172,7 @@ fn setup(mut commands: Commands, args: Res<Args>, mut meshes: ResMut<Assets<Mesh
         let character = match Character::humanoid3d(Controller::PushRecovery { steps_per_push: 3 }) {
             Ok(c) => c,
             Err(e) => {
-                error!("playground: humanoid3d does not load: {e}");
+                error!("humanoid3d does not load: {e}");
                 return;
             }
         };
@@ -185,6 +186,7 @@ fn setup(mut commands: Commands, args: Res<Args>, mut meshes: ResMut<Assets<Mesh
 
 fn push(pushes: &mut MessageWriter<Push>, character: Entity, engine_direction: Vec3) {
     let d = nalgebra::Vector3::new(engine_direction.x as f64, engine_direction.y as f64, 0.0);
+    info!("{PUSH_NS} N s on {character} toward engine ({:+.2}, {:+.2})", d.x, d.y);
     pushes.write(Push { character, impulse: vec_to_bevy(&d) * PUSH_NS });
 }
 
@@ -269,9 +271,22 @@ fn quit_on_escape(keys: Res<ButtonInput<KeyCode>>, mut exit: MessageWriter<AppEx
     }
 }
 
+/// What each humanoid's controller is doing, when it changes ("standing", "swing left", …).
+fn report_phases(
+    humanoids: Query<(Entity, &CharacterTelemetry), Changed<CharacterTelemetry>>,
+    mut last: Local<std::collections::HashMap<Entity, String>>,
+) {
+    for (e, t) in &humanoids {
+        if !t.phase.is_empty() && last.get(&e) != Some(&t.phase) {
+            info!("{e} {} at t = {:.2} s", t.phase, t.time);
+            last.insert(e, t.phase.clone());
+        }
+    }
+}
+
 fn report_failures(failed: Query<(Entity, &CharacterError), Added<CharacterError>>) {
     for (e, why) in &failed {
-        warn!("playground: humanoid {e} stopped: {}", why.message);
+        warn!("humanoid {e} stopped: {}", why.message);
     }
 }
 
@@ -383,7 +398,7 @@ fn scripted_run(
                 .map_err(|e| e.to_string())
                 .and_then(|j| std::fs::write(path, j).map_err(|e| e.to_string()));
             if let Err(e) = written {
-                error!("playground: cannot write {}: {e}", path.display());
+                error!("cannot write {}: {e}", path.display());
                 exit.write(AppExit::error());
             }
         }
