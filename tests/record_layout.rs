@@ -15,6 +15,8 @@ fn read(path: &std::path::Path) -> (BTreeSet<String>, bool, bool) {
     for (id, store) in &stores {
         if id.kind() == rerun::StoreKind::Blueprint {
             blueprint |= store.iter_physical_chunks().next().is_some();
+            // Blueprint entities go in with a mark, so the body view's eye can be looked for.
+            entities.extend(store.iter_physical_chunks().map(|c| format!("blueprint:{}", c.entity_path())));
             continue;
         }
         for chunk in store.iter_physical_chunks() {
@@ -105,6 +107,9 @@ fn every_recording_opens_on_its_layout_with_its_series() {
             }
             assert!(!entities.iter().any(|x| x.starts_with("/world/bodies/") && x.contains("/shape_")), "{name}: {entities:?}");
         }
+        // The body view opens on an eye that frames the whole body (the walk, push and stand).
+        let eye = entities.iter().any(|x| x.starts_with("blueprint:/view/") && x.ends_with("/EyeControls3D"));
+        assert_eq!(eye, matches!(name, "walk" | "push" | "stand"), "{name}: eye controls {eye}");
         if name == "walk" {
             // The stick figure's legs differ in colour: left, right and the trunk.
             let colours = skeleton_colours(&file);

@@ -5,6 +5,9 @@
 //! internals).
 
 use rerun::blueprint::{Blueprint, ContainerLike, Horizontal, Spatial2DView, Spatial3DView, TextLogView, TimeSeriesView, Vertical};
+use rerun::external::re_log_types::LogMsg;
+use rerun::log::{Chunk, RowId};
+use rerun::{RecordingStream, RecordingStreamBuilder, TimePoint, Timeline};
 
 /// The main view of a layout.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,34 +23,56 @@ pub enum Main {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
     pub main: Main,
+    /// Where a 3D main view's eye starts (engine axes) and the body it follows.
+    pub eye: Option<Eye>,
     pub plots: Vec<(&'static str, Vec<&'static str>)>,
     pub logs: Vec<(&'static str, &'static str)>,
 }
 
+/// A 3D view's eye: its position and target (m, engine axes, z up), so that the whole body
+/// opens in view (Rerun's own default frames the scene's bounding box, here the legs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eye {
+    pub position: [f32; 3],
+    pub look_target: [f32; 3],
+}
+
+/// Beside the sagittal walker's plane, looking across it at its first metres (x forward).
+const WALK_EYE: Eye = Eye { position: [1.0, -4.8, 1.2], look_target: [1.0, 0.0, 0.8] };
+/// In front of the standing humanoid and to its right, a little above its hips.
+const STAND_EYE: Eye = Eye { position: [3.0, -2.6, 1.5], look_target: [0.0, 0.0, 0.85] };
+
 /// The layout of `app`'s recording (`"gaitlab walk"`, …); `None` for one that has none.
 pub fn layout(app: &str) -> Option<Layout> {
     let body = Main::Space("body", "/world");
-    let l = |main, plots, logs| Some(Layout { main, plots, logs });
+    let l = |main, plots, logs| Some(Layout { main, eye: None, plots, logs });
+    let with_eye = |layout: Option<Layout>, eye| layout.map(|l| Layout { eye: Some(eye), ..l });
     match app.strip_prefix("gaitlab ").unwrap_or(app) {
-        "walk" => l(
-            body,
-            vec![
-                ("ground force per foot (N)", vec!["/walk/grf"]),
-                ("joint torques (N m)", vec!["/walk/torque"]),
-                ("HAT COM and its reference (m)", vec!["/walk/com", "/walk/com_ref"]),
-                ("tracking error (m, rad)", vec!["/walk/error"]),
-            ],
-            vec![],
+        "walk" => with_eye(
+            l(
+                body,
+                vec![
+                    ("ground force per foot (N)", vec!["/walk/grf"]),
+                    ("joint torques (N m)", vec!["/walk/torque"]),
+                    ("HAT COM and its reference (m)", vec!["/walk/com", "/walk/com_ref"]),
+                    ("tracking error (m, rad)", vec!["/walk/error"]),
+                ],
+                vec![],
+            ),
+            WALK_EYE,
         ),
-        command @ ("push" | "stand") => l(
-            body,
-            vec![
-                ("capture point and 3DFPE outside the support (m)", vec!["/balance/capture_distance_m", "/balance/fpe_distance_m"]),
-                ("instability (Sec. 8.2) and COM speed (m/s)", vec!["/balance/instability", "/balance/com_speed_mps"]),
-                ("pad normal forces (N)", vec!["/pads/normal_force_n"]),
-            ],
-            // Standing takes no steps.
-            if command == "push" { vec![("step decisions", "/balance/decisions")] } else { vec![] },
+        command @ ("push" | "stand") => with_eye(
+            l(
+                body,
+                vec![
+                    ("capture point and 3DFPE outside the support (m)", vec!["/balance/capture_distance_m", "/balance/fpe_distance_m"]),
+                    ("instability (Sec. 8.2) and COM speed (m/s)", vec!["/balance/instability", "/balance/com_speed_mps"]),
+                    ("pad normal forces (N)", vec!["/pads/normal_force_n"]),
+                ],
+                // Standing takes no steps.
+                if command == "push" { vec![("step decisions", "/balance/decisions")] } else { vec![] },
+            ),
+            STAND_EYE,
         ),
         "slip" => l(
             Main::Space("reduced model", "/slip"),
@@ -87,6 +112,52 @@ pub fn blueprint(app: &str) -> Option<Blueprint> {
     let root: ContainerLike =
         if side.is_empty() { main } else { Horizontal::new([main, Vertical::new(side).into()]).with_column_shares([0.55, 0.45]).into() };
     Some(Blueprint::new(root).with_auto_views(false).with_auto_layout(false))
+}
+
+/// Sends `app`'s blueprint to `stream` as the application's default, its 3D view's eye set
+/// to the layout's [`Eye`]. Rerun's Rust blueprint API sets no eye (`EyeControls3D` is a
+/// view property only its Python API writes), so the blueprint's messages are taken from
+/// an in-memory stream and get one more chunk, at the view's property path.
+pub fn send_blueprint(stream: &RecordingStream, app: &'static str) -> Result<(), super::RecordError> {
+    let (Some(layout), Some(blueprint)) = (layout(app), blueprint(app)) else { return Ok(()) };
+    let (memory, storage) = RecordingStreamBuilder::new(app).memory()?;
+    blueprint.send(&memory, rerun::blueprint::BlueprintActivation { make_active: false, make_default: true })?;
+    let failed = |e: &dyn std::fmt::Display| super::RecordError::Blueprint(e.to_string());
+    memory.flush_blocking().map_err(|e| failed(&e))?;
+    let mut messages = Vec::new();
+    let mut activation = None;
+    for m in storage.take() {
+        match m {
+            LogMsg::BlueprintActivationCommand(c) => activation = Some(c),
+            m if m.store_id().kind() == rerun::StoreKind::Blueprint => messages.push(m),
+            _ => {} // the memory stream's own recording
+        }
+    }
+    let Some(activation) = activation else { return Ok(()) };
+    if let (Some(eye), Some(view)) = (layout.eye, view_of_class(&messages, "3D")) {
+        let controls = rerun::external::re_sdk_types::blueprint::archetypes::EyeControls3D::new()
+            .with_position(eye.position)
+            .with_look_target(eye.look_target)
+            .with_eye_up([0.0, 0.0, 1.0]);
+        let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
+        let chunk =
+            Chunk::builder(format!("{view}/EyeControls3D")).with_archetype(RowId::new(), at, &controls).build().map_err(|e| failed(&e))?;
+        messages.push(LogMsg::ArrowMsg(activation.blueprint_id.clone(), chunk.to_arrow_msg().map_err(|e| failed(&e))?));
+    }
+    stream.send_blueprint(messages, activation);
+    Ok(())
+}
+
+/// The blueprint path of the (first) view of `class` ("3D", "2D", …) among a blueprint's messages.
+fn view_of_class(messages: &[LogMsg], class: &str) -> Option<String> {
+    let component = rerun::external::re_sdk_types::blueprint::archetypes::ViewBlueprint::descriptor_class_identifier().component;
+    messages.iter().find_map(|m| {
+        let LogMsg::ArrowMsg(_, arrow) = m else { return None };
+        let chunk = Chunk::from_arrow_msg(arrow).ok()?;
+        let found =
+            chunk.iter_component::<rerun::blueprint::components::ViewClass>(component).any(|v| v.iter().any(|c| c.0.as_str() == class));
+        found.then(|| chunk.entity_path().to_string())
+    })
 }
 
 #[cfg(test)]

@@ -51,6 +51,8 @@ pub enum RecordError {
     Serialize(#[from] rerun::SerializationError),
     #[error("no Rerun viewer at {url}: {reason} (start one with `rerun`, or record to a file with --rrd)")]
     NoViewer { url: String, reason: String },
+    #[error("rerun: the recording's blueprint could not be built: {0}")]
+    Blueprint(String),
     #[error("rerun: the recording was not delivered within {seconds} s: {reason}")]
     Flush { seconds: u64, reason: String },
 }
@@ -169,10 +171,7 @@ pub(crate) fn side_colour(body: &str) -> rerun::Color {
 
 impl Recorder {
     pub fn new(app: &'static str, sink: &Sink) -> Result<Recorder, RecordError> {
-        let mut builder = RecordingStreamBuilder::new(app);
-        if let Some(blueprint) = layout::blueprint(app) {
-            builder = builder.with_default_blueprint(blueprint);
-        }
+        let builder = RecordingStreamBuilder::new(app);
         let stream = match sink {
             Sink::File(path) => builder.save(path)?,
             Sink::Viewer(url) => {
@@ -181,6 +180,7 @@ impl Recorder {
                 builder.connect_grpc_opts(url)?
             }
         };
+        layout::send_blueprint(&stream, app)?;
         stream.set_log_time_enabled(false);
         // The engine's axes: z up, x forward, y left.
         stream.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
