@@ -39,13 +39,20 @@ fn start_xvfb() -> Option<(Xvfb, String)> {
     Some((server, format!(":{display}")))
 }
 
-/// The example's binary, built beside this test by `cargo test --all-targets`.
+/// The example's binary, built beside this test: `cargo test --all-targets` leaves it as
+/// `examples/playground-<hash>`, `cargo build --example playground` as `examples/playground`;
+/// the newest of them.
 fn example() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().and_then(Path::parent).unwrap();
-    let path = dir.join("examples").join("playground");
-    assert!(path.is_file(), "{} is missing: build the examples too (cargo test --all-targets --features render)", path.display());
-    path
+    let dir = exe.parent().and_then(Path::parent).unwrap().join("examples");
+    let built = std::fs::read_dir(&dir).into_iter().flatten().flatten().map(|e| e.path()).filter(|p| {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        (name == "playground" || (name.starts_with("playground-") && !name.contains('.'))) && p.is_file()
+    });
+    let newest = built.max_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
+    newest.unwrap_or_else(|| {
+        panic!("no playground example in {}: build the examples too (cargo test --all-targets --features render)", dir.display())
+    })
 }
 
 fn hue_saturation([r, g, b]: [f32; 3]) -> (f32, f32) {
