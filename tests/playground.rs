@@ -4,7 +4,8 @@
 //! in its own colour, upright, with the sky above its head.
 //!
 //! Needs `Xvfb` on PATH (Debian's `xvfb`, with `mesa-vulkan-drivers`); without it the test
-//! says so and passes, unless `GAITLAB_REQUIRE_RENDER=1` (as in CI), where it fails.
+//! says so and passes, unless `GAITLAB_REQUIRE_RENDER=1` (as in CI), where it fails. The
+//! example must be built first: `cargo build --release --features render --example playground`.
 #![cfg(feature = "render")]
 
 use std::path::{Path, PathBuf};
@@ -39,20 +40,14 @@ fn start_xvfb() -> Option<(Xvfb, String)> {
     Some((server, format!(":{display}")))
 }
 
-/// The example's binary, built beside this test: `cargo test --all-targets` leaves it as
-/// `examples/playground-<hash>`, `cargo build --example playground` as `examples/playground`;
-/// the newest of them.
+/// The example's own binary (`cargo build --release --features render --example playground`
+/// leaves it beside this test's profile; `cargo test --all-targets` builds examples only as
+/// test harnesses, `playground-<hash>`, which cannot run it).
 fn example() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().and_then(Path::parent).unwrap().join("examples");
-    let built = std::fs::read_dir(&dir).into_iter().flatten().flatten().map(|e| e.path()).filter(|p| {
-        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        (name == "playground" || (name.starts_with("playground-") && !name.contains('.'))) && p.is_file()
-    });
-    let newest = built.max_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
-    newest.unwrap_or_else(|| {
-        panic!("no playground example in {}: build the examples too (cargo test --all-targets --features render)", dir.display())
-    })
+    let path = exe.parent().and_then(Path::parent).unwrap().join("examples").join("playground");
+    assert!(path.is_file(), "{} is missing: build it first (cargo build --release --features render --example playground)", path.display());
+    path
 }
 
 fn hue_saturation([r, g, b]: [f32; 3]) -> (f32, f32) {
