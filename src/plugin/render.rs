@@ -117,7 +117,8 @@ fn draw_telemetry(show: Res<ShowTelemetry>, characters: Query<&CharacterTelemetr
         return;
     }
     let ground = |p: Vec3| Vec3::new(p.x, 0.002, p.z);
-    for t in &characters {
+    // Before its first engine step a character has no telemetry to draw.
+    for t in characters.iter().filter(|t| t.time > 0.0) {
         for pad in &t.pads {
             gizmos.sphere(Isometry3d::from_translation(pad.point), 0.02, pad_colour(pad.depth));
             if pad.force.length() > 1.0 {

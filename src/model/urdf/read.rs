@@ -13,9 +13,9 @@ pub(super) type El<'a> = roxmltree::Node<'a, 'a>;
 pub(super) struct RawLink {
     pub name: String,
     pub inertial: Option<RawInertial>,
-    pub collisions: Vec<RawCollision>,
+    pub collisions: Vec<RawShape>,
     /// `<visual>` geometry: drawn only, never collided with.
-    pub visuals: Vec<RawCollision>,
+    pub visuals: Vec<RawShape>,
     pub pads: Vec<PadSpec>,
     pub frames: Vec<(String, Isometry3<f64>)>,
 }
@@ -27,8 +27,9 @@ pub(super) struct RawInertial {
     pub values: [f64; 6],
 }
 
+/// A `<collision>` or `<visual>` as written.
 #[derive(Clone, Debug)]
-pub(super) struct RawCollision {
+pub(super) struct RawShape {
     pub name: Option<String>,
     pub origin: Isometry3<f64>,
     pub geometry: RawGeometry,
@@ -264,7 +265,7 @@ impl Cx<'_> {
     }
 
     /// A `<collision>` or `<visual>`: name, origin and geometry.
-    fn read_shape(&self, c: El<'_>, link_el: &str, tag: &str) -> Result<RawCollision, ModelError> {
+    fn read_shape(&self, c: El<'_>, link_el: &str, tag: &str) -> Result<RawShape, ModelError> {
         let name = c.attribute("name").map(str::to_string);
         let el = match &name {
             Some(n) => format!("{link_el} > {tag} '{n}'"),
@@ -277,7 +278,7 @@ impl Cx<'_> {
             child: "geometry".into(),
         })?;
         let geometry = self.read_geometry(g, &format!("{el} > geometry"))?;
-        Ok(RawCollision { name, origin, geometry })
+        Ok(RawShape { name, origin, geometry })
     }
 
     fn read_geometry(&self, g: El<'_>, el: &str) -> Result<RawGeometry, ModelError> {
