@@ -128,8 +128,14 @@ pub(crate) fn sagittal(p: [f64; 2]) -> [f32; 3] {
     [p[0] as f32, 0.0, p[1] as f32]
 }
 
-fn v3(p: &nalgebra::Point3<f64>) -> [f32; 3] {
+pub(crate) fn v3(p: &nalgebra::Point3<f64>) -> [f32; 3] {
     [p.x as f32, p.y as f32, p.z as f32]
+}
+
+/// A rotation as Rerun's quaternion.
+pub(crate) fn quaternion(r: &nalgebra::UnitQuaternion<f64>) -> rerun::Quaternion {
+    let q = r.quaternion();
+    rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
 }
 
 /// A stick figure of `model` at `time` as `world/skeleton`: a line from each body's frame
@@ -243,14 +249,9 @@ impl Recorder {
         self.set_time(s.time);
         for body in &s.bodies {
             let path = format!("world/bodies/{}", body.name);
-            let q = body.pose.rotation.quaternion();
-            let t = body.pose.translation.vector;
             self.stream.log(
                 path.as_str(),
-                &rerun::Transform3D::from_translation_rotation(
-                    [t.x as f32, t.y as f32, t.z as f32],
-                    rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32]),
-                ),
+                &rerun::Transform3D::from_translation_rotation(v3(&body.pose.translation.vector.into()), quaternion(&body.pose.rotation)),
             )?;
             if !self.series().shaped.insert(path.clone()) {
                 continue;

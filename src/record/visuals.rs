@@ -4,9 +4,9 @@
 //! primitives, meshes a `Mesh3D`; left limbs are blue, right limbs orange, the rest grey
 //! (the stick figure's colours), so the trunk, head and limbs read at a glance.
 
-use super::{RecordError, Recorder, side_colour};
+use super::{RecordError, Recorder, quaternion, side_colour, v3 as point};
 use crate::model::{Geometry, Model, Shape};
-use nalgebra::{Isometry3, Point3};
+use nalgebra::Point3;
 
 /// Logs every body's visual geometry once per recording (later calls do nothing).
 pub fn log_visuals(rec: &Recorder, model: &Model) -> Result<(), RecordError> {
@@ -22,15 +22,6 @@ pub fn log_visuals(rec: &Recorder, model: &Model) -> Result<(), RecordError> {
     Ok(())
 }
 
-fn quaternion(pose: &Isometry3<f64>) -> rerun::Quaternion {
-    let q = pose.rotation.quaternion();
-    rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
-}
-
-fn point(p: &Point3<f64>) -> [f32; 3] {
-    [p.x as f32, p.y as f32, p.z as f32]
-}
-
 fn log_shape(rec: &Recorder, path: &str, shape: &Shape, colour: rerun::Color) -> Result<(), RecordError> {
     let pose = &shape.pose;
     let centre = point(&Point3::from(pose.translation.vector));
@@ -39,7 +30,7 @@ fn log_shape(rec: &Recorder, path: &str, shape: &Shape, colour: rerun::Color) ->
         Geometry::Box { half_extents: h } => s.log_static(
             path,
             &rerun::Boxes3D::from_centers_and_half_sizes([centre], [[h.x as f32, h.y as f32, h.z as f32]])
-                .with_quaternions([quaternion(pose)])
+                .with_quaternions([quaternion(&pose.rotation)])
                 .with_fill_mode(rerun::FillMode::Solid)
                 .with_colors([colour]),
         )?,
@@ -55,7 +46,7 @@ fn log_shape(rec: &Recorder, path: &str, shape: &Shape, colour: rerun::Color) ->
             path,
             &rerun::Cylinders3D::from_lengths_and_radii([*length as f32], [*radius as f32])
                 .with_centers([centre])
-                .with_quaternions([quaternion(pose)])
+                .with_quaternions([quaternion(&pose.rotation)])
                 .with_fill_mode(rerun::FillMode::Solid)
                 .with_colors([colour]),
         )?,
@@ -63,7 +54,7 @@ fn log_shape(rec: &Recorder, path: &str, shape: &Shape, colour: rerun::Color) ->
             path,
             &rerun::Capsules3D::from_lengths_and_radii([*length as f32], [*radius as f32])
                 .with_translations([point(&(pose * Point3::new(0.0, 0.0, -0.5 * length)))])
-                .with_quaternions([quaternion(pose)])
+                .with_quaternions([quaternion(&pose.rotation)])
                 .with_fill_mode(rerun::FillMode::Solid)
                 .with_colors([colour]),
         )?,
