@@ -142,6 +142,7 @@ fn running_flight_events_match_ballistic_closed_form() {
         legs: 1,
         placement: LegPlacement::FixedAttack { attack },
         contact_velocity: 0.0,
+        roll_radius: 0.0,
         ode: OdeOptions::default(),
     };
     let y0 = 1.05;
@@ -172,6 +173,7 @@ fn vertical_hopper_stance_matches_harmonic_closed_form() {
         legs: 1,
         placement: LegPlacement::FixedAttack { attack: std::f64::consts::FRAC_PI_2 },
         contact_velocity: 0.0,
+        roll_radius: 0.0,
         ode: OdeOptions::default(),
     };
     let h = 1.2;

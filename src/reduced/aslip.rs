@@ -57,6 +57,13 @@ impl AslipParams {
 
     pub fn validate(&self) -> Result<(), ReducedError> {
         self.slip.validate()?;
+        if self.slip.roll_radius != 0.0 {
+            // The hip-to-COM leg geometry below is a point foot's.
+            return Err(ReducedError::BadParameter {
+                name: "slip.roll_radius (the ASLIP's legs have point feet)".into(),
+                value: self.slip.roll_radius,
+            });
+        }
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ReducedError::BadParameter { name: name.into(), value: v }) }
         };

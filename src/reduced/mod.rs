@@ -8,6 +8,7 @@
 //! needs at any time t, read from the dense output (no re-integration).
 
 pub mod aslip;
+pub mod human_gait;
 pub mod laslip;
 pub mod limit_cycle;
 pub mod ode;

@@ -9,6 +9,13 @@
 //! State vector of the SLIP: `[x, y, vx, vy, c0, c1]`, where `c_i` is the
 //! ground contact x of leg i (it moves at the contact-point velocity while the
 //! leg is in stance and is meaningless in swing).
+//!
+//! A leg may end in a roller foot ([`SlipParams::roll_radius`], Whittington & Thelen
+//! 2009): an arc of radius `R` fixed to the leg, which rolls without slipping, so the
+//! centre of pressure travels forward as the leg turns (heel to toe). The spring runs
+//! from the mass to the arc's centre, rest length `r0 − R` (so a vertical leg at rest
+//! still holds the mass at `r0`); the massless leg passes the ground force from the
+//! contact point straight to the mass. `R = 0` is the point foot of Eqs. 5.1–5.7.
 
 use super::ode::{self, Crossing, Event, OdeOptions, Segment};
 use super::{GaitPhase, ReducedError, RefSample, Reference};
@@ -45,6 +52,10 @@ pub struct SlipParams {
     /// Forward velocity of a stance contact point (m/s); 0 for the classic SLIP.
     /// The translating contact point of Sec. 5.1 (matched to the mean COP velocity).
     pub contact_velocity: f64,
+    /// Radius of the roller foot (m); 0 for a point foot. Its contact point moves by
+    /// `R` per radian the leg turns, on top of `contact_velocity`.
+    #[serde(default)]
+    pub roll_radius: f64,
     pub ode: OdeOptions,
 }
 
@@ -61,6 +72,7 @@ impl SlipParams {
             legs: 2,
             placement: LegPlacement::RelativeToStance { phi: 0.6 },
             contact_velocity: 0.0,
+            roll_radius: 0.0,
             ode: OdeOptions::default(),
         }
     }
@@ -76,6 +88,7 @@ impl SlipParams {
             legs: 2,
             placement: LegPlacement::FixedAttack { attack: 69f64.to_radians() },
             contact_velocity: 0.0,
+            roll_radius: 0.0,
             ode: OdeOptions::default(),
         }
     }
@@ -95,6 +108,9 @@ impl SlipParams {
         if !self.contact_velocity.is_finite() {
             return Err(ReducedError::BadParameter { name: "contact_velocity".into(), value: self.contact_velocity });
         }
+        if !(self.roll_radius.is_finite() && self.roll_radius >= 0.0 && self.roll_radius < 0.9 * self.rest_length) {
+            return Err(ReducedError::BadParameter { name: "roll_radius (0 ≤ R < 0.9 r0)".into(), value: self.roll_radius });
+        }
         match self.placement {
             LegPlacement::RelativeToStance { phi } if !(phi.is_finite() && phi > 0.0 && phi < std::f64::consts::PI) => {
                 Err(ReducedError::BadParameter { name: "placement.phi".into(), value: phi })
@@ -106,21 +122,54 @@ impl SlipParams {
         }
     }
 
-    /// Leg angle α and length r of a stance leg with contact x `c`.
+    /// Leg angle α and length r of a stance point-foot leg with contact x `c`.
     #[inline]
     pub fn leg_geometry(x: f64, y: f64, c: f64) -> (f64, f64) {
         let (dx, dy) = (c - x, -y);
         (dy.atan2(dx), dx.hypot(dy))
     }
 
-    /// Force of one stance leg on the mass, Eqs. 5.3–5.5: `-p (cos α, sin α)`
-    /// with `p = -k (r - r0)`. Equal to that leg's ground reaction force.
+    /// Rest length of the spring, mass to the roller's centre (`r0 − R`).
+    #[inline]
+    pub fn spring_rest_length(&self) -> f64 {
+        self.rest_length - self.roll_radius
+    }
+
+    /// Angle α and spring length of a stance leg whose contact point is at `c`: the
+    /// vector from the mass to the roller's centre, which sits `R` above the contact
+    /// point (the point foot's [`SlipParams::leg_geometry`] for `R = 0`).
+    #[inline]
+    pub fn stance_leg(&self, x: f64, y: f64, c: f64) -> (f64, f64) {
+        let (dx, dy) = (c - x, self.roll_radius - y);
+        (dy.atan2(dx), dx.hypot(dy))
+    }
+
+    /// Force of one stance leg on the mass, equal to that leg's ground reaction force.
+    /// Point foot: Eqs. 5.3–5.5, `-p (cos α, sin α)` with `p = -k (r - r0)`. Roller foot:
+    /// the gradient of the spring energy `½ k (L − L0)²` with the contact point rolling,
+    /// `k (L0 − L) / (L + R cos ψ) · (mass − contact)` (ψ the leg's angle from vertical):
+    /// along the line from the contact point to the mass.
     #[inline]
     pub fn leg_force(&self, x: f64, y: f64, c: f64) -> [f64; 2] {
-        let (dx, dy) = (c - x, -y);
-        let r = dx.hypot(dy);
-        let s = self.stiffness * (r - self.rest_length) / r;
-        [s * dx, s * dy]
+        let r = self.roll_radius;
+        let (_, l) = self.stance_leg(x, y, c);
+        let cos_psi = (y - r) / l;
+        let s = self.stiffness * (self.spring_rest_length() - l) / (l + r * cos_psi);
+        [s * (x - c), s * y]
+    }
+
+    /// Rate of a stance contact point with contact x `c` for the mass state `s`
+    /// (`[x, y, vx, vy, ..]`): `contact_velocity + R ψ̇`, where rolling without slipping
+    /// gives `ψ̇ (L + R cos ψ) = cos ψ ẋ − sin ψ ẏ`.
+    #[inline]
+    pub fn contact_rate(&self, s: &[f64], c: f64) -> f64 {
+        let r = self.roll_radius;
+        if r == 0.0 {
+            return self.contact_velocity;
+        }
+        let (_, l) = self.stance_leg(s[0], s[1], c);
+        let (sin_psi, cos_psi) = ((s[0] - c) / l, (s[1] - r) / l);
+        self.contact_velocity + r * (cos_psi * s[2] - sin_psi * s[3]) / (l + r * cos_psi)
     }
 
     /// COM acceleration, Eqs. 5.6–5.7, for the legs in `contact`.
@@ -141,8 +190,8 @@ impl SlipParams {
         let mut e = 0.5 * self.mass * (y[2] * y[2] + y[3] * y[3]) + self.mass * self.gravity * y[1];
         for i in 0..2 {
             if contact[i] {
-                let (_, r) = Self::leg_geometry(y[0], y[1], y[4 + i]);
-                e += 0.5 * self.stiffness * (r - self.rest_length).powi(2);
+                let (_, l) = self.stance_leg(y[0], y[1], y[4 + i]);
+                e += 0.5 * self.stiffness * (l - self.spring_rest_length()).powi(2);
             }
         }
         e
@@ -372,6 +421,7 @@ pub fn simulate_augmented<A: Augment>(
     };
     let (mut n_mid, mut n_apex, mut n_td) = (0usize, 0usize, 0usize);
     let r0 = p.rest_length;
+    let (l0, roll) = (p.spring_rest_length(), p.roll_radius);
     for _phase_guard in 0..100_000 {
         if t >= t_limit {
             break;
@@ -383,8 +433,8 @@ pub fn simulate_augmented<A: Augment>(
             ds[1] = s[3];
             ds[2] = a[0];
             ds[3] = a[1];
-            ds[4] = if c[0] { p.contact_velocity } else { 0.0 };
-            ds[5] = if c[1] { p.contact_velocity } else { 0.0 };
+            ds[4] = if c[0] { p.contact_rate(s, s[4]) } else { 0.0 };
+            ds[5] = if c[1] { p.contact_rate(s, s[5]) } else { 0.0 };
             aug.rhs(&mode, c, tt, s, ds);
         };
         // Build this phase's events, remembering what each index means.
@@ -393,16 +443,17 @@ pub fn simulate_augmented<A: Augment>(
         let n_contact = c.iter().take(p.legs).filter(|b| **b).count();
         for i in 0..p.legs {
             if c[i] {
-                evs.push(Event::new(Crossing::Rising, move |_t, s: &[f64]| SlipParams::leg_geometry(s[0], s[1], s[4 + i]).1 - r0));
+                evs.push(Event::new(Crossing::Rising, move |_t, s: &[f64]| p.stance_leg(s[0], s[1], s[4 + i]).1 - l0));
                 kinds.push(SlipEvent::LiftOff(i));
             } else if n_contact < p.legs {
-                // Swing leg: touchdown when its foot height y + r0 sin(α_sw) reaches 0.
+                // Swing leg: touchdown when its foot's lowest point, y + L0 sin(α_sw) − R
+                // (y + r0 sin(α_sw) for a point foot), reaches 0.
                 let other = 1 - i;
                 let single = p.legs == 2 && c[other];
                 let fr = flight_ref;
                 evs.push(Event::new(Crossing::Rising, move |_t, s: &[f64]| {
-                    let ref_angle = if single { SlipParams::leg_geometry(s[0], s[1], s[4 + other]).0 } else { fr };
-                    -(s[1] + r0 * p.swing_angle(ref_angle).sin())
+                    let ref_angle = if single { p.stance_leg(s[0], s[1], s[4 + other]).0 } else { fr };
+                    -(s[1] + l0 * p.swing_angle(ref_angle).sin() - roll)
                 }));
                 kinds.push(SlipEvent::Touchdown(i));
             }
@@ -444,15 +495,14 @@ pub fn simulate_augmented<A: Augment>(
             SlipEvent::Touchdown(i) => {
                 // Foot placed where the held swing leg meets the ground.
                 let other = 1 - i;
-                let ref_angle =
-                    if p.legs == 2 && contact[other] { SlipParams::leg_geometry(y[0], y[1], y[4 + other]).0 } else { flight_ref };
-                y[4 + i] = y[0] + r0 * p.swing_angle(ref_angle).cos();
+                let ref_angle = if p.legs == 2 && contact[other] { p.stance_leg(y[0], y[1], y[4 + other]).0 } else { flight_ref };
+                y[4 + i] = y[0] + l0 * p.swing_angle(ref_angle).cos();
                 contact[i] = true;
                 leading = Some(i);
                 n_td += 1;
             }
             SlipEvent::LiftOff(i) => {
-                flight_ref = SlipParams::leg_geometry(y[0], y[1], y[4 + i]).0;
+                flight_ref = p.stance_leg(y[0], y[1], y[4 + i]).0;
                 contact[i] = false;
                 leading = None;
             }
