@@ -357,3 +357,90 @@ fn gait_names_a_gait_ready_to_walk() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// `--reference human`: a speed alone walks with human step length and cadence; the
+/// `--csv` table carries both feet's forces and centres of pressure and the joints; the
+/// new summary keys agree with the table read independently.
+#[test]
+fn a_human_reference_walk_reports_gait_lab_measures_and_writes_its_table() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-walk-human-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("walk.csv");
+    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/referenceGRF.sto");
+    let json = walk_json(
+        [
+            "walk",
+            "--reference",
+            "human",
+            "--speed",
+            "0.6",
+            "--slip-rest-length",
+            "1.25",
+            "--slip-foot-point",
+            "0.06",
+            "--double-stance-forces",
+            "slip-legs",
+            "--start",
+            "in-motion",
+            "--steps",
+            "10",
+            "--json",
+            "--reference-grf",
+            reference,
+            "--csv",
+        ]
+        .into_iter()
+        .map(std::ffi::OsString::from)
+        .chain([csv.clone().into_os_string()]),
+    );
+    assert_eq!(json["fell"], false, "{json}");
+    let (v, len, cad) = (
+        json["mean_speed_mps"].as_f64().unwrap(),
+        json["step_length_m"].as_f64().unwrap(),
+        json["cadence_steps_per_min"].as_f64().unwrap(),
+    );
+    // The bounds: speed within 3 %, step length and cadence within 10 % of human
+    // walking at 0.6 m/s (walk ratio 0.0065 m·min: 0.484 m, 74.4 steps/min).
+    assert!((v / 0.6 - 1.0).abs() < 0.03, "speed {v}");
+    assert!((len / 0.484 - 1.0).abs() < 0.10 && (cad / 74.4 - 1.0).abs() < 0.10, "step {len} m, cadence {cad}");
+    assert!((len * cad / 60.0 - v).abs() < 1e-9);
+    assert!(json["grf_rms_from_reference_bw"].as_f64().unwrap() > 0.0);
+    assert_eq!(json["grf_rms_from_reference_bw"], json["grf_comparison"]["rms_difference_bw"]);
+    // The table: 19 columns named as documented, one row per control step.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 19);
+    for col in ["time_s", "left_vertical_n", "right_cop_x_m", "left_knee_rad", "right_ankle_nm"] {
+        assert!(header.contains(&col), "{col} in {header:?}");
+    }
+    let rows: Vec<Vec<Option<f64>>> = lines.map(|l| l.split(',').map(|c| c.parse().ok()).collect()).collect();
+    let simulated = json["simulated_s"].as_f64().unwrap();
+    assert!((rows.len() as f64 * 1e-3 - simulated).abs() < 2e-3, "{} rows for {simulated} s", rows.len());
+    // Contacts per stance, counted from the table's loads: contact above 1 N, gaps under
+    // 0.2 s inside one stance.
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mut most = 0;
+    for side in ["left", "right"] {
+        let (fz, cop) = (col(&format!("{side}_vertical_n")), col(&format!("{side}_cop_x_m")));
+        let (mut on, mut off_at, mut count) = (false, f64::NEG_INFINITY, 0);
+        for r in &rows {
+            let (t, f) = (r[0].unwrap(), r[fz].unwrap());
+            // A loaded foot has a centre of pressure, an unloaded one none.
+            assert_eq!(r[cop].is_some(), f > 1.0, "t {t}: {f} N");
+            if f > 1.0 && !on {
+                count = if t - off_at < 0.2 { count + 1 } else { 1 };
+                most = most.max(count);
+            } else if f <= 1.0 && on {
+                off_at = t;
+            }
+            on = f > 1.0;
+        }
+    }
+    assert_eq!(json["contacts_per_stance"].as_u64().unwrap(), most);
+    std::fs::remove_dir_all(&dir).ok();
+    // The keys the human reference chooses are refused beside it.
+    let out = gaitlab().args(["walk", "--reference", "human", "--slip-leg-angle", "0.4"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("slip.leg_angle") && err.contains("reference = human"), "{err}");
+}

@@ -9,7 +9,7 @@ use clap::Args;
 use gaitlab::control::stop::StopPlacement;
 use gaitlab::control::walk::{self, DoubleStanceForces};
 use gaitlab::range::parse_name;
-use gaitlab::scenario::walk::{Contact, Mode, Preset, Start, Walk};
+use gaitlab::scenario::walk::{Contact, Mode, Preset, Reference, Start, Walk};
 
 use super::output::{OutputArgs, stage};
 use super::scenario::ScenarioArgs;
@@ -43,6 +43,11 @@ pub struct WalkArgs {
     /// Walking speed of the SLIP reference (m/s) [default: 0.6].
     #[arg(long, help_heading = "Gait")]
     pub speed: Option<f64>,
+    /// The reference: `point` (the point-foot SLIP of the --slip-* options) or `human`
+    /// (a roller-foot SLIP chosen from --speed with human step length and cadence)
+    /// [default: point].
+    #[arg(long, value_name = "point|human", value_parser = parse_name::<Reference>, help_heading = "Gait")]
+    pub reference: Option<Reference>,
     /// SLIP leg rest length, HAT COM to ground (m).
     #[arg(long, help_heading = "Gait")]
     pub slip_rest_length: Option<f64>,
@@ -97,6 +102,11 @@ pub struct WalkArgs {
     /// at every step to this CSV file.
     #[arg(long, value_name = "FILE", help_heading = "Outputs")]
     pub grf_csv: Option<PathBuf>,
+    /// Write, at every step, time, each foot's vertical and horizontal force and centre of
+    /// pressure, and each leg's hip, knee and ankle angles (rad) and torques (N m) to this
+    /// CSV file, with a header row.
+    #[arg(long, value_name = "FILE", help_heading = "Outputs")]
+    pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -110,7 +120,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let (stop, on_default) = (a.stop.then_some(true), a.start_on_default_slip.then_some(true));
     let (s, _) = a.scenario.load::<Walk>(shortcuts! {
         "mode" => a.mode, "steps" => a.steps, "start" => a.start, "stop" => stop, "stop_at" => a.stop_at,
-        "gait" => a.gait, "speed" => a.speed, "slip.rest_length" => a.slip_rest_length, "slip.stiffness" => a.slip_stiffness,
+        "gait" => a.gait, "speed" => a.speed, "reference" => a.reference, "slip.rest_length" => a.slip_rest_length, "slip.stiffness" => a.slip_stiffness,
         "slip.leg_angle" => a.slip_leg_angle, "slip.foot_point" => a.slip_foot_point, "torso_lean" => a.torso_lean,
         "landing_toe_down" => a.landing_toe_down, "double_stance_forces" => a.double_stance_forces,
         "change.from_speed" => a.start_speed, "change.on_default_slip" => on_default, "change.steps" => a.change_steps,
@@ -125,6 +135,16 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     // exist fails here.
     walk::Walker::new(&opts)?;
     let csv_file = stage(a.grf_csv.as_ref())?;
+    let table_file = stage(a.csv.as_ref())?;
+    let mut table = match &table_file {
+        Some(staged) => {
+            let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
+            let mut w = std::io::BufWriter::new(file);
+            writeln!(w, "{}", walk::WalkSample::csv_header())?;
+            Some((staged.target(), w))
+        }
+        None => None,
+    };
     let mut csv = match &csv_file {
         Some(staged) => {
             let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
@@ -140,6 +160,11 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let mut k = 0usize;
     let report = s.run_with(|world, sample| {
         bar.inc(1);
+        if let Some((path, w)) = &mut table
+            && let Err(e) = writeln!(w, "{}", sample.csv_row())
+        {
+            error.get_or_insert(format!("writing {}: {e}", path.display()));
+        }
         if let Some((path, w)) = &mut csv {
             let [lv, rv] = sample.loads;
             let [lh, rh] = sample.horizontal;
@@ -167,7 +192,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         k += 1;
     })?;
     bar.finish_and_clear();
-    if let Some((path, mut w)) = csv {
+    for (path, mut w) in csv.into_iter().chain(table) {
         w.flush().with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(e) = error {
@@ -176,7 +201,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if let Some(e) = &report.grf_comparison_error {
         eprintln!("gaitlab walk: no GRF comparison: {e}");
     }
-    a.output.finish(Some(&s), &report, rec, csv_file)?;
+    a.output.finish(Some(&s), &report, rec, csv_file.into_iter().chain(table_file))?;
     if !a.output.json {
         super::output::emit(&torque_table(&report.summary))?;
     }

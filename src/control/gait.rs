@@ -21,6 +21,7 @@
 use std::sync::{Arc, Mutex};
 
 use crate::reduced::ReducedError;
+use crate::reduced::human_gait;
 use crate::reduced::limit_cycle::{self, CycleTarget, LimitCycle};
 use crate::reduced::slip::{SlipEvent, SlipParams, SlipTrajectory};
 
@@ -82,8 +83,13 @@ pub struct GaitSample {
     pub com: [f64; 2],
     pub vel: [f64; 2],
     pub acc: [f64; 2],
-    /// World x of each model leg's foot point while it is in stance.
+    /// World x of each model leg's foot point while it is in stance: where its contact
+    /// is at its mid-stance, so a rolling contact's foot stays put.
     pub foot: [Option<f64>; 2],
+    /// World x of each stance leg's contact point (its centre of pressure), which rolls
+    /// from behind the foot point to ahead of it on a roller-foot SLIP and is the foot
+    /// point on a point-foot one.
+    pub cop: [Option<f64>; 2],
     /// Vertical force of each model leg (N; zero in swing).
     pub load: [f64; 2],
 }
@@ -133,11 +139,15 @@ impl CycleStep {
         let mut y = [0.0; 6];
         let rec = self.trajectory.state_at(tau, &mut y);
         let p = &self.trajectory.params;
-        let mut out = GaitSample { com: [y[0], y[1]], vel: [y[2], y[3]], acc: [0.0, -p.gravity], foot: [None; 2], load: [0.0; 2] };
+        let mut out =
+            GaitSample { com: [y[0], y[1]], vel: [y[2], y[3]], acc: [0.0, -p.gravity], foot: [None; 2], cop: [None; 2], load: [0.0; 2] };
+        // Leg 0 is at mid-stance at the step's start (x = 0), leg 1 at its end.
+        let anchor = [0.0, self.length()];
         for i in 0..2 {
             if rec.contact[i] {
                 let f = p.leg_force(y[0], y[1], y[4 + i]);
-                out.foot[i] = Some(y[4 + i]);
+                out.foot[i] = Some(anchor[i]);
+                out.cop[i] = Some(y[4 + i]);
                 out.load[i] = f[1];
                 out.acc[0] += f[0] / p.mass;
                 out.acc[1] += f[1] / p.mass;
@@ -274,11 +284,18 @@ impl SlipGait {
         let tau = t - start;
         let local = c.local(tau);
         let shift = self.x0 + x;
-        let mut out =
-            GaitSample { com: [local.com[0] + shift, local.com[1]], vel: local.vel, acc: local.acc, foot: [None; 2], load: [0.0; 2] };
+        let mut out = GaitSample {
+            com: [local.com[0] + shift, local.com[1]],
+            vel: local.vel,
+            acc: local.acc,
+            foot: [None; 2],
+            cop: [None; 2],
+            load: [0.0; 2],
+        };
         for i in 0..2 {
             let k = self.model_leg(n, i);
             out.foot[k] = local.foot[i].map(|f| f + shift);
+            out.cop[k] = local.cop[i].map(|f| f + shift);
             out.load[k] = local.load[i];
         }
         if let Some(cr) = carried {
@@ -332,8 +349,11 @@ pub struct GaitSpec {
     pub stiffness: f64,
     /// Angle between the legs at touchdown (rad, the thesis's φ_SW).
     pub leg_angle: f64,
-    /// The SLIP's foot point ahead of the model's ankle joint (m).
+    /// The SLIP's foot point ahead of the model's ankle joint (m): where its contact is
+    /// at mid-stance.
     pub foot_point: f64,
+    /// Radius of the SLIP's roller foot (m; 0 for a point foot, [`SlipParams::roll_radius`]).
+    pub roll_radius: f64,
     /// Forward lean of the torso that the walk holds (rad; the torso-angle set point
     /// `θ₀ = −torso_lean`, Eq. 5.49): it carries the hips back under the HAT COM, toward the
     /// trailing foot.
@@ -361,6 +381,7 @@ impl Default for GaitSpec {
             stiffness: 35_000.0,
             leg_angle: 0.3,
             foot_point: 0.095,
+            roll_radius: 0.0,
             torso_lean: 0.0,
             landing_toe_down: 0.0,
         }
@@ -382,12 +403,33 @@ impl GaitSpec {
         GaitSpec { speed: 1.2, rest_length: 1.26, stiffness: 21_000.0, leg_angle: 0.5, foot_point: 0.09, ..GaitSpec::default() }
     }
 
+    /// The gait of a person walking at `speed` (m/s): the roller-foot SLIP of
+    /// [`human_gait::choose`] (human step length and cadence) for a HAT of `hat_mass`
+    /// on legs of `rest_length`, its contact rolling `cop_travel` per stance, centred
+    /// `foot_point` ahead of the ankle.
+    pub fn human(speed: f64, hat_mass: f64, rest_length: f64, cop_travel: f64, foot_point: f64) -> Result<Self, ReducedError> {
+        let mut base = SlipParams::thesis();
+        base.mass = hat_mass;
+        base.rest_length = rest_length;
+        let g = human_gait::choose(&base, speed, cop_travel)?;
+        Ok(GaitSpec {
+            speed,
+            rest_length,
+            stiffness: g.params.stiffness,
+            leg_angle: g.leg_angle,
+            foot_point,
+            roll_radius: g.params.roll_radius,
+            ..GaitSpec::default()
+        })
+    }
+
     /// The walking SLIP for a model whose HAT has mass `hat_mass`.
     pub fn slip(&self, hat_mass: f64) -> SlipParams {
         let mut p = SlipParams::thesis();
         p.mass = hat_mass;
         p.rest_length = self.rest_length;
         p.stiffness = self.stiffness;
+        p.roll_radius = self.roll_radius;
         p.placement = crate::reduced::slip::LegPlacement::RelativeToStance { phi: self.leg_angle };
         p
     }

@@ -15,6 +15,8 @@
 //!   velocity and acceleration, foot points, leg forces as planned shares).
 //! - [`start`] and [`stop`]: gait initiation (a pendulum reference from rest into the
 //!   walk) and termination (the capture-point loop that stops a walk in one double stance).
+//! - [`gait_metrics`]: speed, step length, cadence and contacts per stance of a walk, as
+//!   a gait lab measures them.
 //! - [`phase`]: the gait phase state machine with blended leg loads.
 //! - [`torques`]: commanded joint torque statistics of a run (quantiles, share over the
 //!   effort limits, per kg beside human walking peaks).
@@ -68,6 +70,7 @@
 pub mod feedback;
 pub mod fourier;
 pub mod gait;
+pub mod gait_metrics;
 pub mod phase;
 pub mod start;
 pub mod stop;

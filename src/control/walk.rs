@@ -467,6 +467,7 @@ use nalgebra::{DVector, Point3};
 
 use super::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use super::gait::{CycleStep, GaitSample, GaitSpec, SlipGait};
+use super::gait_metrics::{self, ContactCounter};
 use super::phase::{Phase, PhaseMachine, Transition};
 use super::start::{GaitStart, StartParams};
 use super::stop::{self, CaptureCommand, CaptureStop, MassState, StopParams, StopPlacement};
@@ -604,6 +605,7 @@ impl GaitChange {
             stiffness: mix(f.stiffness, to.stiffness),
             leg_angle: mix(f.leg_angle, to.leg_angle),
             foot_point: mix(f.foot_point, to.foot_point),
+            roll_radius: mix(f.roll_radius, to.roll_radius),
             ..*to
         }
     }
@@ -731,9 +733,46 @@ pub struct WalkSample {
     pub tau: [[f64; 3]; 2],
     /// Measured `[hip, knee, ankle]` angles of each leg (rad), like `tau`.
     pub joints: [[f64; 3]; 2],
+    /// Measured centre of pressure (world x, m) of each loaded foot.
+    pub cop: [Option<f64>; 2],
     pub phase: Phase,
     /// The capture-point loop of a stop under way.
     pub capture: Option<CaptureCommand>,
+}
+
+impl WalkSample {
+    /// The columns of [`WalkSample::csv_row`].
+    pub fn csv_header() -> String {
+        let mut cols = vec!["time_s".to_string()];
+        for side in ["left", "right"] {
+            cols.extend(["vertical_n", "horizontal_n", "cop_x_m"].map(|c| format!("{side}_{c}")));
+        }
+        for unit in ["rad", "nm"] {
+            for side in ["left", "right"] {
+                cols.extend(["hip", "knee", "ankle"].map(|j| format!("{side}_{j}_{unit}")));
+            }
+        }
+        cols.join(",")
+    }
+
+    /// One CSV row: time, each foot's vertical and horizontal ground force and centre of
+    /// pressure (empty while the foot is unloaded), then each leg's hip, knee and ankle
+    /// angles and commanded torques.
+    pub fn csv_row(&self) -> String {
+        let mut out = format!("{:.4}", self.t);
+        for k in 0..2 {
+            let cop = self.cop[k].map_or(String::new(), |x| format!("{x:.5}"));
+            out += &format!(",{:.3},{:.3},{cop}", self.loads[k], self.horizontal[k]);
+        }
+        for rows in [&self.joints, &self.tau] {
+            for leg in rows.iter() {
+                for v in leg {
+                    out += &format!(",{v:.5}");
+                }
+            }
+        }
+        out
+    }
 }
 
 /// A touchdown of a walk: when (s) and where the HAT COM was (world x, m).
@@ -761,6 +800,15 @@ pub struct WalkSummary {
     /// two is plain to see.
     pub touchdowns: Vec<TouchdownAt>,
     pub rms_com_tracking_error_m: f64,
+    /// HAT COM speed, step length and cadence over the last [`STEADY_STEPS`] steps (all
+    /// of them if fewer; none before two touchdowns).
+    pub mean_speed_mps: Option<f64>,
+    pub step_length_m: Option<f64>,
+    pub cadence_steps_per_min: Option<f64>,
+    /// Most separate ground contacts of one foot in one stance, read from its load as a
+    /// force plate would ([`gait_metrics::ContactCounter`]): 1 for clean landings, 2 or
+    /// more for touch-and-go.
+    pub contacts_per_stance: usize,
     pub max_torso_error_rad: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
     /// The commanded torques of each joint kind (`hip`, `knee`, `ankle`, both legs) over
@@ -1431,6 +1479,10 @@ fn check_spec(spec: &GaitSpec) -> Result<()> {
             return Err(ControlError::BadOption { name: format!("walk {name}"), value, expected });
         }
     }
+    let r = spec.roll_radius;
+    if !(r.is_finite() && r >= 0.0 && r < 0.9 * spec.rest_length) {
+        return Err(ControlError::BadOption { name: "walk roll_radius".into(), value: r, expected: "a radius from 0 to 0.9 rest lengths" });
+    }
     Ok(())
 }
 
@@ -1471,11 +1523,17 @@ pub struct Walker {
     summary: WalkSummary,
     /// Commanded torques of the hips, knees and ankles.
     torques: RunTorques,
+    /// Separate ground contacts per stance, from the feet's loads.
+    contacts: ContactCounter,
     sq: f64,
     nsq: usize,
     fz_sum: f64,
     fz_n: usize,
 }
+
+/// The steps (the last ones) over which a walk's speed, step length and cadence are
+/// measured.
+pub const STEADY_STEPS: usize = 20;
 
 /// The shortest control and physics step a walk takes (s).
 pub const MIN_DT_S: f64 = 1e-4;
@@ -1556,6 +1614,10 @@ impl Walker {
             max_com_tracking_error_by_step_m: vec![0.0],
             touchdowns: Vec::new(),
             rms_com_tracking_error_m: 0.0,
+            mean_speed_mps: None,
+            step_length_m: None,
+            cadence_steps_per_min: None,
+            contacts_per_stance: 0,
             max_torso_error_rad: 0.0,
             peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
             joint_torques: BTreeMap::new(),
@@ -1596,6 +1658,7 @@ impl Walker {
             step: 0,
             summary,
             torques: Default::default(),
+            contacts: ContactCounter::default(),
             sq: 0.0,
             nsq: 0,
             fz_sum: 0.0,
@@ -1669,6 +1732,7 @@ impl Walker {
             step,
             summary: s,
             torques,
+            contacts,
             sq,
             nsq,
             fz_sum,
@@ -1681,6 +1745,7 @@ impl Walker {
         let (q, v) = read_state(world, d)?;
         let fl = foot_loads(world);
         let (loads, cop) = (fl.load, fl.cop);
+        contacts.update(t, loads);
         // Foot model: flat (pinned at both pads) only while both its heel and
         // forefoot carry load; a foot with one pad loaded is the rigid foot
         // pinned at its COP (Fig. 5.8E). Pinning an unloaded pad lets the model
@@ -1755,7 +1820,7 @@ impl Walker {
                 DoubleStanceForces::Parallel => Sharing::GroundWrench,
                 // Each SLIP leg's slope, foot point (on the ground) to mass; a leg the
                 // SLIP has in the air has no load share, so its slope does not matter.
-                DoubleStanceForces::SlipLegs => Sharing::SlipLegs { slope: g.foot.map(|f| f.map_or(0.0, |x| (g.com[0] - x) / g.com[1])) },
+                DoubleStanceForces::SlipLegs => Sharing::SlipLegs { slope: g.cop.map(|f| f.map_or(0.0, |x| (g.com[0] - x) / g.com[1])) },
             };
             if let Phase::Double { leading } = machine.phase {
                 release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
@@ -2028,6 +2093,7 @@ impl Walker {
             pads: fl.pads,
             tau,
             joints: [0, 1].map(|k| [0, 1, 2].map(|j| q[map.legs[k].q[j]])),
+            cop,
             phase: machine.phase,
             capture,
         };
@@ -2052,6 +2118,12 @@ impl Walker {
         let body_mass = s.body_weight_n / crate::sim::GRAVITY;
         s.joint_torques = self.torques.stats(body_mass);
         s.joint_torques_by_phase = self.torques.stats_by_phase(body_mass);
+        let td: Vec<(f64, f64)> = s.touchdowns.iter().map(|t| (t.time_s, t.hat_com_x_m)).collect();
+        let steady = gait_metrics::last_steps(&td, STEADY_STEPS);
+        s.mean_speed_mps = steady.map(|m| m.mean_speed_mps);
+        s.step_length_m = steady.map(|m| m.step_length_m);
+        s.cadence_steps_per_min = steady.map(|m| m.cadence_steps_per_min);
+        s.contacts_per_stance = self.contacts.max_per_stance();
         s
     }
 }

@@ -52,6 +52,23 @@ pub enum Preset {
     Fast,
 }
 
+/// The reduced model a walk tracks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reference {
+    /// The point-foot SLIP of the `slip` keys.
+    #[default]
+    Point,
+    /// The roller-foot SLIP chosen from `speed` alone (`reduced::human_gait`): human step
+    /// length and cadence; `slip.rest_length` and `slip.foot_point` are kept, its
+    /// stiffness, leg angle and roll radius chosen.
+    Human,
+}
+
+/// Centre-of-pressure travel per stance of the human reference (m): within the 0.148 m
+/// between the heel and forefoot pad centres of `sagittal11`.
+pub const HUMAN_COP_TRAVEL_M: f64 = 0.13;
+
 /// Foot contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -77,12 +94,20 @@ pub struct Slip {
     pub leg_angle: f64,
     /// Where the SLIP's foot point sits on the flat foot, ahead of the ankle (m).
     pub foot_point: f64,
+    /// Radius of the SLIP's roller foot (m; 0 for a point foot).
+    pub roll_radius: f64,
 }
 
 impl Default for Slip {
     fn default() -> Self {
         let g = GaitSpec::default();
-        Slip { rest_length: g.rest_length, stiffness: g.stiffness, leg_angle: g.leg_angle, foot_point: g.foot_point }
+        Slip {
+            rest_length: g.rest_length,
+            stiffness: g.stiffness,
+            leg_angle: g.leg_angle,
+            foot_point: g.foot_point,
+            roll_radius: g.roll_radius,
+        }
     }
 }
 
@@ -134,6 +159,8 @@ pub struct Walk {
     pub gait: Option<Preset>,
     /// Walking speed of the SLIP reference (m/s).
     pub speed: f64,
+    /// `point` (the `slip` keys) or `human` (chosen from `speed`).
+    pub reference: Reference,
     pub slip: Slip,
     /// Forward lean of the torso held while walking (rad).
     pub torso_lean: f64,
@@ -161,6 +188,7 @@ impl Default for Walk {
             stop_at: StopPlacement::Fpe,
             gait: None,
             speed: g.speed,
+            reference: Reference::Point,
             slip: Slip::default(),
             torso_lean: g.torso_lean,
             landing_toe_down: g.landing_toe_down,
@@ -171,11 +199,26 @@ impl Default for Walk {
 }
 
 /// The keys a named `gait` sets itself.
-const PRESET_KEYS: [&str; 6] = ["speed", "slip", "torso_lean", "landing_toe_down", "double_stance_forces", "change"];
+const PRESET_KEYS: [&str; 7] = ["speed", "reference", "slip", "torso_lean", "landing_toe_down", "double_stance_forces", "change"];
 
 /// The keys that shape a walk, refused in the other modes.
-const WALK_KEYS: [&str; 11] =
-    ["steps", "start", "stop", "stop_at", "gait", "speed", "slip", "torso_lean", "landing_toe_down", "double_stance_forces", "change"];
+const WALK_KEYS: [&str; 12] = [
+    "steps",
+    "start",
+    "stop",
+    "stop_at",
+    "gait",
+    "speed",
+    "reference",
+    "slip",
+    "torso_lean",
+    "landing_toe_down",
+    "double_stance_forces",
+    "change",
+];
+
+/// The `slip` keys the human reference chooses itself.
+const CHOSEN_BY_HUMAN: [&str; 3] = ["slip.stiffness", "slip.leg_angle", "slip.roll_radius"];
 
 impl Settings for Walk {
     const COMMAND: &'static str = "walk";
@@ -209,6 +252,10 @@ impl Settings for Walk {
                 if !self.stop {
                     given.refuse(&["stop_at"], "a walk without `stop`")?;
                 }
+                if self.reference == Reference::Human {
+                    given.refuse(&CHOSEN_BY_HUMAN, "`reference = human`, which chooses them from the speed")?;
+                    crate::range::within("speed (m/s) of the human reference", self.speed, 0.4, 2.0)?;
+                }
                 crate::range::above("speed (m/s)", self.speed, 0.0, 3.0)?;
                 if let Some(c) = &self.change {
                     crate::range::above("change.from_speed (m/s)", c.from_speed, 0.0, 3.0)?;
@@ -233,12 +280,22 @@ impl Walk {
             Mode::Step => WalkOptions::one_step(),
             Mode::Walk => {
                 let spec = match self.gait {
+                    None if self.reference == Reference::Human => {
+                        let (_, _, map) = walk::load_model(&WalkOptions { urdf: urdf.clone(), ..WalkOptions::default() })?;
+                        GaitSpec {
+                            torso_lean: self.torso_lean,
+                            landing_toe_down: self.landing_toe_down,
+                            ..GaitSpec::human(self.speed, map.hat_mass, self.slip.rest_length, HUMAN_COP_TRAVEL_M, self.slip.foot_point)
+                                .map_err(|e| anyhow::anyhow!("reference = human at {} m/s: {e}", self.speed))?
+                        }
+                    }
                     None => GaitSpec {
                         speed: self.speed,
                         rest_length: self.slip.rest_length,
                         stiffness: self.slip.stiffness,
                         leg_angle: self.slip.leg_angle,
                         foot_point: self.slip.foot_point,
+                        roll_radius: self.slip.roll_radius,
                         torso_lean: self.torso_lean,
                         landing_toe_down: self.landing_toe_down,
                     },
@@ -308,7 +365,8 @@ impl Walk {
                 Some(Ok(c)) => (Some(c), None),
                 Some(Err(e)) => (None, Some(e.to_string())),
             };
-        Ok(WalkReport { summary, grf_comparison, grf_comparison_error })
+        let grf_rms_from_reference_bw = grf_comparison.as_ref().map(|c| c.rms_difference_bw);
+        Ok(WalkReport { summary, grf_rms_from_reference_bw, grf_comparison, grf_comparison_error })
     }
 }
 
@@ -321,6 +379,10 @@ const GRF_SMOOTHING_S: f64 = 0.03;
 pub struct WalkReport {
     #[serde(flatten)]
     pub summary: WalkSummary,
+    /// RMS distance of the mean stance's vertical force from the reference's (body
+    /// weights; `grf_comparison.rms_difference_bw`), when one was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grf_rms_from_reference_bw: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grf_comparison: Option<GrfComparison>,
     /// Why no comparison was made, when one was asked for.
