@@ -129,7 +129,7 @@ mod tests {
         let mut clean = ContactCounter::default();
         for i in 0..1500 {
             let t = i as f64 * 1e-3;
-            clean.update(t, [if t >= 0.197 && t < 0.6 { 300.0 } else { 0.0 }, 0.0]);
+            clean.update(t, [if (0.197..0.6).contains(&t) { 300.0 } else { 0.0 }, 0.0]);
         }
         assert_eq!(clean.max_per_stance(), 1);
     }

@@ -23,7 +23,7 @@
 //! - [`walk`]: the runner: spawns `urdf/sagittal11.urdf` in a planar Rapier
 //!   world on a half-space and steps it at 1 kHz.
 //!
-//! # Status (measured, see `tests/control_*.rs` and [`walk`])
+//! # Status (measured, see `tests/control_*.rs` and `docs/experiments/2026-12-24-sagittal-walker-diary.md`)
 //! - Quiet standing works (10 s, COM within 1 mm, pads carry the weight).
 //! - Single stance works (9 s on one foot after a blended lift-off, COM
 //!   within 1 mm, torso within 0.0005 rad), with the anchor stiction of
@@ -41,7 +41,7 @@
 //!   with contact-mode damping ([`Gains::walking`]); the commanded hip torques exceed
 //!   their limits in 1 % of the steps. At 1.2 m/s it walks on the volumetric pads on a
 //!   soft SLIP but only within 2.6 cm of it, the knees saturating in a fifth of the steps
-//!   (on Rapier's rigid contact, at a stiffer SLIP, within 1 cm; see [`walk`]).
+//!   (on Rapier's rigid contact, at a stiffer SLIP, within 1 cm; see the diary).
 //! - Stopping ([`stop`]): the walk ends in one double stance on a step placed by the foot
 //!   placement estimator, the capture point of a linear inverted pendulum brought to
 //!   rest over the leading foot and then to the middle of the feet, and the model stands
