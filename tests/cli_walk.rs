@@ -444,3 +444,14 @@ fn a_human_reference_walk_reports_gait_lab_measures_and_writes_its_table() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("slip.leg_angle") && err.contains("reference = human"), "{err}");
 }
+
+/// `--landing planned`: the default gait's swing foot, held under swing control until the
+/// reference's touchdown, lands once per stance (the issue's "one contiguous contact per
+/// foot per stance").
+#[test]
+fn a_planned_landing_makes_one_contact_per_stance() {
+    let json = walk_json(["walk", "--steps", "10", "--start", "in-motion", "--landing", "planned", "--json"]);
+    assert_eq!((json["fell"].as_bool(), json["steps_completed"].as_u64()), (Some(false), Some(10)), "{json}");
+    assert_eq!(json["contacts_per_stance"].as_u64(), Some(1), "{json}");
+    assert!(json["max_com_tracking_error_m"].as_f64().unwrap() < 0.01, "{json}");
+}

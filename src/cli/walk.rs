@@ -9,7 +9,7 @@ use clap::Args;
 use gaitlab::control::stop::StopPlacement;
 use gaitlab::control::walk::{self, DoubleStanceForces};
 use gaitlab::range::parse_name;
-use gaitlab::scenario::walk::{Contact, Mode, Preset, Reference, Start, Walk};
+use gaitlab::scenario::walk::{Contact, LandingRule, Mode, Preset, Reference, Start, Walk};
 
 use super::output::{OutputArgs, stage};
 use super::scenario::ScenarioArgs;
@@ -71,6 +71,11 @@ pub struct WalkArgs {
     /// each foot's force leaning like its SLIP leg toward the mass.
     #[arg(long, value_name = "parallel|slip-legs", value_parser = parse_name::<DoubleStanceForces>, help_heading = "Gait")]
     pub double_stance_forces: Option<DoubleStanceForces>,
+    /// When a walking step's swing foot counts as landed: `on-contact` (its first contact
+    /// late in the swing) or `planned` (at the reference's touchdown, or once it carries
+    /// 40 N: no touch-and-go on the default gait) [default: on-contact].
+    #[arg(long, value_name = "on-contact|planned", value_parser = parse_name::<LandingRule>, help_heading = "Gait")]
+    pub landing: Option<LandingRule>,
     /// Begin on the gait at this speed (m/s) and change to the walk's over --change-steps.
     #[arg(long, help_heading = "Gait")]
     pub start_speed: Option<f64>,
@@ -122,7 +127,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         "mode" => a.mode, "steps" => a.steps, "start" => a.start, "stop" => stop, "stop_at" => a.stop_at,
         "gait" => a.gait, "speed" => a.speed, "reference" => a.reference, "slip.rest_length" => a.slip_rest_length, "slip.stiffness" => a.slip_stiffness,
         "slip.leg_angle" => a.slip_leg_angle, "slip.foot_point" => a.slip_foot_point, "torso_lean" => a.torso_lean,
-        "landing_toe_down" => a.landing_toe_down, "double_stance_forces" => a.double_stance_forces,
+        "landing_toe_down" => a.landing_toe_down, "double_stance_forces" => a.double_stance_forces, "landing" => a.landing,
         "change.from_speed" => a.start_speed, "change.on_default_slip" => on_default, "change.steps" => a.change_steps,
         "model" => a.model, "contact" => a.contact, "dt" => a.dt, "seconds" => a.seconds, "reference_grf" => a.reference_grf,
     })?;

@@ -44,6 +44,20 @@ pub enum Transition {
     LiftOff(usize),
 }
 
+/// When a swinging foot's contact counts as its touchdown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Landing {
+    /// At its first load above `on_n` once the swing is `min_swing_phase` through.
+    #[default]
+    OnContact,
+    /// At the swing's planned end (phase 1: the reference's touchdown), or earlier once
+    /// the foot carries `early_n`. A foot that brushes the ground before its planned
+    /// touchdown stays under swing control and is pressed on to its landing, instead of
+    /// being handed a stance share of zero and lifting off again (touch-and-go).
+    Planned { early_n: f64 },
+}
+
 /// The phase machine: phase plus per-foot contact flags.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhaseMachine {
@@ -52,11 +66,17 @@ pub struct PhaseMachine {
     /// Swing phase at which touchdown may be accepted (guards against the
     /// swing foot scuffing right after lift-off).
     pub min_swing_phase: f64,
+    pub landing: Landing,
 }
 
 impl PhaseMachine {
     pub fn standing() -> Self {
-        PhaseMachine { phase: Phase::Double { leading: None }, thresholds: ContactThresholds::default(), min_swing_phase: 0.85 }
+        PhaseMachine {
+            phase: Phase::Double { leading: None },
+            thresholds: ContactThresholds::default(),
+            min_swing_phase: 0.85,
+            landing: Landing::OnContact,
+        }
     }
 
     /// Advances the machine given the measured foot loads, the swing phase
@@ -67,7 +87,11 @@ impl PhaseMachine {
         match self.phase {
             Phase::Single { stance } => {
                 let swing = 1 - stance;
-                if swing_phase >= self.min_swing_phase && loads[swing] > self.thresholds.on_n {
+                let landed = match self.landing {
+                    Landing::OnContact => loads[swing] > self.thresholds.on_n,
+                    Landing::Planned { early_n } => (swing_phase >= 1.0 && loads[swing] > self.thresholds.on_n) || loads[swing] > early_n,
+                };
+                if swing_phase >= self.min_swing_phase && landed {
                     self.phase = Phase::Double { leading: Some(swing) };
                     return Transition::Touchdown(swing);
                 }

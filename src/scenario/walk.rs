@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Given, Result, Run, ScenarioError, Settings};
 use crate::control::gait::GaitSpec;
+use crate::control::phase::Landing;
 use crate::control::stop::StopPlacement;
 use crate::control::walk::{self, DoubleStanceForces, GaitChange, WalkOptions, WalkSample, WalkSummary};
 use crate::experiments::reference_grf::{self, GrfComparison};
@@ -63,6 +64,17 @@ pub enum Reference {
     /// length and cadence; `slip.rest_length` and `slip.foot_point` are kept, its
     /// stiffness, leg angle and roll radius chosen.
     Human,
+}
+
+/// When a walking step's swing foot counts as landed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LandingRule {
+    /// At its first contact late in the swing.
+    #[default]
+    OnContact,
+    /// At the reference's touchdown, or once it carries `control::walk::EARLY_LANDING_N`.
+    Planned,
 }
 
 /// Centre-of-pressure travel per stance of the human reference (m): within the 0.148 m
@@ -167,6 +179,8 @@ pub struct Walk {
     /// Toe-down pitch of the swing foot at each landing (rad; negative: heel first).
     pub landing_toe_down: f64,
     pub double_stance_forces: DoubleStanceForces,
+    /// `on-contact` or `planned` (no touch-and-go on the default gait).
+    pub landing: LandingRule,
     /// Begin on another gait and change to this one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub change: Option<Change>,
@@ -193,6 +207,7 @@ impl Default for Walk {
             torso_lean: g.torso_lean,
             landing_toe_down: g.landing_toe_down,
             double_stance_forces: DoubleStanceForces::Parallel,
+            landing: LandingRule::OnContact,
             change: None,
         }
     }
@@ -202,7 +217,8 @@ impl Default for Walk {
 const PRESET_KEYS: [&str; 7] = ["speed", "reference", "slip", "torso_lean", "landing_toe_down", "double_stance_forces", "change"];
 
 /// The keys that shape a walk, refused in the other modes.
-const WALK_KEYS: [&str; 12] = [
+const WALK_KEYS: [&str; 13] = [
+    "landing",
     "steps",
     "start",
     "stop",
@@ -330,6 +346,10 @@ impl Walk {
         if let Some(ws) = o.stop.as_mut() {
             ws.params.placement = self.stop_at;
         }
+        o.landing = match self.landing {
+            LandingRule::OnContact => Landing::OnContact,
+            LandingRule::Planned => Landing::Planned { early_n: walk::EARLY_LANDING_N },
+        };
         match self.contact {
             Contact::Volumetric => {}
             Contact::HuntCrossley => o.pads = Some(crate::model::pads::PadParams::HUNT_CROSSLEY),

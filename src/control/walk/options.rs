@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use super::*;
 use crate::control::gait::GaitSpec;
+use crate::control::phase::Landing;
 use crate::control::start::StartParams;
 use crate::control::stop::StopParams;
 use crate::control::{Gains, Result};
@@ -78,7 +79,18 @@ pub struct WalkOptions {
     pub planned_changes: Vec<PlannedChange>,
     /// How a walk's double stances split the load between the feet.
     pub double_stance_forces: DoubleStanceForces,
+    /// When a walking step's swing foot counts as landed (the stopping step's always on
+    /// contact): [`Landing::Planned`] keeps a foot that brushes the ground early under
+    /// swing control until the reference's touchdown, which takes away the touch-and-go
+    /// landings of [`Landing::OnContact`] on the default gait (see
+    /// `docs/experiments/2026-12-24-human-reference.md`).
+    pub landing: Landing,
 }
+
+/// A walking step's swing foot counts as landed before the reference's touchdown once it
+/// carries this (N) under [`Landing::Planned`]: pressed into the ground early, it is on its
+/// way to stance.
+pub const EARLY_LANDING_N: f64 = 40.0;
 
 /// How a walk on the SLIP splits each double stance's ground force between the feet
 /// (the module docs, "Double-stance forces"). Both give each foot the SLIP leg's share of the
@@ -169,6 +181,7 @@ impl Default for WalkOptions {
             gait_change: None,
             planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
+            landing: Landing::OnContact,
         }
     }
 }

@@ -11,7 +11,7 @@ use super::*;
 use crate::control::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
 use crate::control::gait::GaitSpec;
 use crate::control::gait_metrics::{self, ContactCounter};
-use crate::control::phase::{Phase, PhaseMachine, Transition};
+use crate::control::phase::{Landing, Phase, PhaseMachine, Transition};
 use crate::control::stop::{self, CaptureStop, MassState, StopPlacement};
 use crate::control::swing::{self, FootSwing, SwingTrajectory, min_jerk};
 use crate::control::torques::{LegPhase, RunTorques};
@@ -420,6 +420,7 @@ impl Walker {
                         let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
                         // The landing foot is the next step's stance foot: that step's foot point.
                         let mut land = foot - p.spec(p.gait.step_at(t_td) + 1).foot_point;
+                        machine.landing = o.landing;
                         if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
                             // The stopping step puts its foot's centre at the FPE (or the capture
                             // point) of the SLIP's touchdown state, each evaluated for the
@@ -442,6 +443,9 @@ impl Walker {
                                 capture_ahead_of_com_m: capture - g.com[0],
                             });
                             land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
+                            // Its swing is not the reference's: it lands where it meets the
+                            // ground.
+                            machine.landing = Landing::OnContact;
                         }
                         let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, p.landing_angle(*flat_angle)];
                         p.swing =
