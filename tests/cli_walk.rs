@@ -404,6 +404,10 @@ fn a_human_reference_walk_reports_gait_lab_measures_and_writes_its_table() {
     assert!((v / 0.6 - 1.0).abs() < 0.03, "speed {v}");
     assert!((len / 0.484 - 1.0).abs() < 0.10 && (cad / 74.4 - 1.0).abs() < 0.10, "step {len} m, cadence {cad}");
     assert!((len * cad / 60.0 - v).abs() < 1e-9);
+    // The echo leaves out what the human reference chose, so read back it runs the same.
+    let slip = json["scenario"]["slip"].as_object().unwrap();
+    assert!(slip.contains_key("rest_length") && slip.contains_key("foot_point"), "{slip:?}");
+    assert!(["stiffness", "leg_angle", "roll_radius"].iter().all(|k| !slip.contains_key(*k)), "{slip:?}");
     assert!(json["grf_rms_from_reference_bw"].as_f64().unwrap() > 0.0);
     assert_eq!(json["grf_rms_from_reference_bw"], json["grf_comparison"]["rms_difference_bw"]);
     // The table: 19 columns named as documented, one row per control step.

@@ -68,7 +68,17 @@ pub trait Settings: Serialize + DeserializeOwned + Default + Clone {
         let mut v = serde_json::to_value(self).unwrap_or_default();
         if let Some(m) = v.as_object_mut() {
             for k in self.inapplicable() {
-                m.remove(k);
+                // A dotted key (`slip.stiffness`) is removed from its table.
+                match k.split_once('.') {
+                    Some((table, key)) => {
+                        if let Some(t) = m.get_mut(table).and_then(|t| t.as_object_mut()) {
+                            t.remove(key);
+                        }
+                    }
+                    None => {
+                        m.remove(k);
+                    }
+                }
             }
             m.insert("command".into(), serde_json::Value::String(Self::COMMAND.into()));
         }

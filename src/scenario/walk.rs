@@ -246,6 +246,9 @@ impl Settings for Walk {
                 if !self.stop {
                     out.push("stop_at");
                 }
+                if self.gait.is_none() && self.reference == Reference::Human {
+                    out.extend(CHOSEN_BY_HUMAN);
+                }
                 out
             }
         }
