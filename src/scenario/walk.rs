@@ -273,7 +273,8 @@ impl Settings for Walk {
                 }
                 if self.reference == Reference::Human {
                     given.refuse(&CHOSEN_BY_HUMAN, "`reference = human`, which chooses them from the speed")?;
-                    crate::range::within("speed (m/s) of the human reference", self.speed, 0.4, 2.0)?;
+                    // Where its cycles are gaits (at 1.8 m/s the only one found is a crouch).
+                    crate::range::within("speed (m/s) of the human reference", self.speed, 0.5, 1.6)?;
                 }
                 crate::range::above("speed (m/s)", self.speed, 0.0, 3.0)?;
                 if let Some(c) = &self.change {
