@@ -68,10 +68,10 @@ pub struct WalkOptions {
     /// Leave the pads to Rapier's own rigid contact (the baseline of issue 6): no
     /// contact hook, the loads read back from the solver's impulses.
     pub rigid_contact: bool,
-    /// End a walk standing: stop in the double stance of this touchdown ([`super::stop`]).
+    /// End a walk standing: stop in the double stance of this touchdown ([`crate::control::stop`]).
     pub stop: Option<WalkStop>,
     /// Begin a walk from quiet standing in the SLIP's double-stance stance instead of in
-    /// motion ([`super::start`]).
+    /// motion ([`crate::control::start`]).
     pub start_standing: Option<StartParams>,
     /// Begin a walk on another gait and change to the walk's over some steps.
     pub gait_change: Option<GaitChange>,
@@ -98,12 +98,12 @@ pub const EARLY_LANDING_N: f64 = 40.0;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DoubleStanceForces {
-    /// The feet's forces parallel ([`Sharing::GroundWrench`]): walks the widest range of
+    /// The feet's forces parallel ([`crate::control::feedback::Sharing::GroundWrench`]): walks the widest range of
     /// gaits tried, 1.2 m/s among them.
     #[default]
     Parallel,
     /// Each foot's force leaning like its SLIP leg, toward the mass
-    /// ([`Sharing::SlipLegs`]): lower hip torques and COM errors from 0.6 to 1.0 m/s;
+    /// ([`crate::control::feedback::Sharing::SlipLegs`]): lower hip torques and COM errors from 0.6 to 1.0 m/s;
     /// 1.2 m/s gaits begun in motion fall with it, [`WalkOptions::fast_from_standing`]
     /// walks with it.
     SlipLegs,
@@ -111,7 +111,7 @@ pub enum DoubleStanceForces {
 
 /// A walk's first steps on another gait: step 0 (and a start from standing) on `from`,
 /// then `steps` steps whose SLIP parameters, speed and foot point go linearly from
-/// `from`'s to the walk's, each step on its own limit cycle ([`SlipGait::then`]). The
+/// `from`'s to the walk's, each step on its own limit cycle ([`crate::control::gait::SlipGait::then`]). The
 /// torso lean and the landing are the walk's throughout. A stop is made from the walk's
 /// gait: changing back to `from` before it stood after fewer stops (see `control::walk`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -202,7 +202,7 @@ impl WalkOptions {
         Ok(o)
     }
 
-    /// [`WalkOptions::walking`] begun from quiet standing ([`super::start`]): half a second
+    /// [`WalkOptions::walking`] begun from quiet standing ([`crate::control::start`]): half a second
     /// standing still, the start, then `steps` steps.
     pub fn starting_from_standing(self) -> Result<Self> {
         let params = StartParams::default();

@@ -91,20 +91,20 @@ pub struct WalkSummary {
     /// two is plain to see.
     pub touchdowns: Vec<TouchdownAt>,
     pub rms_com_tracking_error_m: f64,
-    /// HAT COM speed, step length and cadence over the last [`STEADY_STEPS`] steps (all
+    /// HAT COM speed, step length and cadence over the last [`super::STEADY_STEPS`] steps (all
     /// of them if fewer; none before two touchdowns).
     pub mean_speed_mps: Option<f64>,
     pub step_length_m: Option<f64>,
     pub cadence_steps_per_min: Option<f64>,
     /// Most separate ground contacts of one foot in one stance, read from its load as a
-    /// force plate would ([`gait_metrics::ContactCounter`]): 1 for clean landings, 2 or
+    /// force plate would ([`crate::control::gait_metrics::ContactCounter`]): 1 for clean landings, 2 or
     /// more for touch-and-go.
     pub contacts_per_stance: usize,
     pub max_torso_error_rad: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
     /// The commanded torques of each joint kind (`hip`, `knee`, `ankle`, both legs) over
     /// every control step, against the effort limits and human walking
-    /// ([`super::torques`]).
+    /// ([`crate::control::torques`]).
     pub joint_torques: BTreeMap<String, TorqueStats>,
     /// The same by what the leg was doing (`single_stance`, `swing`,
     /// `double_stance_leading`, `double_stance_trailing`, `standing`: quiet standing, a
@@ -115,7 +115,7 @@ pub struct WalkSummary {
     pub max_saturation_nm: f64,
     pub realtime_factor: f64,
     /// Simulated time over the wall time of the world's `advance` alone (Rapier's step;
-    /// the pad and spring passes run in [`Walker::control`] and are not in it): no
+    /// the pad and spring passes run in [`super::Walker::control`] and are not in it): no
     /// controller, however cheap, takes the walk past this rate on this engine.
     pub engine_realtime_factor: f64,
     pub body_weight_n: f64,
@@ -142,7 +142,7 @@ impl WalkSummary {
     }
 }
 
-/// A walk's stop ([`WalkOptions::walk_and_stop`]), its final values taken at the last
+/// A walk's stop ([`super::WalkOptions::walk_and_stop`]), its final values taken at the last
 /// control step.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StopSummary {
