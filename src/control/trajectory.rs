@@ -7,14 +7,14 @@
 //! trajectories at a rate `ṡ = 1 + Kp e + Ki ∫e dt` that grows when the HAT pitches forward
 //! of its set angle (`e`, rad), so the legs walk ahead of a falling torso. The velocity
 //! controller leans that set angle forward when the walk is too slow:
-//! `θ_set = θ₀ + Kp (v* − v) + Ki ∫(v* − v) dt`. Peasgood's paper [76] gives the
+//! `θ_set = θ₀ + Kp (v* − v) + Ki ∫(v* − v) dt`. Peasgood's paper \[76\] gives the
 //! controllers' exact form, which the thesis does not reproduce: the forms here are ours,
 //! with Table A.3's pitch coefficients (Ki read per second). Its velocity coefficients
 //! (Kp 0.87827, Ki 0.16389) are there to set, off by default: Table A.3's own note says
 //! no velocity gains reduced the velocity error within 20 s, and here they lean the HAT
 //! on until the walk runs away.
 //!
-//! The thesis's nominal trajectories were Winter's recorded human gait [109], the ankle
+//! The thesis's nominal trajectories were Winter's recorded human gait \[109\], the ankle
 //! altered by hand for clearance. Ours are designed for the model's own legs
 //! ([`designed_gait`]: a human's step length and cadence at the speed, a flat foot rolling
 //! onto its metatarsals, inverse kinematics), then fitted by Eq. 3.3 (RMS residual at
@@ -23,7 +23,7 @@
 //! ([`nominal_from_walker`]). Like the thesis's, the walk cannot start from standing: it
 //! begins in motion at `start_phase` of the stride, the base moving at `speed`.
 //!
-//! The cost is Crowninshield and Brand's muscle-fatigue criterion (thesis ref. [12]: the
+//! The cost is Crowninshield and Brand's muscle-fatigue criterion (thesis ref. \[12\]: the
 //! sum of cubed muscle stresses) at the joints: `(1/d) ∫ Σⱼ |τⱼ / τmaxⱼ|³ dt`, each joint's
 //! URDF effort limit standing in for its muscles' strength, per metre walked.
 

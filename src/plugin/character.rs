@@ -118,7 +118,7 @@ pub struct CharacterLink {
 
 /// A body's geometry from its URDF (its `<visual>`s, else its `<collision>`s), in the
 /// body's engine frame (place it with [`super::axes::shape_transform`]): what a renderer
-/// draws ([`super::render`] does, with the `render` feature).
+/// draws (`plugin::render` does, with the `render` feature).
 #[derive(Component, Debug, Clone, PartialEq)]
 pub struct LinkShapes(pub Vec<Shape>);
 

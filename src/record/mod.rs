@@ -198,7 +198,7 @@ impl Recorder {
         self.series.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
-    /// Delivers what is still buffered, within [`VIEWER_TIMEOUT`] for a viewer that stopped
+    /// Delivers what is still buffered, within `VIEWER_TIMEOUT` for a viewer that stopped
     /// answering, and closes the recording (a file gets its footer once the last clone drops).
     pub fn finish(self) -> Result<(), RecordError> {
         self.series().send_all()?;

@@ -5,7 +5,7 @@
 //! so a run replays from its own output.
 //!
 //! Each command's settings are one plain struct with serde defaults and unknown keys
-//! refused (`contact`, `reduced`, `balance`, `stepping`, `walk`); [`Scenario`] is the
+//! refused (`contact`, `reduced`, `balance`, `stepping`, `walk`); [`command_of`] reads the
 //! choice of command. A file names its command with `command = "walk"`; the keys the user
 //! gave (file and overrides) are kept beside the parsed value ([`Given`]), because a key
 //! that does not apply to the chosen mode is an error, not silently ignored.
