@@ -141,29 +141,16 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     walk::Walker::new(&opts)?;
     let csv_file = stage(a.grf_csv.as_ref())?;
     let table_file = stage(a.csv.as_ref())?;
-    let mut table = match &table_file {
-        Some(staged) => {
-            let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
-            let mut w = std::io::BufWriter::new(file);
-            writeln!(w, "{}", walk::WalkSample::csv_header())?;
-            Some((staged.target(), w))
-        }
-        None => None,
-    };
-    let mut csv = match &csv_file {
-        Some(staged) => {
-            let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
-            let mut w = std::io::BufWriter::new(file);
-            writeln!(w, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n")?;
-            Some((staged.target(), w))
-        }
-        None => None,
-    };
+    let mut table = table_file.as_ref().map(|f| csv_writer(f, &walk::WalkSample::csv_header())).transpose()?;
+    let mut csv = csv_file
+        .as_ref()
+        .map(|f| csv_writer(f, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n"))
+        .transpose()?;
     let rec = a.output.recorder("gaitlab walk")?;
     let bar = super::output::progress(opts.duration_s, opts.dt, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;
-    let report = s.run_with(|world, sample| {
+    let report = s.run_options_with(&opts, |world, sample| {
         bar.inc(1);
         if let Some((path, w)) = &mut table
             && let Err(e) = writeln!(w, "{}", sample.csv_row())
@@ -211,6 +198,18 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         super::output::emit(&torque_table(&report.summary))?;
     }
     Ok(())
+}
+
+/// A CSV file at its staged path, its header row written: the file's name for messages
+/// and the writer.
+fn csv_writer<'a>(
+    staged: &'a super::staged::Staged,
+    header: &str,
+) -> anyhow::Result<(&'a std::path::Path, std::io::BufWriter<std::fs::File>)> {
+    let file = std::fs::File::create(staged.path()).with_context(|| format!("creating {}", staged.target().display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    writeln!(w, "{header}")?;
+    Ok((staged.target(), w))
 }
 
 /// The commanded torques' 95th percentiles by phase and joint kind (N m per kg, beside

@@ -369,11 +369,16 @@ impl Walk {
 
     /// Runs the walk, showing `observe` the world and each control step's sample (for a
     /// recording or a CSV file).
-    pub fn run_with(&self, mut observe: impl FnMut(&World, &WalkSample)) -> anyhow::Result<WalkReport> {
-        let opts = self.options()?;
+    pub fn run_with(&self, observe: impl FnMut(&World, &WalkSample)) -> anyhow::Result<WalkReport> {
+        self.run_options_with(&self.options()?, observe)
+    }
+
+    /// [`Walk::run_with`] on options already made by [`Walk::options`] (a human
+    /// reference's gait choice takes seconds; a caller that has them need not choose twice).
+    pub fn run_options_with(&self, opts: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -> anyhow::Result<WalkReport> {
         let reference = self.reference_grf.as_deref().map(reference_grf::read_sto).transpose()?;
         let (mut time, mut loads) = (Vec::new(), [Vec::new(), Vec::new()]);
-        let summary = walk::run_with(&opts, |world, sample| {
+        let summary = walk::run_with(opts, |world, sample| {
             if reference.is_some() {
                 time.push(sample.t);
                 for f in 0..2 {

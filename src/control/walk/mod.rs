@@ -13,8 +13,8 @@
 //! - [`gaits`]: the SLIP gait of each step (one gait, a change at the start, changes
 //!   planned during the walk).
 //! - [`plan`]: state and pad telemetry from the world, the start poses (standing, or in
-//!   motion at mid single stance), the foot geometry and the gait plan that puts the SLIP's
-//!   foot points on the model's feet.
+//!   motion at mid single stance), the foot geometry, the heel-strike posture, and the gait
+//!   plan that puts the SLIP's foot points on the model's feet.
 //! - [`walker`]: [`Walker`], one [`Walker::control`] per step, and [`run_with`].
 //! - [`summary`]: the per-step [`WalkSample`] (and its CSV row) and the [`WalkSummary`]
 //!   with its gait-lab measures ([`super::gait_metrics`]).

@@ -1,6 +1,6 @@
 //! The model and its poses: state and pad telemetry read from the world, the standing
 //! and walking start poses on the SLIP gait, the foot geometry, and the gait plan that
-//! maps SLIP foot points onto the model's feet.
+//! maps SLIP foot points onto the model's feet; the heel-strike posture of a single step.
 
 use nalgebra::{DVector, Point3};
 
@@ -474,4 +474,57 @@ pub(super) struct WalkingStart {
     pub(super) pose: StartPose,
     pub(super) rates: Vec<(String, f64)>,
     pub(super) swing: Option<(usize, FootSwing)>,
+}
+
+/// Hip, knee and ankle angles of leg `leg` at heel strike: ankle `step` ahead
+/// of the other (stance) leg's ankle, foot turned 0.15 rad toe-up from flat,
+/// heel pad bottom 3 mm below the ground (so contact is made just before the
+/// swing ends, at low speed), with the torso and hip where they are now.
+pub(super) fn heel_strike_posture(
+    model: &Model,
+    d: &Dynamics,
+    map: &ModelMap,
+    q: &DVector<f64>,
+    leg: usize,
+    step: f64,
+) -> Result<[f64; 3]> {
+    let (l1, l2) = leg_lengths(model, d)?;
+    let lm = &map.legs[leg];
+    let hip = d.point_position(q, lm.bodies[0], &Point3::origin())?;
+    let stance_ankle = d.point_position(q, map.legs[1 - leg].hindfoot, &Point3::origin())?;
+    let torso = -d.body_pose(q, map.hat)?.rotation.scaled_axis().y;
+    let foot = flat_foot_angle(model, d)? + HEEL_STRIKE_TOE_UP;
+    let (c, r) = lm.heel_pad;
+    let dx = stance_ankle.x + step - hip.x;
+    let mut dz = stance_ankle.z - hip.z;
+    let mut goal = [0.0; 3];
+    for _ in 0..3 {
+        goal = swing::leg_ik(dx, dz, torso, foot, l1, l2).ok_or_else(|| ControlError::Model(format!("step {step} m out of reach")))?;
+        let mut qt = q.clone();
+        for j in 0..3 {
+            qt[lm.q[j]] = goal[j];
+        }
+        let bottom = d.point_position(&qt, lm.hindfoot, &c)?.z - r;
+        dz -= bottom + 0.003;
+    }
+    Ok(goal)
+}
+
+/// World x of the midpoint of a foot's two pad centres (the COP fallback for
+/// an unloaded stance foot).
+pub(super) fn foot_mid_x(d: &Dynamics, map: &ModelMap, model: &Model, q: &DVector<f64>, k: usize) -> f64 {
+    let lm = &map.legs[k];
+    let mut xs = Vec::new();
+    for b in [lm.hindfoot, lm.forefoot] {
+        for pad in &model.bodies[b].pads {
+            if let Ok(p) = d.point_position(q, b, &pad.center) {
+                xs.push(p.x);
+            }
+        }
+    }
+    if xs.is_empty() {
+        d.point_position(q, lm.hindfoot, &Point3::origin()).map(|p| p.x).unwrap_or(0.0)
+    } else {
+        xs.iter().sum::<f64>() / xs.len() as f64
+    }
 }
