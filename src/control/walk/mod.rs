@@ -15,7 +15,14 @@
 //! - [`plan`]: state and pad telemetry from the world, the start poses (standing, or in
 //!   motion at mid single stance), the foot geometry, the heel-strike posture, and the gait
 //!   plan that puts the SLIP's foot points on the model's feet.
-//! - [`walker`]: [`Walker`], one [`Walker::control`] per step, and [`run_with`].
+//! - [`modes`]: one reference provider per [`Mode`] (stand, unload, shift, walk, start,
+//!   stop), each returning the whole [`Reference`] of its step.
+//! - `events`: what a lift-off (the swing's plan) and a touchdown (a shift or a stop) change.
+//! - `tasks`: each leg's task in the control model (stance, foot rolled flat, swing).
+//! - [`walker`]: [`Walker`] (an immutable body beside the mutable mode state and run
+//!   statistics), one [`Walker::control`] per step (sense → reference → events → tasks →
+//!   solve → actuate), [`Walker::spawn`] into a caller's world, [`step_all`] for several
+//!   walkers in one world, and [`run_with`].
 //! - [`summary`]: the per-step [`WalkSample`] (and its CSV row) and the [`WalkSummary`]
 //!   with its gait-lab measures ([`super::gait_metrics`]).
 //!
@@ -27,13 +34,17 @@
 //! `docs/experiments/2026-12-24-sagittal-walker-diary.md` and the dated notes after it;
 //! `tests/control_*.rs` assert the targets.
 
+mod events;
 pub mod gaits;
+pub mod modes;
 pub mod options;
 pub mod plan;
 pub mod summary;
+mod tasks;
 pub mod walker;
 
 pub use gaits::*;
+pub use modes::{Mode, Reference};
 pub use options::*;
 pub use plan::*;
 pub use summary::*;

@@ -5,6 +5,7 @@
 use nalgebra::{DVector, Point3};
 
 use super::*;
+use crate::contact::PadForce;
 use crate::control::feedback::{self, ModelMap};
 use crate::control::gait::{GaitSample, GaitSpec, SlipGait};
 use crate::control::start::{GaitStart, StartParams};
@@ -13,7 +14,7 @@ use crate::control::swing::{self, FootSwing};
 use crate::control::{ControlError, Result};
 use crate::dynamics::Dynamics;
 use crate::model::{LoadOptions, Model, StartPose, load_file};
-use crate::sim::dim2::World;
+use crate::sim::dim2::{Pad, World};
 
 /// `(q, v)` in the dynamics layout, read joint by joint (every joint of
 /// sagittal11 is one-dof, its base chain included).
@@ -49,11 +50,17 @@ pub struct FootLoads {
 
 /// Per-foot vertical load (N) and centre of pressure (world x) from pad telemetry.
 pub fn foot_loads(world: &World) -> FootLoads {
+    loads_of(world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()))
+}
+
+/// [`foot_loads`] of these pads and their forces (a pad's foot is `_l_` or `_r_` in its
+/// name, its heel pads `heel`).
+pub(super) fn loads_of<'a>(pads_and_forces: impl Iterator<Item = (&'a Pad, &'a PadForce)>) -> FootLoads {
     let mut load = [0.0; 2];
     let mut horizontal = [0.0; 2];
     let mut moment = [0.0; 2];
     let mut pads = [[0.0; 2]; 2];
-    for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
+    for (pad, f) in pads_and_forces {
         let leg = if pad.name.contains("_l_") {
             0
         } else if pad.name.contains("_r_") {

@@ -4,9 +4,10 @@
 use std::collections::BTreeMap;
 
 use crate::control::gait::CycleStep;
+use crate::control::gait_metrics::{self, ContactCounter};
 use crate::control::phase::Phase;
 use crate::control::stop::CaptureCommand;
-use crate::control::torques::TorqueStats;
+use crate::control::torques::{LegPhase, RunTorques, TorqueStats};
 
 /// One logged instant.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -191,5 +192,78 @@ impl GaitInfo {
     pub fn of(g: &CycleStep) -> GaitInfo {
         let ds = g.liftoff_s - g.touchdown_s;
         GaitInfo { step_length_m: g.length(), step_period_s: g.period(), double_stance_s: ds, swing_s: g.period() - ds }
+    }
+}
+
+/// What a walk accumulates as it runs, turned into its [`WalkSummary`] by
+/// [`RunStats::summary`].
+pub(super) struct RunStats {
+    pub summary: WalkSummary,
+    /// Commanded torques of the hips, knees and ankles.
+    pub torques: RunTorques,
+    /// Separate ground contacts per stance, from the feet's loads.
+    pub contacts: ContactCounter,
+    /// Sum and count of the squared COM error.
+    pub sq: f64,
+    pub nsq: usize,
+    /// Sum and count of the total vertical force over the last 0.5 s.
+    pub fz_sum: f64,
+    pub fz_n: usize,
+}
+
+impl RunStats {
+    pub fn new(summary: WalkSummary) -> RunStats {
+        RunStats { summary, torques: Default::default(), contacts: ContactCounter::default(), sq: 0.0, nsq: 0, fz_sum: 0.0, fz_n: 0 }
+    }
+
+    /// One applied joint torque, `commanded` before saturation.
+    pub fn torque(&mut self, name: &str, phase: LegPhase, joint: usize, commanded: f64, applied: f64) {
+        let s = &mut self.summary;
+        self.torques.add(phase, joint, commanded, applied);
+        s.max_saturation_nm = s.max_saturation_nm.max((applied - commanded).abs());
+        let peak = s.peak_joint_torque_nm.get_mut(name).expect("an actuated joint");
+        *peak = peak.max(applied.abs());
+    }
+
+    /// The COM's distance from its reference and the torso's from its set point.
+    pub fn tracking(&mut self, com_error: f64, torso_error: f64) {
+        let s = &mut self.summary;
+        s.max_com_tracking_error_m = s.max_com_tracking_error_m.max(com_error);
+        if let Some(step) = s.max_com_tracking_error_by_step_m.last_mut() {
+            *step = step.max(com_error);
+        }
+        s.max_torso_error_rad = s.max_torso_error_rad.max(torso_error);
+        self.sq += com_error * com_error;
+        self.nsq += 1;
+    }
+
+    /// A pad's compression this step.
+    pub fn pad_depth(&mut self, name: &str, depth: f64) {
+        // (The name is cloned only the first time: this runs every control step.)
+        match self.summary.max_pad_compression_m.get_mut(name) {
+            Some(deepest) => *deepest = deepest.max(depth),
+            None => {
+                self.summary.max_pad_compression_m.insert(name.to_string(), depth.max(0.0));
+            }
+        }
+    }
+
+    /// The summary after `simulated_s`; `realtime_factor` is left for the caller, who
+    /// knows the wall time.
+    pub fn summary(&self, simulated_s: f64) -> WalkSummary {
+        let mut s = self.summary.clone();
+        s.simulated_s = simulated_s;
+        s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
+        s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
+        let body_mass = s.body_weight_n / crate::sim::GRAVITY;
+        s.joint_torques = self.torques.stats(body_mass);
+        s.joint_torques_by_phase = self.torques.stats_by_phase(body_mass);
+        let td: Vec<(f64, f64)> = s.touchdowns.iter().map(|t| (t.time_s, t.hat_com_x_m)).collect();
+        let steady = gait_metrics::last_steps(&td, super::STEADY_STEPS);
+        s.mean_speed_mps = steady.map(|m| m.mean_speed_mps);
+        s.step_length_m = steady.map(|m| m.step_length_m);
+        s.cadence_steps_per_min = steady.map(|m| m.cadence_steps_per_min);
+        s.contacts_per_stance = self.contacts.max_per_stance();
+        s
     }
 }

@@ -1,22 +1,28 @@
-//! The walker: one control step reads the state and pad loads, takes the phase's
-//! reference (standing, start, SLIP walk, stop), solves the torso-tracking controller and
-//! applies the torques; `run_with` steps it with the world.
+//! The walker: an immutable `Body` (the model, its dynamics and index map, where it sits
+//! in its world), the mutable `ModeState` and the run's statistics. One control step
+//! reads sense → reference → phase events → leg tasks → solve → actuate: the state and pad
+//! loads are sensed, the mode in force provides the reference ([`super::modes`]), the
+//! phase machine's events plan swings and stops (`events`), each leg gets its task
+//! (`tasks`), the torso-tracking controller (Eqs. 5.44–5.70) is solved and the
+//! joint torques applied. A walker is spawned into a world ([`Walker::spawn`]; several
+//! share one, touching only the ground) and steps with one call ([`Walker::step`],
+//! [`step_all`]); [`run_with`] runs a whole scenario.
 
 use std::collections::BTreeMap;
+use std::ops::Range;
 use std::time::Instant;
 
-use nalgebra::{DVector, Point3};
+use nalgebra::{DMatrix, DVector, Point3};
 
+use super::modes::{ModeState, Reference};
 use super::*;
-use crate::control::feedback::{self, LegTask, ModelMap, Sharing, TorsoTarget};
+use crate::control::feedback::{self, LegTask, ModelMap, TorsoTarget};
 use crate::control::gait::GaitSpec;
-use crate::control::gait_metrics::{self, ContactCounter};
-use crate::control::phase::{Landing, Phase, PhaseMachine, Transition};
-use crate::control::stop::{self, CaptureStop, MassState, StopPlacement};
-use crate::control::swing::{self, FootSwing, SwingTrajectory, min_jerk};
-use crate::control::torques::{LegPhase, RunTorques};
+use crate::control::phase::{Phase, PhaseMachine, Transition};
+use crate::control::swing;
+use crate::control::torques::LegPhase;
 use crate::control::{ControlError, Result};
-use crate::dynamics::Dynamics;
+use crate::dynamics::{Dynamics, Kinematics};
 use crate::model::Model;
 use crate::sim::GroundKind;
 use crate::sim::dim2::World;
@@ -26,44 +32,54 @@ pub fn run(o: &WalkOptions) -> Result<WalkSummary> {
     run_with(o, |_, _| {})
 }
 
-/// The walking controller of one sagittal model: the immutable model data (model, its
-/// dynamics and index map, the options) and the controller's mutable state (phase
-/// machine, swing plan, references, run statistics). The world it drives is passed to
-/// each [`Walker::control`], so the same walker runs in [`run`] and in a Bevy system.
+/// The walking controller of one sagittal model: its `Body` and [`WalkOptions`]
+/// (immutable), its mode state and the run's statistics. The world it drives is passed to
+/// each [`Walker::control`], so the same walker runs in [`run`], beside others in one
+/// world ([`step_all`]) and in a Bevy system.
 pub struct Walker {
     pub options: WalkOptions,
-    model: Model,
-    d: Dynamics,
-    map: ModelMap,
-    p0: Point3<f64>,
-    flat_angle: f64,
-    target: TorsoTarget,
-    /// After a touchdown: (leading leg, time, COM x from, COM x to).
-    landed: Option<(usize, f64, f64, f64)>,
-    machine: PhaseMachine,
-    swing_plan: Option<(usize, SwingTrajectory)>,
-    last_qdd: Option<DVector<f64>>,
-    last_cop: [Option<f64>; 2],
-    /// The SLIP gait of [`Scenario::Walk`].
-    plan: Option<GaitPlan>,
-    /// A stop under way: the leading leg and the capture loop.
-    stopping: Option<(usize, CaptureStop)>,
-    /// Where the stopping step was aimed, once its swing is planned.
-    stop_step: Option<StopStep>,
-    /// A start from standing: when it sets off (s), the reference, the foot centres
-    /// (trailing, leading) and the leading leg.
-    starting: Option<Starting>,
+    body: Body,
+    modes: ModeState,
+    stats: RunStats,
     /// Control steps taken.
     step: usize,
-    summary: WalkSummary,
-    /// Commanded torques of the hips, knees and ankles.
-    torques: RunTorques,
-    /// Separate ground contacts per stance, from the feet's loads.
-    contacts: ContactCounter,
-    sq: f64,
-    nsq: usize,
-    fz_sum: f64,
-    fz_n: usize,
+}
+
+/// The immutable half of a walker: the model, its dynamics and index map, its start, and
+/// its joints and pads in the world it was spawned into.
+pub(super) struct Body {
+    pub model: Model,
+    pub d: Dynamics,
+    pub map: ModelMap,
+    /// The HAT COM at the start (world).
+    pub p0: Point3<f64>,
+    /// The hindfoot's angle with the foot flat (rad).
+    pub flat_angle: f64,
+    /// Each one-dof joint of the dynamics layout: its `q` and `v` offsets and world joint.
+    state_joints: Vec<(usize, usize, usize)>,
+    /// World joints of the six actuated joints, in [`ModelMap::actuated`] order.
+    actuated: [usize; 6],
+    /// This walker's pads: indices into `World::pads` and into `World::rigid_pads`.
+    pads: Range<usize>,
+    rigid_pads: Range<usize>,
+}
+
+/// What one control step reads from the world.
+pub(super) struct Sensed {
+    pub t: f64,
+    pub q: DVector<f64>,
+    pub v: DVector<f64>,
+    /// HAT COM `[x, z, θ]` and its rates.
+    pub pos: [f64; 3],
+    pub vel: [f64; 3],
+    pub feet: FootLoads,
+    /// Foot model: flat (pinned at both pads) only while both its heel and forefoot carry
+    /// load; a foot with one pad loaded is the rigid foot pinned at its COP (Fig. 5.8E).
+    /// Pinning an unloaded pad lets the model pull on the ground: a foot being unloaded
+    /// keeps a ground couple that the zero-force share cannot remove (its forefoot carried
+    /// 15–56 N to the end of the ramp, then a hip-torque step at release), and a stance foot
+    /// rolled onto its forefoot is modelled as still flat.
+    pub flat: [bool; 2],
 }
 
 /// The steps (the last ones) over which a walk's speed, step length and cadence are
@@ -76,14 +92,40 @@ pub const MIN_DT_S: f64 = 1e-4;
 /// most, and the controller's gains (20 rad/s) are sampled at it.
 pub const MAX_DT_S: f64 = 5e-3;
 
+/// The lowest HAT COM (m) and largest torso angle (rad) of a walker still up.
+const FALLEN_BELOW_M: f64 = 0.9;
+const FALLEN_TORSO_RAD: f64 = 0.6;
+
+fn check_options(o: &WalkOptions) -> Result<()> {
+    // The pads need steps of a few milliseconds at most; below 0.1 ms a walk takes hours.
+    crate::range::within("dt (s)", o.dt, MIN_DT_S, MAX_DT_S)?;
+    // A day of walking: 10 km at 1.2 m/s is 8,333 s.
+    crate::range::above("duration (s)", o.duration_s, 0.0, 86_400.0)?;
+    Ok(())
+}
+
 impl Walker {
-    /// Loads the model, stands it on a half-space in a new world, and sets the controller
-    /// up for `o.scenario`.
+    /// A new world on a half-space (`o.stiction`, `o.rigid_contact`) with the walker of
+    /// `o` spawned in it.
     pub fn new(o: &WalkOptions) -> Result<(Walker, World)> {
-        // The pads need steps of a few milliseconds at most; below 0.1 ms a walk takes hours.
-        crate::range::within("dt (s)", o.dt, MIN_DT_S, MAX_DT_S)?;
-        // A day of walking: 10 km at 1.2 m/s is 8,333 s.
-        crate::range::above("duration (s)", o.duration_s, 0.0, 86_400.0)?;
+        check_options(o)?;
+        let mut world = World::new(o.dt)?;
+        world.stiction = o.stiction;
+        world.rigid_pad_contact = o.rigid_contact;
+        world.add_ground(GroundKind::HalfSpace);
+        let walker = Walker::spawn(o, &mut world)?;
+        Ok((walker, world))
+    }
+
+    /// Loads the model of `o`, stands it (or sets it in motion) in `world` for
+    /// `o.scenario`, and sets the controller up. The world's ground and contact settings
+    /// are the caller's, except that the pads are rigid with `o.rigid_contact`; its step must
+    /// be `o.dt`. Spawned robots touch the ground, not each other.
+    pub fn spawn(o: &WalkOptions, world: &mut World) -> Result<Walker> {
+        check_options(o)?;
+        if (world.dt() - o.dt).abs() > 1e-6 * o.dt {
+            return Err(ControlError::Model(format!("the world steps at {} s, the walk's options at dt = {} s", world.dt(), o.dt)));
+        }
         let (model, d, map) = load_model(o)?;
         let flat_angle = flat_foot_angle(&model, &d)?;
         let mut start = standing_start(&model, &d, o.ankle_back, o.stance_knee)?;
@@ -128,518 +170,220 @@ impl Walker {
             }
             _ => None,
         };
-        let mut world = World::new(o.dt)?;
-        world.stiction = o.stiction;
+        let (pads_before, rigid_before, rigid_setting) = (world.pads.len(), world.rigid_pads.len(), world.rigid_pad_contact);
         world.rigid_pad_contact = o.rigid_contact;
-        world.add_ground(GroundKind::HalfSpace);
-        let robot = crate::sim::dim2::spawn_model(&mut world, &model, &start)?;
+        let spawned = crate::sim::dim2::spawn_model(world, &model, &start);
+        world.rigid_pad_contact = rigid_setting;
+        let robot = spawned?;
         if !rates.is_empty() {
             world.set_robot_joint_rates(robot, &rates)?;
         }
-        let weight = model.total_mass() * crate::sim::GRAVITY;
-        let (q0, _) = read_state(&world, &d)?;
-        let p0 = d.point_position(&q0, map.hat, &map.hat_com)?;
-        let summary = WalkSummary {
-            steps_completed: 0,
-            fell: false,
-            stop_reason: None,
-            double_stance_phases: 1,
-            single_stance_s: 0.0,
-            max_com_tracking_error_m: 0.0,
-            max_com_tracking_error_by_step_m: vec![0.0],
-            touchdowns: Vec::new(),
-            rms_com_tracking_error_m: 0.0,
-            mean_speed_mps: None,
-            step_length_m: None,
-            cadence_steps_per_min: None,
-            contacts_per_stance: 0,
-            max_torso_error_rad: 0.0,
-            peak_joint_torque_nm: map.actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
-            joint_torques: BTreeMap::new(),
-            joint_torques_by_phase: BTreeMap::new(),
-            max_saturation_nm: 0.0,
-            realtime_factor: 0.0,
-            engine_realtime_factor: 0.0,
-            body_weight_n: weight,
-            simulated_s: 0.0,
-            final_mean_vertical_force_n: 0.0,
-            max_pad_compression_m: BTreeMap::new(),
-            slip_gait: plan.as_ref().map(|p| GaitInfo::of(p.gait.last())),
-            stop: None,
-            samples: Vec::new(),
+        let joint = |name: &str| {
+            world.robots[robot]
+                .joints
+                .iter()
+                .copied()
+                .find(|&j| world.joints[j].name == name)
+                .ok_or_else(|| ControlError::Model(format!("{}: the spawned robot has no joint '{name}'", model.source)))
         };
-        let walker = Walker {
-            options: o.clone(),
-            target: TorsoTarget {
-                com: [p0.x, p0.z],
-                com_vel: [0.0; 2],
-                com_acc: [0.0; 2],
-                theta0: plan.as_ref().map_or(0.0, GaitPlan::theta0),
-            },
+        let mut state_joints = Vec::new();
+        for slot in d.layout().slots.iter().filter(|s| s.nv > 0) {
+            if slot.nv != 1 {
+                return Err(ControlError::Model(format!("joint '{}' is not one-dof", slot.name)));
+            }
+            state_joints.push((slot.q_offset, slot.v_offset, joint(&slot.name)?));
+        }
+        let mut actuated = [0; 6];
+        for (a, name) in actuated.iter_mut().zip(&map.actuated) {
+            *a = joint(name)?;
+        }
+        let weight = model.total_mass() * crate::sim::GRAVITY;
+        let theta0 = plan.as_ref().map_or(0.0, GaitPlan::theta0);
+        let slip_gait = plan.as_ref().map(|p| GaitInfo::of(p.gait.last()));
+        let mut body = Body {
             model,
             d,
             map,
-            p0,
+            p0: Point3::origin(),
             flat_angle,
-            landed: None,
+            state_joints,
+            actuated,
+            pads: pads_before..world.pads.len(),
+            rigid_pads: rigid_before..world.rigid_pads.len(),
+        };
+        let (q0, _) = body.read_state(world);
+        body.p0 = body.d.point_position(&q0, body.map.hat, &body.map.hat_com)?;
+        let p0 = body.p0;
+        let modes = ModeState {
             machine,
+            rest: TorsoTarget { com: [p0.x, p0.z], com_vel: [0.0; 2], com_acc: [0.0; 2], theta0 },
+            landed: None,
+            swing_plan: None,
             plan,
+            starting,
             stopping: None,
             stop_step: None,
-            starting,
-            swing_plan: None,
             last_qdd: None,
             last_cop: [None, None],
-            step: 0,
-            summary,
-            torques: Default::default(),
-            contacts: ContactCounter::default(),
-            sq: 0.0,
-            nsq: 0,
-            fz_sum: 0.0,
-            fz_n: 0,
         };
-        Ok((walker, world))
+        let stats = RunStats::new(WalkSummary::empty(&body.map.actuated, weight, slip_gait));
+        Ok(Walker { options: o.clone(), body, modes, stats, step: 0 })
     }
 
     /// The model this walker controls.
     pub fn model(&self) -> &Model {
-        &self.model
+        &self.body.model
     }
 
     /// Names of the six actuated joints, in the order of [`WalkSample::tau`].
     pub fn actuated(&self) -> &[String; 6] {
-        &self.map.actuated
+        &self.body.map.actuated
     }
 
     /// Whether the run has stopped (fall or controller failure): `control` then does nothing.
     pub fn stopped(&self) -> bool {
-        self.summary.fell || self.summary.stop_reason.is_some()
+        self.stats.summary.fell || self.stats.summary.stop_reason.is_some()
     }
 
     /// Changes the walk's gait to `to` over `steps` (1 to [`MAX_CHANGE_STEPS`]) steps, each
     /// on its own SLIP limit cycle as in a [`GaitChange`], from the first step not yet
     /// committed: the step under way and the one a planned swing lands in keep their
-    /// timing and foot points. `to`'s torso
-    /// lean and landing are not used (the walk's are kept). Refused, the walk unchanged,
-    /// when not walking on the SLIP or stopping, with `steps` out of range, or when a step's
-    /// SLIP has no walking cycle.
+    /// timing and foot points. `to`'s torso lean and landing are not used (the walk's are
+    /// kept). Refused, the walk unchanged, when not walking on the SLIP or stopping, with
+    /// `steps` out of range, or when a step's SLIP has no walking cycle.
     pub fn change_gait(&mut self, to: GaitSpec, steps: usize) -> Result<()> {
-        if self.stopping.is_some() || self.stopped() {
+        if self.modes.stopping.is_some() || self.stopped() {
             return Err(ControlError::Model("change of gait: the walk is stopping or has stopped".into()));
         }
-        let Some(plan) = self.plan.as_mut() else {
+        let Some(plan) = self.modes.plan.as_mut() else {
             return Err(ControlError::Model("change of gait: not walking on the SLIP".into()));
         };
         let now = self.step as f64 * self.options.dt + plan.t0;
         let landing = plan.swing.map(|(_, f)| plan.gait.step_at(f.t_start + f.duration + plan.t0 - 1e-6));
         let kept = plan.gait.step_at(now).max(landing.unwrap_or(0)).max(0);
-        (plan.gait, plan.specs) = changed_after(&plan.gait, &plan.specs, kept, &to, steps, self.map.hat_mass)?;
-        self.summary.slip_gait = Some(GaitInfo::of(plan.gait.last()));
+        (plan.gait, plan.specs) = changed_after(&plan.gait, &plan.specs, kept, &to, steps, self.body.map.hat_mass)?;
+        self.stats.summary.slip_gait = Some(GaitInfo::of(plan.gait.last()));
         Ok(())
     }
 
-    /// One control step: contact and spring passes, sensing, the phase machine, the
-    /// control model solve (Eqs. 5.44–5.70) and the joint torques applied to `world`,
-    /// which the caller then advances ([`World::advance`]). `None` once the model has
-    /// fallen or the controller failed ([`WalkSummary::stop_reason`] says which).
+    /// One control step of a walker alone in its world: the contact and spring passes,
+    /// then [`Walker::control_after_passes`]. The caller then advances the world
+    /// ([`World::advance`]) and calls [`Walker::advanced`], or calls [`Walker::step`].
     pub fn control(&mut self, world: &mut World) -> Result<Option<WalkSample>> {
         if self.stopped() {
             return Ok(None);
         }
-        let Walker {
-            options: o,
-            model,
-            d,
-            map,
-            p0,
-            flat_angle,
-            target,
-            landed,
-            machine,
-            swing_plan,
-            last_qdd,
-            last_cop,
-            plan,
-            stopping,
-            stop_step,
-            starting,
-            step,
-            summary: s,
-            torques,
-            contacts,
-            sq,
-            nsq,
-            fz_sum,
-            fz_n,
-        } = self;
-        let (model, d, map, p0) = (&*model, &*d, &*map, *p0);
-        let t = *step as f64 * o.dt;
         world.contact_pass();
         world.spring_pass();
-        let (q, v) = read_state(world, d)?;
-        let fl = foot_loads(world);
-        let (loads, cop) = (fl.load, fl.cop);
-        contacts.update(t, loads);
-        // Foot model: flat (pinned at both pads) only while both its heel and
-        // forefoot carry load; a foot with one pad loaded is the rigid foot
-        // pinned at its COP (Fig. 5.8E). Pinning an unloaded pad lets the model
-        // pull on the ground: a foot being unloaded keeps a ground couple that
-        // the zero-force share cannot remove (its forefoot carried 15–56 N to
-        // the end of the ramp, then a hip-torque step at release), and a stance
-        // foot rolled onto its forefoot is modelled as still flat.
-        let flat = [0, 1].map(|k| fl.pads[k].iter().all(|&f| f > PAD_LOADED_N));
-        // Planned shares of the double-stance load (Eqs. 5.65–5.67 weights):
-        // equal in quiet standing. (Measured loads as weights feed back on
-        // themselves: the more loaded leg is told to push harder.)
-        let mut share = [1.0, 1.0];
-        // One kinematic pass at the measured state serves the torso state and the velocity
-        // projection (which reads only its poses), one mass matrix the projection and solve.
-        let kin = d.kinematics(&q, Some(&v))?;
-        let mass = kin.mass_matrix();
-        let (pos, vel) = feedback::torso_state_of(&kin, map)?;
+        self.control_after_passes(world)
+    }
 
-        // Fall detection: HAT COM height or torso angle out of range.
-        if pos[1] < 0.9 || pos[2].abs() > 0.6 {
-            s.fell = true;
-            s.stop_reason = Some(format!("fell at t = {t:.3} s (HAT COM z = {:.3} m, torso {:.3} rad)", pos[1], pos[2]));
+    /// The control step proper, the world's pad forces and joint springs already
+    /// evaluated at the current pose: sense, the mode's reference, the phase events, the
+    /// leg tasks, the control model solve (Eqs. 5.44–5.70) and the joint torques applied to
+    /// `world`. `None` once the model has fallen or the controller failed
+    /// ([`WalkSummary::stop_reason`] says which).
+    pub fn control_after_passes(&mut self, world: &mut World) -> Result<Option<WalkSample>> {
+        if self.stopped() {
             return Ok(None);
         }
-
-        // Scenario: unloading ramp and release.
-        let mut scale = [1.0, 1.0];
-        let mut sharing = Sharing::HipWrench;
-        let mut release = None;
-        if let Some((leg, release_s, unload_s, _)) = o.scenario.lift()
-            && t >= release_s
-            && matches!(machine.phase, Phase::Double { .. })
-            && swing_plan.is_none()
-            && landed.is_none()
-        {
-            let r = ((t - release_s) / unload_s).clamp(0.0, 1.0);
-            // Minimum-jerk ramp of the leg's ground-force share, 1 → 0.
-            scale[leg] = 1.0 - min_jerk(r).0;
-            sharing = Sharing::GroundForce;
-            if r >= 1.0 {
-                release = Some(leg);
-            }
+        let (o, b) = (&self.options, &self.body);
+        let t = self.step as f64 * o.dt;
+        let (s, kin, mass) = b.sense(world, t)?;
+        self.stats.contacts.update(t, s.feet.load);
+        if s.pos[1] < FALLEN_BELOW_M || s.pos[2].abs() > FALLEN_TORSO_RAD {
+            self.stats.summary.fell = true;
+            let why = format!("fell at t = {t:.3} s (HAT COM z = {:.3} m, torso {:.3} rad)", s.pos[1], s.pos[2]);
+            self.stats.summary.stop_reason = Some(why);
+            return Ok(None);
         }
-        // After touchdown: the leading leg's ground-force share ramps 0 → 1
-        // (continuous with swing, where it carried nothing) while the COM
-        // reference moves to the middle of the new base of support; the feet
-        // share the ground moments too (`Sharing::GroundWrench`), so neither
-        // foot is driven onto its toe or heel while the other has room.
-        if let (Some((lead, t_td, x0, x1)), Scenario::Step { shift_s, .. }) = (*landed, o.scenario) {
-            let r = (t - t_td) / shift_s;
-            let (b, db, ddb) = min_jerk(r);
-            if r < 1.0 {
-                scale[lead] = b;
-            }
-            sharing = Sharing::GroundWrench;
-            target.com[0] = x0 + (x1 - x0) * b;
-            target.com_vel[0] = if r < 1.0 { (x1 - x0) * db / shift_s } else { 0.0 };
-            target.com_acc[0] = if r < 1.0 { (x1 - x0) * ddb / (shift_s * shift_s) } else { 0.0 };
-        }
-        // Walking on the SLIP: the reference COM (with its velocity and acceleration,
-        // Eqs. 5.44–5.45), the double-stance shares (each leg's SLIP vertical force,
-        // which starts from zero at the SLIP's touchdown and returns to zero at its
-        // lift-off, so the load hand-over is continuous) and the release of the trailing
-        // leg when the SLIP lifts it.
-        if let Some(p) = plan.as_ref() {
-            let g = p.gait.sample(t + p.t0);
-            target.com = g.com;
-            target.com_vel = g.vel;
-            target.com_acc = g.acc;
-            share = g.load.map(|f| f.max(0.0));
-            sharing = match o.double_stance_forces {
-                DoubleStanceForces::Parallel => Sharing::GroundWrench,
-                // Each SLIP leg's slope, foot point (on the ground) to mass; a leg the
-                // SLIP has in the air has no load share, so its slope does not matter.
-                DoubleStanceForces::SlipLegs => Sharing::SlipLegs { slope: g.cop.map(|f| f.map_or(0.0, |x| (g.com[0] - x) / g.com[1])) },
-            };
-            if let Phase::Double { leading } = machine.phase {
-                release = (0..2).find(|&k| g.foot[k].is_none() && Some(k) != leading);
-            }
-        }
-        // Starting from standing: the pendulum reference from rest to the SLIP's lift-off
-        // state, the shares the lever rule of its COP between the feet; no leg is released
-        // until the SLIP lifts the trailing one.
-        if let Some(st) = starting.as_ref().filter(|st| t < st.set_off + st.reference.duration()) {
-            let (x, xd, xdd, cop) = st.reference.sample(t - st.set_off);
-            let (z, zd, zdd) = st.height(t - st.set_off);
-            target.com = [x, z];
-            target.com_vel = [xd, zd];
-            target.com_acc = [xdd, zdd];
-            let [c_trail, c_lead] = st.centres;
-            let w = ((cop - c_trail) / (c_lead - c_trail)).clamp(0.0, 1.0);
-            share[st.lead] = w;
-            share[1 - st.lead] = 1.0 - w;
-            release = None;
-            // The pendulum's shares, not the SLIP legs': parallel forces.
-            sharing = Sharing::GroundWrench;
-        }
-        // Stopping: the capture-point loop sets the horizontal acceleration (its own
-        // feedback, so no COM error term) and the shares, the height is held, and no leg is
-        // released.
-        let mut capture = None;
-        if let Some((lead, cs)) = stopping.as_mut() {
-            let c = cs.command(t, pos[0], vel[0], o.dt);
-            target.com = [pos[0], cs.height];
-            target.com_vel = [vel[0], 0.0];
-            target.com_acc = [c.acc_x, 0.0];
-            share[*lead] = c.lead_share;
-            share[1 - *lead] = 1.0 - c.lead_share;
-            release = None;
-            // The capture loop's shares, not the SLIP legs': parallel forces.
-            sharing = Sharing::GroundWrench;
-            capture = Some(c);
-        }
+        let r = self.modes.reference(o, t, &s.pos, &s.vel);
+        let m = &mut self.modes;
         let swing_phase =
-            swing_plan.map(|(_, p)| p.phase(t)).or_else(|| plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t))).unwrap_or(0.0);
-        match machine.update(loads, swing_phase, release) {
-            Transition::LiftOff(leg) => {
-                let lm = &map.legs[leg];
-                let qj = [0, 1, 2].map(|j| q[lm.q[j]]);
-                let vj = [0, 1, 2].map(|j| v[lm.v[j]]);
-                let aj = last_qdd.as_ref().map(|a| [0, 1, 2].map(|j| a[lm.v[j]])).unwrap_or([0.0; 3]);
-                match o.scenario {
-                    Scenario::OneLeg { swing_s, lift_hip, lift_knee, .. } => {
-                        let goal = [lift_hip, lift_knee, -(lift_hip + lift_knee)];
-                        *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.0; 3])));
-                    }
-                    Scenario::Step { swing_s, step_length, .. } => {
-                        let goal = heel_strike_posture(model, d, map, &q, leg, step_length)?;
-                        // Clearance: extra hip and knee flexion mid-swing.
-                        *swing_plan = Some((leg, SwingTrajectory::plan(t, swing_s, qj, vj, aj, goal, [0.35, -0.8, 0.25])));
-                    }
-                    Scenario::Walk(_) => {
-                        let p = plan.as_mut().expect("a walk has a gait plan");
-                        let tg = t + p.t0;
-                        let (t_td, foot) = p.gait.next_touchdown(tg, leg);
-                        let ankle = d.point_position(&q, map.legs[leg].hindfoot, &Point3::origin())?;
-                        let angle = -d.body_pose(&q, map.legs[leg].hindfoot)?.rotation.scaled_axis().y;
-                        // The landing foot is the next step's stance foot: that step's foot point.
-                        let mut land = foot - p.spec(p.gait.step_at(t_td) + 1).foot_point;
-                        machine.landing = o.landing;
-                        if let Some(ws) = o.stop.filter(|ws| s.steps_completed + 1 == ws.step) {
-                            // The stopping step puts its foot's centre at the FPE (or the capture
-                            // point) of the SLIP's touchdown state, each evaluated for the
-                            // hand-over.
-                            let g = p.gait.sample(t_td);
-                            let at_touchdown = MassState { pos: g.com, vel: g.vel, acc: g.acc };
-                            let capture = stop::handover_capture(at_touchdown, ws.params.handover_s, ws.params.gravity)?;
-                            let fpe = match ws.params.placement {
-                                StopPlacement::Fpe => stop::fpe_after_handover(
-                                    at_touchdown,
-                                    ws.params.handover_s,
-                                    map.hat_mass,
-                                    model.bodies[map.hat].inertia.inertia_com[(1, 1)],
-                                    ws.params.gravity,
-                                )?,
-                                StopPlacement::CapturePoint => None,
-                            };
-                            *stop_step = Some(StopStep {
-                                fpe_ahead_of_com_m: fpe.map(|x| x - g.com[0]),
-                                capture_ahead_of_com_m: capture - g.com[0],
-                            });
-                            land = fpe.unwrap_or(capture) - p.geometry.centre_ahead_of_ankle;
-                            // Its swing is not the reference's: it lands where it meets the
-                            // ground.
-                            machine.landing = Landing::OnContact;
-                        }
-                        let to = [land, p.geometry.ankle_height - SWING_LANDING_DEPTH, p.landing_angle(*flat_angle)];
-                        p.swing =
-                            Some((leg, FootSwing::new(t, (t_td - tg).max(MIN_SWING_S), [ankle.x, ankle.z, angle], to, SWING_CLEARANCE)));
-                    }
-                    Scenario::Stand => {}
-                }
-            }
-            Transition::Touchdown(lead) => {
-                s.double_stance_phases += 1;
-                s.steps_completed += 1;
-                s.max_com_tracking_error_by_step_m.push(0.0);
-                s.touchdowns.push(TouchdownAt { time_s: t, hat_com_x_m: pos[0] });
-                *swing_plan = None;
-                if let Some(p) = plan.as_mut() {
-                    p.swing = None;
-                    if let Some(ws) = o.stop.filter(|ws| s.steps_completed == ws.step) {
-                        // The stop starts: the capture loop on the two feet as they landed.
-                        let (lead_centre, trail_centre) = (foot_mid_x(d, map, model, &q, lead), foot_mid_x(d, map, model, &q, 1 - lead));
-                        let g = p.gait.sample(t + p.t0);
-                        let now = MassState { pos: [pos[0], pos[1]], vel: [vel[0], vel[1]], acc: g.acc };
-                        let rest = stop::handover_capture(now, ws.params.handover_s, ws.params.gravity)?;
-                        let cs = CaptureStop::new(
-                            ws.params,
-                            trail_centre,
-                            lead_centre,
-                            STOP_FOOT_MARGIN * p.geometry.half_span,
-                            g.com[1],
-                            t,
-                            rest,
-                        )?;
-                        s.stop = Some(StopSummary {
-                            touchdown_s: t,
-                            step_length_m: lead_centre - trail_centre,
-                            capture_point_ahead_of_lead_centre_m: stop::capture_point(pos[0], vel[0], cs.omega()) - lead_centre,
-                            final_com_speed_mps: vel[0].hypot(vel[1]),
-                            final_com_from_feet_middle_m: pos[0] - 0.5 * (lead_centre + trail_centre),
-                            final_loads_n: loads,
-                            aimed: stop_step.unwrap_or(StopStep { fpe_ahead_of_com_m: None, capture_ahead_of_com_m: rest - pos[0] }),
-                            standing: false,
-                        });
-                        *stopping = Some((lead, cs));
-                    }
-                } else {
-                    // COM reference: to the middle of the two ankles.
-                    let ankle = |k: usize| d.point_position(&q, map.legs[k].hindfoot, &Point3::origin()).map(|p| p.x);
-                    let mid = 0.5 * (ankle(0)? + ankle(1)?) + (p0.x - ankle(1 - lead)?);
-                    *landed = Some((lead, t, target.com[0], mid));
-                }
-            }
+            m.swing_plan.map(|(_, p)| p.phase(t)).or_else(|| m.plan.as_ref().and_then(|p| p.swing).map(|(_, f)| f.phase(t))).unwrap_or(0.0);
+        match m.machine.update(s.feet.load, swing_phase, r.release) {
+            Transition::LiftOff(leg) => m.on_liftoff(o, b, &s, leg, self.stats.summary.steps_completed)?,
+            Transition::Touchdown(lead) => m.on_touchdown(o, b, &s, lead, &mut self.stats.summary)?,
             Transition::None => {}
         }
-
-        // In double stance after a touchdown, a foot that is not flat (the
-        // landing foot on its heel, or either foot rocked onto a pad) is turned
-        // back to flat under control: a foot on one pin turns freely in the
-        // control model, an uncontrolled mode that let the landed foot tip
-        // toe-up about its heel and the trailing foot roll over its toe. One
-        // foot at a time (its row replaces the moment share), the leading
-        // foot first (the step's landed leg, or a walk's leading leg).
-        let lead = match (machine.phase, *landed) {
-            (Phase::Double { .. }, Some((lead, ..))) => Some(lead),
-            (Phase::Double { leading }, None) if plan.is_some() => leading,
-            _ => None,
+        let legs = match super::tasks::leg_tasks(o, b, m, &s, &kin, r.load)? {
+            Ok(legs) => legs,
+            Err(why) => return Ok(self.halt(why)),
         };
-        let rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !flat[k]));
-
-        // Leg tasks.
-        let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
-        for k in 0..2 {
-            let swinging = matches!(machine.phase, Phase::Single { stance } if stance != k);
-            legs[k] = if rolling == Some(k) {
-                // Heel or toe rocker: pinned at the COP, the foot turned to flat
-                // by a critically damped PD on its angle (ω = 20 rad/s).
-                let hf = map.legs[k].hindfoot;
-                let phi = -kin.body_pose(hf)?.rotation.scaled_axis().y;
-                let rate = -kin.frame_velocity(hf, &Point3::origin())?[4];
-                let x = cop[k].or(last_cop[k]).unwrap_or_else(|| foot_mid_x(d, map, model, &q, k));
-                last_cop[k] = Some(x);
-                let foot_acc = -400.0 * (phi - *flat_angle) - 40.0 * rate;
-                LegTask::Rolling { cop: [x, 0.0], load: share[k] * scale[k], foot_acc }
-            } else if swinging {
-                let lm = &map.legs[k];
-                let qj = [0, 1, 2].map(|j| q[lm.q[j]]);
-                let vj = [0, 1, 2].map(|j| v[lm.v[j]]);
-                let reference = match plan.as_ref() {
-                    Some(p) => match p.swing_reference(t, o.dt) {
-                        Some(r) => r,
-                        None => {
-                            s.stop_reason = Some(format!("swing of leg {k} out of reach at t = {t:.3} s"));
-                            return Ok(None);
-                        }
-                    },
-                    None => swing_plan.expect("a swinging leg has a plan").1.sample(t),
-                };
-                LegTask::Swing { qdd: swing::computed_torque_acceleration(&o.gains, &reference, &qj, &vj) }
-            } else {
-                let x = match cop[k] {
-                    Some(x) => x,
-                    None => last_cop[k].unwrap_or_else(|| foot_mid_x(d, map, model, &q, k)),
-                };
-                last_cop[k] = Some(x);
-                LegTask::Stance { cop: [x, 0.0], load: share[k] * scale[k], flat: flat[k] }
-            };
+        if let Phase::Single { .. } = m.machine.phase {
+            self.stats.summary.single_stance_s += o.dt;
         }
-        if let Phase::Single { .. } = machine.phase {
-            s.single_stance_s += o.dt;
-        }
-
-        let acc = feedback::commanded_torso_acceleration(&o.gains, target, &pos, &vel);
-        let vc = feedback::project_velocity_of(&kin, &mass, map, &v, &legs)?;
-        let solved =
-            kin.with_velocity(&vc).map_err(ControlError::from).and_then(|k| feedback::solve_with_mass(&k, &mass, map, acc, &legs, sharing));
-        let sol = match solved {
-            Ok(sol) => sol,
-            Err(e) => {
-                s.stop_reason = Some(format!("controller failed at t = {t:.3} s: {e}"));
-                return Ok(None);
-            }
+        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing)? {
+            Ok(solved) => solved,
+            Err(e) => return Ok(self.halt(format!("controller failed at t = {t:.3} s: {e}"))),
         };
-        *last_qdd = Some(sol.qdd.clone());
-        let mut tau = sol.tau;
-        // Rapier's rigid contact has no pad modes to damp (there the damping only fights
-        // the solver's own corrections: 42 of 73 gaits walked with it, 55 without).
-        if o.gains.contact_damping != [0.0; 3] && !o.rigid_contact {
-            let damping = feedback::contact_mode_damping(map, &v, &vc, o.gains.contact_damping);
-            for k in 0..2 {
-                for j in 0..3 {
-                    tau[k][j] += damping[k][j];
-                }
-            }
-        }
+        self.modes.last_qdd = Some(qdd);
+        self.actuate(world, t, tau)?;
+        Ok(Some(self.record(world, &s, &r, tau)))
+    }
+
+    /// Ends the run with `why` as its stop reason.
+    fn halt(&mut self, why: String) -> Option<WalkSample> {
+        self.stats.summary.stop_reason = Some(why);
+        None
+    }
+
+    /// Applies `tau` (saturated at the effort limits) and counts it.
+    fn actuate(&mut self, world: &mut World, t: f64, tau: [[f64; 3]; 2]) -> Result<()> {
+        let m = &self.modes;
         // A walk's double stances before its start sets off and from its stop's touchdown
         // on are standing, not steps.
-        let standing =
-            matches!(machine.phase, Phase::Double { .. }) && (starting.as_ref().is_some_and(|st| t < st.set_off) || stopping.is_some());
+        let standing = matches!(m.machine.phase, Phase::Double { .. })
+            && (m.starting.as_ref().is_some_and(|st| t < st.set_off) || m.stopping.is_some());
         for k in 0..2 {
-            let phase = if standing { LegPhase::Standing } else { LegPhase::of(machine.phase, k) };
+            let phase = if standing { LegPhase::Standing } else { LegPhase::of(m.machine.phase, k) };
             for j in 0..3 {
-                let name = &map.actuated[3 * k + j];
-                let applied = world.apply_joint_torque(name, tau[k][j])?;
-                torques.add(phase, j, tau[k][j], applied);
-                s.max_saturation_nm = s.max_saturation_nm.max((applied - tau[k][j]).abs());
-                let peak = s.peak_joint_torque_nm.get_mut(name).expect("joint");
-                *peak = peak.max(applied.abs());
+                let applied = world.apply_joint_torque_at(self.body.actuated[3 * k + j], tau[k][j])?;
+                self.stats.torque(&self.body.map.actuated[3 * k + j], phase, j, tau[k][j], applied);
             }
         }
+        Ok(())
+    }
+
+    /// Tracking, pad and stop statistics of this step, and its sample.
+    fn record(&mut self, world: &World, s: &Sensed, r: &Reference, tau: [[f64; 3]; 2]) -> WalkSample {
+        let (o, b) = (&self.options, &self.body);
+        let (pos, vel, target) = (s.pos, s.vel, r.target);
         let err = ((pos[0] - target.com[0]).powi(2) + (pos[1] - target.com[1]).powi(2)).sqrt();
-        s.max_com_tracking_error_m = s.max_com_tracking_error_m.max(err);
-        if let Some(step) = s.max_com_tracking_error_by_step_m.last_mut() {
-            *step = step.max(err);
+        self.stats.tracking(err, (pos[2] - target.theta0).abs());
+        if s.t >= o.duration_s - 0.5 {
+            self.stats.fz_sum += s.feet.load[0] + s.feet.load[1];
+            self.stats.fz_n += 1;
         }
-        s.max_torso_error_rad = s.max_torso_error_rad.max((pos[2] - target.theta0).abs());
-        *sq += err * err;
-        *nsq += 1;
-        if t >= o.duration_s - 0.5 {
-            *fz_sum += loads[0] + loads[1];
-            *fz_n += 1;
+        for (pad, f) in b.own_pads(world) {
+            self.stats.pad_depth(&pad.name, f.depth);
         }
-        for (pad, f) in world.pads.iter().chain(&world.rigid_pads).zip(world.pad_forces()) {
-            // (The name is cloned only the first time: this runs every control step.)
-            match s.max_pad_compression_m.get_mut(&pad.name) {
-                Some(deepest) => *deepest = deepest.max(f.depth),
-                None => {
-                    s.max_pad_compression_m.insert(pad.name.clone(), f.depth.max(0.0));
-                }
-            }
-        }
-        let weight = s.body_weight_n;
-        if let (Some((_, cs)), Some(st)) = (stopping.as_ref(), s.stop.as_mut()) {
+        let weight = self.stats.summary.body_weight_n;
+        if let (Some((_, cs)), Some(st)) = (self.modes.stopping.as_ref(), self.stats.summary.stop.as_mut()) {
             st.final_com_speed_mps = vel[0].hypot(vel[1]);
             st.final_com_from_feet_middle_m = pos[0] - 0.5 * (cs.lead_centre + cs.trail_centre);
-            st.final_loads_n = loads;
-            st.standing = st.final_com_speed_mps < 0.01 && loads.iter().all(|&f| f > 0.25 * weight && f < 0.75 * weight);
+            st.final_loads_n = s.feet.load;
+            st.standing = st.final_com_speed_mps < 0.01 && s.feet.load.iter().all(|&f| f > 0.25 * weight && f < 0.75 * weight);
         }
         let sample = WalkSample {
-            t,
+            t: s.t,
             com: [pos[0], pos[1]],
             com_ref: target.com,
             torso: pos[2],
             torso_ref: target.theta0,
-            loads,
-            horizontal: fl.horizontal,
-            pads: fl.pads,
+            loads: s.feet.load,
+            horizontal: s.feet.horizontal,
+            pads: s.feet.pads,
             tau,
-            joints: [0, 1].map(|k| [0, 1, 2].map(|j| q[map.legs[k].q[j]])),
-            cop,
-            phase: machine.phase,
-            capture,
+            joints: [0, 1].map(|k| [0, 1, 2].map(|j| s.q[b.map.legs[k].q[j]])),
+            cop: s.feet.cop,
+            phase: self.modes.machine.phase,
+            capture: r.capture,
         };
-        if o.sample_every > 0 && *step % o.sample_every == 0 {
-            s.samples.push(sample.clone());
+        if o.sample_every > 0 && self.step.is_multiple_of(o.sample_every) {
+            self.stats.summary.samples.push(sample.clone());
         }
-        Ok(Some(sample))
+        sample
     }
 
     /// Call after the world has advanced past a [`Walker::control`] step.
@@ -647,23 +391,103 @@ impl Walker {
         self.step += 1;
     }
 
+    /// One whole step of a walker alone in its world: [`Walker::control`], the world's
+    /// step and [`Walker::advanced`]. `None` (the world not stepped) once the run has stopped.
+    pub fn step(&mut self, world: &mut World) -> Result<Option<WalkSample>> {
+        let Some(sample) = self.control(world)? else { return Ok(None) };
+        world.advance()?;
+        self.advanced();
+        Ok(Some(sample))
+    }
+
     /// The run's summary so far; `realtime_factor` is left for the caller, who knows the
     /// wall time.
     pub fn summary(&self) -> WalkSummary {
-        let mut s = self.summary.clone();
-        s.simulated_s = self.step as f64 * self.options.dt;
-        s.rms_com_tracking_error_m = if self.nsq > 0 { (self.sq / self.nsq as f64).sqrt() } else { 0.0 };
-        s.final_mean_vertical_force_n = if self.fz_n > 0 { self.fz_sum / self.fz_n as f64 } else { 0.0 };
-        let body_mass = s.body_weight_n / crate::sim::GRAVITY;
-        s.joint_torques = self.torques.stats(body_mass);
-        s.joint_torques_by_phase = self.torques.stats_by_phase(body_mass);
-        let td: Vec<(f64, f64)> = s.touchdowns.iter().map(|t| (t.time_s, t.hat_com_x_m)).collect();
-        let steady = gait_metrics::last_steps(&td, STEADY_STEPS);
-        s.mean_speed_mps = steady.map(|m| m.mean_speed_mps);
-        s.step_length_m = steady.map(|m| m.step_length_m);
-        s.cadence_steps_per_min = steady.map(|m| m.cadence_steps_per_min);
-        s.contacts_per_stance = self.contacts.max_per_stance();
-        s
+        self.stats.summary(self.step as f64 * self.options.dt)
+    }
+}
+
+/// One step of several walkers spawned into `world`: the contact and spring passes once,
+/// each walker's [`Walker::control_after_passes`], the world's step. A walker that has
+/// stopped applies no torque (its body goes limp) and yields `None`.
+pub fn step_all(walkers: &mut [Walker], world: &mut World) -> Result<Vec<Option<WalkSample>>> {
+    world.contact_pass();
+    world.spring_pass();
+    let samples = walkers.iter_mut().map(|w| w.control_after_passes(world)).collect::<Result<Vec<_>>>()?;
+    world.advance()?;
+    for w in walkers.iter_mut() {
+        w.advanced();
+    }
+    Ok(samples)
+}
+
+impl Body {
+    /// `(q, v)` in the dynamics layout, read joint by joint (every joint of the planar
+    /// model is one-dof, its base chain included).
+    fn read_state(&self, world: &World) -> (DVector<f64>, DVector<f64>) {
+        let mut q = self.d.neutral_configuration();
+        let mut v = DVector::zeros(self.d.nv());
+        for &(qi, vi, j) in &self.state_joints {
+            (q[qi], v[vi]) = world.joint_state(&world.joints[j]);
+        }
+        (q, v)
+    }
+
+    /// This walker's pads with this step's forces (hooked pads first, as `pad_forces` is).
+    fn own_pads<'w>(&self, world: &'w World) -> impl Iterator<Item = (&'w crate::sim::dim2::Pad, &'w crate::contact::PadForce)> {
+        let (forces, hooked) = (world.pad_forces(), world.pads.len());
+        let rigid = self.rigid_pads.clone().map(move |i| (&world.rigid_pads[i], &forces[hooked + i]));
+        self.pads.clone().map(move |i| (&world.pads[i], &forces[i])).chain(rigid)
+    }
+
+    /// The state, the torso's, and the feet's loads at `t`; the kinematic pass and mass
+    /// matrix at the measured state (one of each per control step: the torso state, the
+    /// velocity projection and the solve share them).
+    fn sense(&self, world: &World, t: f64) -> Result<(Sensed, Kinematics<'_>, DMatrix<f64>)> {
+        let (q, v) = self.read_state(world);
+        let feet = loads_of(self.own_pads(world));
+        let flat = [0, 1].map(|k| feet.pads[k].iter().all(|&f| f > PAD_LOADED_N));
+        let kin = self.d.kinematics(&q, Some(&v))?;
+        let mass = kin.mass_matrix();
+        let (pos, vel) = feedback::torso_state_of(&kin, &self.map)?;
+        Ok((Sensed { t, q, v, pos, vel, feet, flat }, kin, mass))
+    }
+
+    /// The torques and joint accelerations of the control model for the legs' tasks:
+    /// the velocity projected onto the tasks' constraints, then Eqs. 5.44–5.70;
+    /// `Err(reason)` inside when the model has no solution.
+    #[allow(clippy::type_complexity)]
+    fn solve(
+        &self,
+        o: &WalkOptions,
+        s: &Sensed,
+        (kin, mass): (&Kinematics, &DMatrix<f64>),
+        target: &TorsoTarget,
+        legs: &[LegTask; 2],
+        sharing: feedback::Sharing,
+    ) -> Result<std::result::Result<([[f64; 3]; 2], DVector<f64>), ControlError>> {
+        let acc = feedback::commanded_torso_acceleration(&o.gains, target, &s.pos, &s.vel);
+        let vc = feedback::project_velocity_of(kin, mass, &self.map, &s.v, legs)?;
+        let solved = kin
+            .with_velocity(&vc)
+            .map_err(ControlError::from)
+            .and_then(|k| feedback::solve_with_mass(&k, mass, &self.map, acc, legs, sharing));
+        let sol = match solved {
+            Ok(sol) => sol,
+            Err(e) => return Ok(Err(e)),
+        };
+        let mut tau = sol.tau;
+        // Rapier's rigid contact has no pad modes to damp (there the damping only fights
+        // the solver's own corrections: 42 of 73 gaits walked with it, 55 without).
+        if o.gains.contact_damping != [0.0; 3] && !o.rigid_contact {
+            let damping = feedback::contact_mode_damping(&self.map, &s.v, &vc, o.gains.contact_damping);
+            for k in 0..2 {
+                for j in 0..3 {
+                    tau[k][j] += damping[k][j];
+                }
+            }
+        }
+        Ok(Ok((tau, sol.qdd)))
     }
 }
 
@@ -687,4 +511,39 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
     s.realtime_factor = s.simulated_s / wall.elapsed().as_secs_f64().max(1e-9);
     s.engine_realtime_factor = s.simulated_s / engine.as_secs_f64().max(1e-9);
     Ok(s)
+}
+
+impl WalkSummary {
+    /// The summary before the first step.
+    fn empty(actuated: &[String; 6], body_weight_n: f64, slip_gait: Option<GaitInfo>) -> WalkSummary {
+        WalkSummary {
+            steps_completed: 0,
+            fell: false,
+            stop_reason: None,
+            double_stance_phases: 1,
+            single_stance_s: 0.0,
+            max_com_tracking_error_m: 0.0,
+            max_com_tracking_error_by_step_m: vec![0.0],
+            touchdowns: Vec::new(),
+            rms_com_tracking_error_m: 0.0,
+            mean_speed_mps: None,
+            step_length_m: None,
+            cadence_steps_per_min: None,
+            contacts_per_stance: 0,
+            max_torso_error_rad: 0.0,
+            peak_joint_torque_nm: actuated.iter().map(|j| (j.clone(), 0.0)).collect(),
+            joint_torques: BTreeMap::new(),
+            joint_torques_by_phase: BTreeMap::new(),
+            max_saturation_nm: 0.0,
+            realtime_factor: 0.0,
+            engine_realtime_factor: 0.0,
+            body_weight_n,
+            simulated_s: 0.0,
+            final_mean_vertical_force_n: 0.0,
+            max_pad_compression_m: BTreeMap::new(),
+            slip_gait,
+            stop: None,
+            samples: Vec::new(),
+        }
+    }
 }
