@@ -157,45 +157,6 @@ pub fn torso_state_of(k: &Kinematics, map: &ModelMap) -> Result<([f64; 3], [f64;
     Ok(([p.x, p.z, theta], [fv[0], fv[2], -fv[4]]))
 }
 
-/// The point whose motion the torso task's horizontal and vertical rows track.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Tracked {
-    /// The HAT's COM (Eq. 5.51): the reduced model's mass is the HAT alone.
-    #[default]
-    HatCom,
-    /// The whole body's COM, HAT and legs: the reduced model's mass is the body's, so
-    /// the legs' own motion is in the tracked momentum.
-    BodyCom,
-}
-
-impl ModelMap {
-    /// The HAT's and both legs' mass (kg).
-    pub fn total_mass(&self) -> f64 {
-        self.hat_mass + self.legs[0].mass + self.legs[1].mass
-    }
-}
-
-/// [`torso_state_of`] with the tracked point's position and velocity in place of the
-/// HAT COM's (θ is the HAT's either way).
-pub fn tracked_state_of(k: &Kinematics, map: &ModelMap, tracked: Tracked) -> Result<([f64; 3], [f64; 3])> {
-    let (mut pos, mut vel) = torso_state_of(k, map)?;
-    if tracked == Tracked::BodyCom {
-        let (mut p, mut v) = ([pos[0] * map.hat_mass, pos[1] * map.hat_mass], [vel[0] * map.hat_mass, vel[1] * map.hat_mass]);
-        for leg in &map.legs {
-            for (body, (com, mass)) in leg.bodies.iter().zip(leg.coms.iter()) {
-                let at = k.body_pose(*body)? * com;
-                let fv = k.frame_velocity(*body, com)?;
-                (p[0], p[1]) = (p[0] + mass * at.x, p[1] + mass * at.z);
-                (v[0], v[1]) = (v[0] + mass * fv[0], v[1] + mass * fv[2]);
-            }
-        }
-        let m = map.total_mass();
-        (pos[0], pos[1], vel[0], vel[1]) = (p[0] / m, p[1] / m, v[0] / m, v[1] / m);
-    }
-    Ok((pos, vel))
-}
-
 /// What a leg does in the control model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LegTask {
@@ -395,19 +356,6 @@ pub fn solve_with_mass(
     legs: &[LegTask; 2],
     sharing: Sharing,
 ) -> Result<Solution> {
-    solve_tracking(kin, m, map, torso_acc, legs, sharing, Tracked::HatCom)
-}
-
-/// [`solve_with_mass`] with the horizontal and vertical rows on the `tracked` point.
-pub fn solve_tracking(
-    kin: &Kinematics,
-    m: &DMatrix<f64>,
-    map: &ModelMap,
-    torso_acc: [f64; 3],
-    legs: &[LegTask; 2],
-    sharing: Sharing,
-    tracked: Tracked,
-) -> Result<Solution> {
     let d = kin.dynamics();
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
@@ -483,32 +431,9 @@ pub fn solve_tracking(
             col += 1;
         }
     }
-    // Leg masses' accelerations, for the hip forces: Σ m_b a_b = A_k q̈ + c_k.
-    let g = d.gravity();
-    let mut leg_acc = Vec::with_capacity(2);
-    for k in 0..2 {
-        let leg = &map.legs[k];
-        let mut ak = DMatrix::<f64>::zeros(3, nv);
-        let mut ck = Vector3::zeros();
-        for (body, (com, mass)) in leg.bodies.iter().zip(leg.coms.iter()) {
-            ak += kin.point_jacobian(*body, com)? * *mass;
-            ck += kin.point_jacobian_dot_times_v(*body, com)? * *mass;
-        }
-        leg_acc.push((ak, ck));
-    }
     // Torso task rows (Eq. 5.51).
-    let mut jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
-    let mut jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
-    if tracked == Tracked::BodyCom {
-        // The body COM's rows: (m_hat J_hat + Σ_k A_k) / M, likewise the bias.
-        let total = map.total_mass();
-        for r in [0usize, 2] {
-            for i in 0..nv {
-                jt[(r, i)] = (map.hat_mass * jt[(r, i)] + leg_acc[0].0[(r, i)] + leg_acc[1].0[(r, i)]) / total;
-            }
-            jtdv[r] = (map.hat_mass * jtdv[r] + leg_acc[0].1[r] + leg_acc[1].1[r]) / total;
-        }
-    }
+    let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
+    let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
     for (r, sign, target) in [(0usize, 1.0, torso_acc[0]), (2, 1.0, torso_acc[1]), (4, -1.0, torso_acc[2])] {
         for i in 0..nv {
             a[(row, i)] = sign * jt[(r, i)];
@@ -525,6 +450,19 @@ pub fn solve_tracking(
                 row += 1;
             }
         }
+    }
+    // Leg masses' accelerations, for the hip forces: Σ m_b a_b = A_k q̈ + c_k.
+    let g = d.gravity();
+    let mut leg_acc = Vec::with_capacity(2);
+    for k in 0..2 {
+        let leg = &map.legs[k];
+        let mut ak = DMatrix::<f64>::zeros(3, nv);
+        let mut ck = Vector3::zeros();
+        for (body, (com, mass)) in leg.bodies.iter().zip(leg.coms.iter()) {
+            ak += kin.point_jacobian(*body, com)? * *mass;
+            ck += kin.point_jacobian_dot_times_v(*body, com)? * *mass;
+        }
+        leg_acc.push((ak, ck));
     }
     // Double stance: load sharing (Eqs. 5.65–5.67).
     if stance.len() == 2 {

@@ -51,7 +51,7 @@ impl ModeState {
                         StopPlacement::Fpe => stop::fpe_after_handover(
                             at_touchdown,
                             ws.params.handover_s,
-                            slip_mass(o, map),
+                            map.hat_mass,
                             model.bodies[map.hat].inertia.inertia_com[(1, 1)],
                             ws.params.gravity,
                         )?,

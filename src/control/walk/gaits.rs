@@ -2,7 +2,7 @@
 //! changes planned during the walk, each step's limit cycle searched from the one before.
 
 use super::*;
-use crate::control::feedback::{ModelMap, Tracked};
+use crate::control::feedback::ModelMap;
 use crate::control::gait::{GaitSpec, SlipGait};
 use crate::control::{ControlError, Result};
 
@@ -19,8 +19,8 @@ pub(super) fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>,
         return Err(ControlError::Model("not a walking scenario".into()));
     };
     let (mut specs, mut gait) = match o.gait_change {
-        None => (vec![spec], spec_gait(&spec, slip_mass(o, map))?),
-        Some(change) => first_change(change, &spec, slip_mass(o, map))?,
+        None => (vec![spec], spec_gait(&spec, map)?),
+        Some(change) => first_change(change, &spec, map)?,
     };
     let mut after = -1;
     for c in &o.planned_changes {
@@ -32,14 +32,14 @@ pub(super) fn gait_of(o: &WalkOptions, map: &ModelMap) -> Result<(Vec<GaitSpec>,
             });
         }
         after = c.after_step;
-        (gait, specs) = changed_after(&gait, &specs, c.after_step, &c.to, c.steps, slip_mass(o, map))?;
+        (gait, specs) = changed_after(&gait, &specs, c.after_step, &c.to, c.steps, map.hat_mass)?;
     }
     Ok((specs, gait))
 }
 
 /// A walk's first steps on another gait ([`GaitChange`]): the gaits of its steps and the
 /// SLIP gait.
-pub(super) fn first_change(change: GaitChange, spec: &GaitSpec, mass: f64) -> Result<(Vec<GaitSpec>, SlipGait)> {
+pub(super) fn first_change(change: GaitChange, spec: &GaitSpec, map: &ModelMap) -> Result<(Vec<GaitSpec>, SlipGait)> {
     if !(1..=MAX_CHANGE_STEPS).contains(&change.steps) {
         return Err(ControlError::BadOption {
             name: "walk gait_change steps".into(),
@@ -57,10 +57,10 @@ pub(super) fn first_change(change: GaitChange, spec: &GaitSpec, mass: f64) -> Re
             g.speed, g.rest_length, g.stiffness, g.leg_angle
         ))
     };
-    let mut gait = spec_gait(&specs[0], mass).map_err(|e| said(0, e))?;
+    let mut gait = spec_gait(&specs[0], map).map_err(|e| said(0, e))?;
     for (n, s) in specs.iter().enumerate().skip(1) {
         check_spec(s)?;
-        gait = gait.changed_after(n as i64 - 1, &[(s.slip(mass), s.speed)]).map_err(|e| said(n, e.into()))?;
+        gait = gait.changed_after(n as i64 - 1, &[(s.slip(map.hat_mass), s.speed)]).map_err(|e| said(n, e.into()))?;
     }
     Ok((specs, gait))
 }
@@ -97,17 +97,9 @@ pub(super) fn changed_after(
 }
 
 /// The SLIP gait of one spec, its options checked.
-pub(super) fn spec_gait(spec: &GaitSpec, mass: f64) -> Result<SlipGait> {
+pub(super) fn spec_gait(spec: &GaitSpec, map: &ModelMap) -> Result<SlipGait> {
     check_spec(spec)?;
-    Ok(SlipGait::new(&spec.slip(mass), spec.speed, 0, 0.0)?)
-}
-
-/// The reduced model's mass: the tracked point's ([`WalkOptions::tracked`]).
-pub fn slip_mass(o: &WalkOptions, map: &ModelMap) -> f64 {
-    match o.tracked {
-        Tracked::HatCom => map.hat_mass,
-        Tracked::BodyCom => map.total_mass(),
-    }
+    Ok(SlipGait::new(&spec.slip(map.hat_mass), spec.speed, 0, 0.0)?)
 }
 
 pub(super) fn check_spec(spec: &GaitSpec) -> Result<()> {

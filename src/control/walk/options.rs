@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use super::*;
 use crate::control::gait::GaitSpec;
-use crate::control::feedback::Tracked;
 use crate::control::phase::Landing;
 use crate::control::start::StartParams;
 use crate::control::stop::StopParams;
@@ -86,9 +85,6 @@ pub struct WalkOptions {
     /// landings of [`Landing::OnContact`] on the default gait (see
     /// `docs/experiments/2026-12-24-human-reference.md`).
     pub landing: Landing,
-    /// The point the torso task's horizontal and vertical rows track, and so whose mass
-    /// the reduced model carries: the HAT's COM (the thesis's) or the body's.
-    pub tracked: Tracked,
 }
 
 /// A walking step's swing foot counts as landed before the reference's touchdown once it
@@ -186,7 +182,6 @@ impl Default for WalkOptions {
             planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
             landing: Landing::OnContact,
-            tracked: Tracked::HatCom,
         }
     }
 }

@@ -187,10 +187,6 @@ pub(super) struct GaitPlan {
     pub(super) geometry: FootGeometry,
     pub(super) legs: (f64, f64),
     pub(super) swing: Option<(usize, FootSwing)>,
-    /// The HAT COM relative to the tracked point (zero when the HAT COM is tracked; the
-    /// body COM's, measured on the standing pose, otherwise): where the reference puts the
-    /// HAT for start poses and swing inverse kinematics.
-    pub(super) hat_above: [f64; 2],
 }
 
 /// Where the SLIP's points sit on the model, measured on the flat-footed standing pose.
@@ -228,14 +224,8 @@ impl GaitPlan {
 
     /// The hip joint with the HAT COM at `com` and the torso at [`GaitPlan::theta0`].
     pub(super) fn hip(&self, com: [f64; 2]) -> [f64; 2] {
-        let com = self.hat_of(com);
         let ([x, z], (s, c)) = (self.geometry.hip_offset, self.theta0().sin_cos());
         [com[0] + c * x - s * z, com[1] + s * x + c * z]
-    }
-
-    /// The HAT COM with the tracked point at `at`.
-    pub(super) fn hat_of(&self, at: [f64; 2]) -> [f64; 2] {
-        [at[0] + self.hat_above[0], at[1] + self.hat_above[1]]
     }
 
     /// The swing leg's joint reference at `t`: inverse kinematics from the hip's
@@ -359,7 +349,7 @@ pub(super) fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_
     let g = gait.sample(t0);
     let geo = plan.geometry;
     let mut start = StartPose::default();
-    let mut q = place_torso(d, map, &mut start, plan.hat_of(g.com), plan.theta0())?;
+    let mut q = place_torso(d, map, &mut start, g.com, plan.theta0())?;
     let mut rates = vec![("base_x".to_string(), g.vel[0]), ("base_z".to_string(), g.vel[1])];
     // One foot carries the weight in single stance: about √2 the two-foot compression
     // (a sphere cap's volume grows as the depth squared).
@@ -415,8 +405,7 @@ pub(super) fn walking_start(plan: &GaitPlan, d: &Dynamics, map: &ModelMap, flat_
         }
     }
     let placed = d.point_position(&q, map.hat, &map.hat_com)?;
-    let hat = plan.hat_of(g.com);
-    if (placed.x - hat[0]).abs() > 1e-9 || (placed.z - hat[1]).abs() > 1e-9 {
+    if (placed.x - g.com[0]).abs() > 1e-9 || (placed.z - g.com[1]).abs() > 1e-9 {
         return Err(ControlError::Model(format!(
             "walking start: HAT COM placed at ({:.4}, {:.4}), gait at ({:.4}, {:.4})",
             placed.x, placed.z, g.com[0], g.com[1]
@@ -467,7 +456,7 @@ pub(super) fn standing_walk_start(
     let geo = plan.geometry;
     let trail = plan.gait.first;
     let mut start = StartPose::default();
-    place_torso(d, map, &mut start, plan.hat_of([x0, height]), plan.theta0())?;
+    place_torso(d, map, &mut start, [x0, height], plan.theta0())?;
     let hip = plan.hip([x0, height]);
     let mut centres = [0.0; 2];
     for k in 0..2 {

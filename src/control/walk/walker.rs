@@ -16,7 +16,7 @@ use nalgebra::{DMatrix, DVector, Point3};
 
 use super::modes::{ModeState, Reference};
 use super::*;
-use crate::control::feedback::{self, LegTask, ModelMap, TorsoTarget, Tracked};
+use crate::control::feedback::{self, LegTask, ModelMap, TorsoTarget};
 use crate::control::gait::GaitSpec;
 use crate::control::phase::{Phase, PhaseMachine, Transition};
 use crate::control::swing;
@@ -69,11 +69,9 @@ pub(super) struct Sensed {
     pub t: f64,
     pub q: DVector<f64>,
     pub v: DVector<f64>,
-    /// The tracked point's `[x, z]` and the HAT's angle θ, and their rates.
+    /// HAT COM `[x, z, θ]` and its rates.
     pub pos: [f64; 3],
     pub vel: [f64; 3],
-    /// The HAT COM's height (m).
-    pub hat_z: f64,
     pub feet: FootLoads,
     /// Foot model: flat (pinned at both pads) only while both its heel and forefoot carry
     /// load; a foot with one pad loaded is the rigid foot pinned at its COP (Fig. 5.8E).
@@ -145,7 +143,6 @@ impl Walker {
                     geometry: foot_geometry(&model, &d, &map, &start)?,
                     legs: leg_lengths(&model, &d)?,
                     swing: None,
-                    hat_above: hat_above_tracked(&d, &map, &start, o.tracked)?,
                 };
                 if let Some(params) = o.start_standing {
                     // From standing: the SLIP's first double stance, the body at rest over
@@ -162,17 +159,7 @@ impl Walker {
                         swing::Quintic::new(gs.height, 0.0, 0.0, end.com[1], end.vel[1], end.acc[1], START_HEIGHT_S.min(gs.duration()));
                     starting = Some(Starting { set_off, reference: gs, centres, lead, height });
                 } else {
-                    let mut w = walking_start(&plan, &d, &map, flat_angle)?;
-                    // A tracked body COM: the HAT's offset from it in this pose, not the
-                    // standing one (the legs' spread moves it), to a tenth of a millimetre.
-                    for _ in 0..4 {
-                        let off = hat_above_tracked(&d, &map, &w.pose, o.tracked)?;
-                        if (off[0] - plan.hat_above[0]).hypot(off[1] - plan.hat_above[1]) < 1e-4 {
-                            break;
-                        }
-                        plan.hat_above = off;
-                        w = walking_start(&plan, &d, &map, flat_angle)?;
-                    }
+                    let w = walking_start(&plan, &d, &map, flat_angle)?;
                     (start, rates, plan.swing) = (w.pose, w.rates, w.swing);
                     machine.phase = match plan.swing {
                         Some((k, _)) => Phase::Single { stance: 1 - k },
@@ -274,7 +261,7 @@ impl Walker {
         let now = self.step as f64 * self.options.dt + plan.t0;
         let landing = plan.swing.map(|(_, f)| plan.gait.step_at(f.t_start + f.duration + plan.t0 - 1e-6));
         let kept = plan.gait.step_at(now).max(landing.unwrap_or(0)).max(0);
-        (plan.gait, plan.specs) = changed_after(&plan.gait, &plan.specs, kept, &to, steps, slip_mass(&self.options, &self.body.map))?;
+        (plan.gait, plan.specs) = changed_after(&plan.gait, &plan.specs, kept, &to, steps, self.body.map.hat_mass)?;
         self.stats.summary.slip_gait = Some(GaitInfo::of(plan.gait.last()));
         Ok(())
     }
@@ -302,11 +289,11 @@ impl Walker {
         }
         let (o, b) = (&self.options, &self.body);
         let t = self.step as f64 * o.dt;
-        let (s, kin, mass) = b.sense(world, t, o.tracked)?;
+        let (s, kin, mass) = b.sense(world, t)?;
         self.stats.contacts.update(t, s.feet.load);
-        if s.hat_z < FALLEN_BELOW_M || s.pos[2].abs() > FALLEN_TORSO_RAD {
+        if s.pos[1] < FALLEN_BELOW_M || s.pos[2].abs() > FALLEN_TORSO_RAD {
             self.stats.summary.fell = true;
-            let why = format!("fell at t = {t:.3} s (HAT COM z = {:.3} m, torso {:.3} rad)", s.hat_z, s.pos[2]);
+            let why = format!("fell at t = {t:.3} s (HAT COM z = {:.3} m, torso {:.3} rad)", s.pos[1], s.pos[2]);
             self.stats.summary.stop_reason = Some(why);
             return Ok(None);
         }
@@ -456,15 +443,14 @@ impl Body {
     /// The state, the torso's, and the feet's loads at `t`; the kinematic pass and mass
     /// matrix at the measured state (one of each per control step: the torso state, the
     /// velocity projection and the solve share them).
-    fn sense(&self, world: &World, t: f64, tracked: Tracked) -> Result<(Sensed, Kinematics<'_>, DMatrix<f64>)> {
+    fn sense(&self, world: &World, t: f64) -> Result<(Sensed, Kinematics<'_>, DMatrix<f64>)> {
         let (q, v) = self.read_state(world);
         let feet = loads_of(self.own_pads(world));
         let flat = [0, 1].map(|k| feet.pads[k].iter().all(|&f| f > PAD_LOADED_N));
         let kin = self.d.kinematics(&q, Some(&v))?;
         let mass = kin.mass_matrix();
-        let hat_z = (kin.body_pose(self.map.hat)? * self.map.hat_com).z;
-        let (pos, vel) = feedback::tracked_state_of(&kin, &self.map, tracked)?;
-        Ok((Sensed { t, q, v, pos, vel, hat_z, feet, flat }, kin, mass))
+        let (pos, vel) = feedback::torso_state_of(&kin, &self.map)?;
+        Ok((Sensed { t, q, v, pos, vel, feet, flat }, kin, mass))
     }
 
     /// The torques and joint accelerations of the control model for the legs' tasks:
@@ -485,7 +471,7 @@ impl Body {
         let solved = kin
             .with_velocity(&vc)
             .map_err(ControlError::from)
-            .and_then(|k| feedback::solve_tracking(&k, mass, &self.map, acc, legs, sharing, o.tracked));
+            .and_then(|k| feedback::solve_with_mass(&k, mass, &self.map, acc, legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => return Ok(Err(e)),
@@ -525,20 +511,6 @@ pub fn run_with(o: &WalkOptions, mut observe: impl FnMut(&World, &WalkSample)) -
     s.realtime_factor = s.simulated_s / wall.elapsed().as_secs_f64().max(1e-9);
     s.engine_realtime_factor = s.simulated_s / engine.as_secs_f64().max(1e-9);
     Ok(s)
-}
-
-/// The HAT COM relative to the `tracked` point in the standing pose `start`.
-fn hat_above_tracked(d: &Dynamics, map: &ModelMap, start: &crate::model::StartPose, tracked: Tracked) -> Result<[f64; 2]> {
-    let mut q = d.neutral_configuration();
-    for s in &d.layout().slots {
-        if let Some(x) = start.joints.get(&s.name) {
-            q[s.q_offset] = *x;
-        }
-    }
-    let kin = d.kinematics(&q, None)?;
-    let (hat, _) = feedback::torso_state_of(&kin, map)?;
-    let (at, _) = feedback::tracked_state_of(&kin, map, tracked)?;
-    Ok([hat[0] - at[0], hat[1] - at[1]])
 }
 
 impl WalkSummary {
