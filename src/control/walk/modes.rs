@@ -45,8 +45,6 @@ pub struct Reference {
     pub release: Option<usize>,
     /// The stop's capture-point loop, when stopping.
     pub capture: Option<CaptureCommand>,
-    /// The reference's contact point (world x) of each stance leg, when walking.
-    pub cop: [Option<f64>; 2],
 }
 
 /// A single step's touchdown: the landed leg, when, and the COM's shift in x.
@@ -131,7 +129,7 @@ impl ModeState {
 /// Quiet standing: equal shares, Eqs. 5.65–5.67's hip-wrench sharing. (Measured loads as
 /// weights feed back on themselves: the more loaded leg is told to push harder.)
 fn stand(rest: TorsoTarget) -> Reference {
-    Reference { target: rest, load: [1.0, 1.0], sharing: Sharing::HipWrench, release: None, capture: None, cop: [None; 2] }
+    Reference { target: rest, load: [1.0, 1.0], sharing: Sharing::HipWrench, release: None, capture: None }
 }
 
 /// Unloading `leg` at ramp fraction `r`: its ground-force share follows a minimum-jerk
@@ -140,7 +138,7 @@ fn unload(rest: TorsoTarget, leg: usize, r: f64) -> Reference {
     let r = r.clamp(0.0, 1.0);
     let mut load = [1.0, 1.0];
     load[leg] = 1.0 - min_jerk(r).0;
-    Reference { target: rest, load, sharing: Sharing::GroundForce, release: (r >= 1.0).then_some(leg), capture: None, cop: [None; 2] }
+    Reference { target: rest, load, sharing: Sharing::GroundForce, release: (r >= 1.0).then_some(leg), capture: None }
 }
 
 /// After a step's touchdown, at fraction `r` of `shift_s`: the leading leg's ground-force
@@ -158,7 +156,7 @@ fn shift(rest: TorsoTarget, l: Landed, r: f64, shift_s: f64) -> Reference {
     target.com[0] = l.from_x + (l.to_x - l.from_x) * b;
     target.com_vel[0] = if r < 1.0 { (l.to_x - l.from_x) * db / shift_s } else { 0.0 };
     target.com_acc[0] = if r < 1.0 { (l.to_x - l.from_x) * ddb / (shift_s * shift_s) } else { 0.0 };
-    Reference { target, load, sharing: Sharing::GroundWrench, release: None, capture: None, cop: [None; 2] }
+    Reference { target, load, sharing: Sharing::GroundWrench, release: None, capture: None }
 }
 
 /// Walking on the SLIP: the reference COM (with its velocity and acceleration, Eqs.
@@ -183,7 +181,6 @@ fn slip_walk(p: &GaitPlan, forces: DoubleStanceForces, phase: Phase, theta0: f64
         sharing,
         release,
         capture: None,
-        cop: g.cop,
     }
 }
 
@@ -204,7 +201,6 @@ fn start(st: &Starting, theta0: f64, t: f64) -> Reference {
         sharing: Sharing::GroundWrench,
         release: None,
         capture: None,
-        cop: [None; 2],
     }
 }
 
@@ -222,6 +218,5 @@ fn stop(lead: usize, cs: &mut CaptureStop, theta0: f64, t: f64, x: f64, xd: f64,
         sharing: Sharing::GroundWrench,
         release: None,
         capture: Some(c),
-        cop: [None; 2],
     }
 }

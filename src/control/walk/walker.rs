@@ -313,7 +313,7 @@ impl Walker {
         if let Phase::Single { .. } = m.machine.phase {
             self.stats.summary.single_stance_s += o.dt;
         }
-        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing, m.machine.phase, r.cop)? {
+        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing)? {
             Ok(solved) => solved,
             Err(e) => return Ok(self.halt(format!("controller failed at t = {t:.3} s: {e}"))),
         };
@@ -465,19 +465,13 @@ impl Body {
         target: &TorsoTarget,
         legs: &[LegTask; 2],
         sharing: feedback::Sharing,
-        phase: Phase,
-        ref_cop: [Option<f64>; 2],
     ) -> Result<std::result::Result<([[f64; 3]; 2], DVector<f64>), ControlError>> {
         let acc = feedback::commanded_torso_acceleration(&o.gains, target, &s.pos, &s.vel);
-        let cop = match (o.single_stance_cop, phase) {
-            (true, Phase::Single { stance }) if matches!(legs[stance], LegTask::Stance { flat: true, .. }) => ref_cop[stance].map(|x| (stance, x)),
-            _ => None,
-        };
         let vc = feedback::project_velocity_of(kin, mass, &self.map, &s.v, legs)?;
         let solved = kin
             .with_velocity(&vc)
             .map_err(ControlError::from)
-            .and_then(|k| feedback::solve_with_cop(&k, mass, &self.map, acc, legs, sharing, cop));
+            .and_then(|k| feedback::solve_with_mass(&k, mass, &self.map, acc, legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => return Ok(Err(e)),
