@@ -32,13 +32,7 @@ pub(super) fn leg_tasks(
         (Phase::Double { leading }, None) if m.plan.is_some() => leading,
         _ => None,
     };
-    let mut rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !s.flat[k]));
-    if let (true, Phase::Single { stance }, Some(_)) = (o.single_stance_roll, m.machine.phase, m.plan.as_ref())
-        && !s.flat[stance]
-        && s.feet.load[stance] > 0.0
-    {
-        rolling = Some(stance);
-    }
+    let rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !s.flat[k]));
     let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
     for k in 0..2 {
         let swinging = matches!(m.machine.phase, Phase::Single { stance } if stance != k);
