@@ -356,21 +356,6 @@ pub fn solve_with_mass(
     legs: &[LegTask; 2],
     sharing: Sharing,
 ) -> Result<Solution> {
-    solve_with_cop(kin, m, map, torso_acc, legs, sharing, None)
-}
-
-/// [`solve_with_mass`] with, if `cop` is `Some((leg, x))`, the stance foot's centre of
-/// pressure held at world `x` in place of the torso angle's row: the torso's pitch takes
-/// the moment the foot cannot.
-pub fn solve_with_cop(
-    kin: &Kinematics,
-    m: &DMatrix<f64>,
-    map: &ModelMap,
-    torso_acc: [f64; 3],
-    legs: &[LegTask; 2],
-    sharing: Sharing,
-    cop: Option<(usize, f64)>,
-) -> Result<Solution> {
     let d = kin.dynamics();
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
@@ -450,18 +435,6 @@ pub fn solve_with_cop(
     let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
     let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
     for (r, sign, target) in [(0usize, 1.0, torso_acc[0]), (2, 1.0, torso_acc[1]), (4, -1.0, torso_acc[2])] {
-        if let (4, Some((k, c))) = (r, cop)
-            && let Some(&(_, col, n)) = pins.iter().find(|p| p.0 == k)
-        {
-            // Ground moment about x = c: Σ (x_p − c) λ_z − z_p λ_x = 0.
-            for p in 0..n {
-                let x = pin_points[k].0[p];
-                a[(row, col + 2 * p)] = -x.z;
-                a[(row, col + 2 * p + 1)] = x.x - c;
-            }
-            row += 1;
-            continue;
-        }
         for i in 0..nv {
             a[(row, i)] = sign * jt[(r, i)];
         }

@@ -85,9 +85,6 @@ pub struct WalkOptions {
     /// landings of [`Landing::OnContact`] on the default gait (see
     /// `docs/experiments/2026-12-24-human-reference.md`).
     pub landing: Landing,
-    /// In single stance, keep the flat stance foot's COP this far inside its pads (m),
-    /// the torso's pitch taking the rest of the moment; `None` tracks the torso angle.
-    pub cop_margin: Option<f64>,
 }
 
 /// A walking step's swing foot counts as landed before the reference's touchdown once it
@@ -185,7 +182,6 @@ impl Default for WalkOptions {
             planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
             landing: Landing::OnContact,
-            cop_margin: None,
         }
     }
 }

@@ -313,7 +313,7 @@ impl Walker {
         if let Phase::Single { .. } = m.machine.phase {
             self.stats.summary.single_stance_s += o.dt;
         }
-        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing, m.machine.phase)? {
+        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing)? {
             Ok(solved) => solved,
             Err(e) => return Ok(self.halt(format!("controller failed at t = {t:.3} s: {e}"))),
         };
@@ -465,7 +465,6 @@ impl Body {
         target: &TorsoTarget,
         legs: &[LegTask; 2],
         sharing: feedback::Sharing,
-        phase: Phase,
     ) -> Result<std::result::Result<([[f64; 3]; 2], DVector<f64>), ControlError>> {
         let acc = feedback::commanded_torso_acceleration(&o.gains, target, &s.pos, &s.vel);
         let vc = feedback::project_velocity_of(kin, mass, &self.map, &s.v, legs)?;
@@ -473,29 +472,10 @@ impl Body {
             .with_velocity(&vc)
             .map_err(ControlError::from)
             .and_then(|k| feedback::solve_with_mass(&k, mass, &self.map, acc, legs, sharing));
-        let mut sol = match solved {
+        let sol = match solved {
             Ok(sol) => sol,
             Err(e) => return Ok(Err(e)),
         };
-        // A single-stance COP past the pads' margin: held at the margin, the torso's
-        // pitch let go for the step.
-        if let (Some(margin), Phase::Single { stance }) = (o.cop_margin, phase)
-            && let LegTask::Stance { flat: true, .. } = legs[stance]
-            && let Some(x) = sol.cop[stance]
-        {
-            let pins = self.map.legs[stance].flat_pins(kin)?;
-            let xs = pins.map(|(b, p)| kin.body_pose(b).map(|pose| (pose * p).x));
-            let [heel, toe] = xs;
-            let (heel, toe) = (heel?, toe?);
-            let held = x.clamp(heel + margin, toe - margin);
-            if held != x {
-                let k = kin.with_velocity(&vc)?;
-                match feedback::solve_with_cop(&k, mass, &self.map, acc, legs, sharing, Some((stance, held))) {
-                    Ok(s) => sol = s,
-                    Err(e) => return Ok(Err(e)),
-                }
-            }
-        }
         let mut tau = sol.tau;
         // Rapier's rigid contact has no pad modes to damp (there the damping only fights
         // the solver's own corrections: 42 of 73 gaits walked with it, 55 without).
