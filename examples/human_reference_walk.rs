@@ -3,8 +3,7 @@
 //! `docs/experiments/2026-12-24-human-reference.md`.
 //!
 //! `cargo run --release --example human_reference_walk -- SPEED REST_LENGTH COP_TRAVEL
-//! FOOT_POINT [STEPS [FROM_STANDING [SLIP_LEG_FORCES [KNEE_HOLD]]]]` (the flags 0 or 1;
-//! KNEE_HOLD the stance knee's angle in single stance, rad, 0 for none).
+//! FOOT_POINT [STEPS [FROM_STANDING [SLIP_LEG_FORCES]]]` (the flags 0 or 1).
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::walk::{self, WalkOptions};
 
@@ -20,9 +19,6 @@ fn main() {
     let Ok(mut o) = WalkOptions::walk(spec, steps) else { return println!("no options") };
     if f(6, 0.0) > 0.5 {
         o.double_stance_forces = walk::DoubleStanceForces::SlipLegs;
-    }
-    if let Some(hold) = a.get(7).map(|s| s.parse::<f64>().unwrap()).filter(|h| *h != 0.0) {
-        o.stance_knee_hold = Some(hold);
     }
     if standing {
         o = match o.starting_from_standing() {

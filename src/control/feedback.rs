@@ -356,30 +356,6 @@ pub fn solve_with_mass(
     legs: &[LegTask; 2],
     sharing: Sharing,
 ) -> Result<Solution> {
-    solve_with_vertical(kin, m, map, torso_acc, legs, sharing, Vertical::Com)
-}
-
-/// What the third torso task row holds.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Vertical {
-    /// The HAT COM's vertical acceleration, `torso_acc[1]` (Eq. 5.51).
-    Com,
-    /// Leg `leg`'s knee acceleration `qdd` in place of the height: the stance knee held
-    /// and the height let go (it follows from the leg's geometry, as an inverted
-    /// pendulum's does).
-    Knee { leg: usize, qdd: f64 },
-}
-
-/// [`solve_with_mass`] with the vertical task `vertical`.
-pub fn solve_with_vertical(
-    kin: &Kinematics,
-    m: &DMatrix<f64>,
-    map: &ModelMap,
-    torso_acc: [f64; 3],
-    legs: &[LegTask; 2],
-    sharing: Sharing,
-    vertical: Vertical,
-) -> Result<Solution> {
     let d = kin.dynamics();
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
@@ -459,12 +435,6 @@ pub fn solve_with_vertical(
     let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
     let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
     for (r, sign, target) in [(0usize, 1.0, torso_acc[0]), (2, 1.0, torso_acc[1]), (4, -1.0, torso_acc[2])] {
-        if let (2, Vertical::Knee { leg, qdd }) = (r, vertical) {
-            a[(row, map.legs[leg].v[1])] = 1.0;
-            b[row] = qdd;
-            row += 1;
-            continue;
-        }
         for i in 0..nv {
             a[(row, i)] = sign * jt[(r, i)];
         }

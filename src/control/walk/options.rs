@@ -85,10 +85,6 @@ pub struct WalkOptions {
     /// landings of [`Landing::OnContact`] on the default gait (see
     /// `docs/experiments/2026-12-24-human-reference.md`).
     pub landing: Landing,
-    /// Hold the stance knee at this angle (rad, negative is flexion) in a walk's single
-    /// stances, the HAT height let go ([`crate::control::feedback::Vertical::Knee`]);
-    /// `None` tracks the reference's height.
-    pub stance_knee_hold: Option<f64>,
 }
 
 /// A walking step's swing foot counts as landed before the reference's touchdown once it
@@ -186,7 +182,6 @@ impl Default for WalkOptions {
             planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
             landing: Landing::OnContact,
-            stance_knee_hold: None,
         }
     }
 }

@@ -313,7 +313,7 @@ impl Walker {
         if let Phase::Single { .. } = m.machine.phase {
             self.stats.summary.single_stance_s += o.dt;
         }
-        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing, m.machine.phase)? {
+        let (tau, qdd) = match b.solve(o, &s, (&kin, &mass), &r.target, &legs, r.sharing)? {
             Ok(solved) => solved,
             Err(e) => return Ok(self.halt(format!("controller failed at t = {t:.3} s: {e}"))),
         };
@@ -465,23 +465,13 @@ impl Body {
         target: &TorsoTarget,
         legs: &[LegTask; 2],
         sharing: feedback::Sharing,
-        phase: Phase,
     ) -> Result<std::result::Result<([[f64; 3]; 2], DVector<f64>), ControlError>> {
         let acc = feedback::commanded_torso_acceleration(&o.gains, target, &s.pos, &s.vel);
         let vc = feedback::project_velocity_of(kin, mass, &self.map, &s.v, legs)?;
-        let vertical = match (o.stance_knee_hold, phase) {
-            (Some(gain), Phase::Single { stance }) if !s.flat[stance] => {
-                let lm = &self.map.legs[stance];
-                let qd = s.v[lm.v[1]];
-                // The knee's rate damped out once the heel is off: no fold.
-                feedback::Vertical::Knee { leg: stance, qdd: -gain * qd }
-            }
-            _ => feedback::Vertical::Com,
-        };
         let solved = kin
             .with_velocity(&vc)
             .map_err(ControlError::from)
-            .and_then(|k| feedback::solve_with_vertical(&k, mass, &self.map, acc, legs, sharing, vertical));
+            .and_then(|k| feedback::solve_with_mass(&k, mass, &self.map, acc, legs, sharing));
         let sol = match solved {
             Ok(sol) => sol,
             Err(e) => return Ok(Err(e)),
