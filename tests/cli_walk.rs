@@ -449,6 +449,27 @@ fn a_human_reference_walk_reports_gait_lab_measures_and_writes_its_table() {
     assert!(!out.status.success() && err.contains("slip.leg_angle") && err.contains("reference = human"), "{err}");
 }
 
+/// `--reference human --speed 0.8` alone, from standing: the rest length is chosen among
+/// `HUMAN_REST_LENGTHS_M` so that the start is one the model can take (the default 1.25 m
+/// puts an ankle past its limit at 0.8 m/s), the echo names it, and the echo read back
+/// walks the same.
+#[test]
+fn a_speed_alone_starts_a_human_reference_walk_from_standing() {
+    let args = ["walk", "--reference", "human", "--speed", "0.8", "--steps", "6", "--json"];
+    let json = walk_json(args);
+    assert_eq!((json["fell"].as_bool(), json["steps_completed"].as_u64()), (Some(false), Some(6)), "{}", json["stop_reason"]);
+    let rest = json["scenario"]["slip"]["rest_length"].as_f64().unwrap();
+    assert!(gaitlab::scenario::walk::HUMAN_REST_LENGTHS_M.contains(&rest), "{rest}");
+    let dir = std::env::temp_dir().join(format!("gaitlab-walk-speed-alone-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("echo.toml");
+    std::fs::write(&file, toml::to_string(&json["scenario"]).unwrap()).unwrap();
+    let again = walk_json(["run".as_ref(), file.as_os_str(), "--json".as_ref()]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(again["touchdowns"], json["touchdowns"]);
+    assert_eq!(again["scenario"]["slip"]["rest_length"], json["scenario"]["slip"]["rest_length"]);
+}
+
 /// `--landing planned`: the default gait's swing foot, held under swing control until the
 /// reference's touchdown, lands once per stance (the issue's "one contiguous contact per
 /// foot per stance").

@@ -44,7 +44,8 @@ pub struct WalkArgs {
     #[arg(long, help_heading = "Gait")]
     pub speed: Option<f64>,
     /// The reference: `point` (the point-foot SLIP of the --slip-* options) or `human`
-    /// (a roller-foot SLIP chosen from --speed with human step length and cadence)
+    /// (a roller-foot SLIP chosen from --speed with human step length and cadence; without
+    /// --slip-rest-length, the first of 1.25, 1.27, 1.29, 1.23 m the model starts from)
     /// [default: point].
     #[arg(long, value_name = "point|human", value_parser = parse_name::<Reference>, help_heading = "Gait")]
     pub reference: Option<Reference>,
@@ -123,7 +124,7 @@ const SNAPSHOT_EVERY: usize = 20;
 
 pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     let (stop, on_default) = (a.stop.then_some(true), a.start_on_default_slip.then_some(true));
-    let (s, _) = a.scenario.load::<Walk>(shortcuts! {
+    let (mut s, _) = a.scenario.load::<Walk>(shortcuts! {
         "mode" => a.mode, "steps" => a.steps, "start" => a.start, "stop" => stop, "stop_at" => a.stop_at,
         "gait" => a.gait, "speed" => a.speed, "reference" => a.reference, "slip.rest_length" => a.slip_rest_length, "slip.stiffness" => a.slip_stiffness,
         "slip.leg_angle" => a.slip_leg_angle, "slip.foot_point" => a.slip_foot_point, "torso_lean" => a.torso_lean,
@@ -132,6 +133,11 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         "model" => a.model, "contact" => a.contact, "dt" => a.dt, "seconds" => a.seconds, "reference_grf" => a.reference_grf,
     })?;
     let opts = s.options()?;
+    // The echo names the rest length a human reference took (`Walk::options` chooses one
+    // when the default's start fails), so that it reads back as this run.
+    if let (walk::Scenario::Walk(spec), Reference::Human, None) = (opts.scenario, s.reference, s.gait) {
+        s.slip.rest_length = spec.rest_length;
+    }
     let (model, _, map) = walk::load_model(&opts)?;
     if let Some(path) = &s.reference_grf {
         gaitlab::experiments::reference_grf::read_sto(path)?;

@@ -53,6 +53,10 @@ pub enum Preset {
     Fast,
 }
 
+/// The rest lengths (HAT COM to ground, m) a human reference at the default rest length
+/// tries, in order, for a start the model can take.
+pub const HUMAN_REST_LENGTHS_M: &[f64] = &[1.25, 1.27, 1.29, 1.23];
+
 /// The reduced model a walk tracks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -61,8 +65,9 @@ pub enum Reference {
     #[default]
     Point,
     /// The roller-foot SLIP chosen from `speed` alone (`reduced::human_gait`): human step
-    /// length and cadence; `slip.rest_length` and `slip.foot_point` are kept, its
-    /// stiffness, leg angle and roll radius chosen.
+    /// length and cadence; `slip.rest_length` and `slip.foot_point` are kept (at the
+    /// default rest length, the first of [`HUMAN_REST_LENGTHS_M`] the model can start
+    /// from is taken), its stiffness, leg angle and roll radius chosen.
     Human,
 }
 
@@ -292,8 +297,37 @@ impl Settings for Walk {
 }
 
 impl Walk {
-    /// The walker's options for these settings.
+    /// The walker's options for these settings. A human reference at the default rest
+    /// length takes the first of [`HUMAN_REST_LENGTHS_M`] whose start pose the model can
+    /// take (at 0.8 m/s the default's puts an ankle past its limit): the gait from the
+    /// speed alone, the same choice every time.
     pub fn options(&self) -> anyhow::Result<WalkOptions> {
+        let auto = self.mode == Mode::Walk
+            && self.gait.is_none()
+            && self.reference == Reference::Human
+            && self.slip.rest_length == GaitSpec::default().rest_length;
+        if !auto {
+            return self.options_at(self.slip.rest_length);
+        }
+        let mut first = None;
+        for &r in HUMAN_REST_LENGTHS_M {
+            let tried = self.options_at(r).and_then(|o| walk::Walker::new(&o).map(|_| o).map_err(anyhow::Error::from));
+            match tried {
+                Ok(o) => return Ok(o),
+                Err(e) => {
+                    first.get_or_insert(e);
+                }
+            }
+        }
+        let e = first.expect("rest lengths were tried");
+        Err(e.context(format!(
+            "reference = human at {} m/s: no start at rest lengths {HUMAN_REST_LENGTHS_M:?} m (set slip.rest_length to choose one)",
+            self.speed
+        )))
+    }
+
+    /// [`Walk::options`] with the human reference's rest length `rest_length` (m).
+    fn options_at(&self, rest_length: f64) -> anyhow::Result<WalkOptions> {
         let urdf = self.model.clone().unwrap_or_else(|| WalkOptions::default().urdf);
         let mut o = match self.mode {
             Mode::Stand => WalkOptions { scenario: walk::Scenario::Stand, ..WalkOptions::default() },
@@ -305,7 +339,7 @@ impl Walk {
                         GaitSpec {
                             torso_lean: self.torso_lean,
                             landing_toe_down: self.landing_toe_down,
-                            ..GaitSpec::human(self.speed, map.hat_mass, self.slip.rest_length, HUMAN_COP_TRAVEL_M, self.slip.foot_point)
+                            ..GaitSpec::human(self.speed, map.hat_mass, rest_length, HUMAN_COP_TRAVEL_M, self.slip.foot_point)
                                 .map_err(|e| anyhow::anyhow!("reference = human at {} m/s: {e}", self.speed))?
                         }
                     }
