@@ -157,16 +157,6 @@ pub fn torso_state_of(k: &Kinematics, map: &ModelMap) -> Result<([f64; 3], [f64;
     Ok(([p.x, p.z, theta], [fv[0], fv[2], -fv[4]]))
 }
 
-/// Weights of the torso's x, z, θ rows and the heel's, from `GAITLAB_SOFT_HEEL=wx,wz,wθ,wheel`
-/// (an experiment).
-fn soft_heel() -> Option<[f64; 4]> {
-    static W: std::sync::OnceLock<Option<[f64; 4]>> = std::sync::OnceLock::new();
-    *W.get_or_init(|| {
-        let v: Vec<f64> = std::env::var("GAITLAB_SOFT_HEEL").ok()?.split(',').filter_map(|s| s.parse().ok()).collect();
-        (v.len() == 4).then(|| [v[0], v[1], v[2], v[3]])
-    })
-}
-
 /// What a leg does in the control model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LegTask {
@@ -399,8 +389,6 @@ pub fn solve_with_mass(
     b.rows_mut(0, nv).copy_from(&(passive - h));
     let mut row = nv;
     let mut pins = Vec::new();
-    // The first pin row of each stance foot (its heel's, when flat).
-    let mut pin_row = [None; 2];
     // World pin points and foot centre (x) of each stance foot.
     let mut pin_points: [(Vec<Point3<f64>>, f64); 2] = [(Vec::new(), 0.0), (Vec::new(), 0.0)];
     let mut col = nv + 6;
@@ -414,7 +402,6 @@ pub fn solve_with_mass(
             vec![(leg.hindfoot, local_point(kin, leg.hindfoot, &Point3::new(cop[0], 0.0, cop[1]))?)]
         };
         pins.push((k, col, points.len()));
-        pin_row[k] = Some(row);
         let world: Vec<Point3<f64>> =
             points.iter().map(|(b, lp)| kin.body_pose(*b).map(|pose| pose * lp)).collect::<std::result::Result<_, _>>()?;
         let centre =
@@ -444,7 +431,6 @@ pub fn solve_with_mass(
             col += 1;
         }
     }
-    let torso_row = row;
     // Torso task rows (Eq. 5.51).
     let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
     let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
@@ -531,44 +517,7 @@ pub fn solve_with_mass(
         row += 1;
     }
     debug_assert_eq!(row, nx);
-    let kept = soft_heel().map(|w| (w, a.clone()));
-    let mut x = a.lu().solve(&b).ok_or_else(|| ControlError::Singular("control model matrix".into()))?;
-    // Single stance on a flat foot whose heel would have to pull: the heel's force is
-    // zero, and its staying down and the torso's three tasks are met as well as they can
-    // be together (weighted least squares), not the torso exactly with the foot let roll.
-    if let (Some((w, a)), [k]) = (kept, stance.as_slice())
-        && let (Some(r0), Some(&(_, col, 2))) = (pin_row[*k], pins.iter().find(|p| p.0 == *k))
-        && x[col + 1] < 0.0
-    {
-        let soft: Vec<(usize, f64)> = vec![(torso_row, w[0]), (torso_row + 1, w[1]), (torso_row + 2, w[2]), (r0, w[3]), (r0 + 1, w[3])];
-        let hard: Vec<usize> = (0..nx).filter(|r| soft.iter().all(|s| s.0 != *r)).collect();
-        let ne = hard.len() + 2;
-        let mut kkt = DMatrix::<f64>::zeros(nx + ne, nx + ne);
-        let mut rhs = DVector::<f64>::zeros(nx + ne);
-        for &(r, wt) in &soft {
-            let ar = a.row(r);
-            for i in 0..nx {
-                for j in 0..nx {
-                    kkt[(i, j)] += 2.0 * wt * ar[i] * ar[j];
-                }
-                rhs[i] += 2.0 * wt * ar[i] * b[r];
-            }
-        }
-        for (e, &r) in hard.iter().enumerate() {
-            for j in 0..nx {
-                kkt[(nx + e, j)] = a[(r, j)];
-                kkt[(j, nx + e)] = a[(r, j)];
-            }
-            rhs[nx + e] = b[r];
-        }
-        // The heel's force components are zero.
-        for (e, c) in [(hard.len(), col), (hard.len() + 1, col + 1)] {
-            kkt[(nx + e, c)] = 1.0;
-            kkt[(c, nx + e)] = 1.0;
-        }
-        let y = kkt.lu().solve(&rhs).ok_or_else(|| ControlError::Singular("soft-heel control model".into()))?;
-        x = y.rows(0, nx).into_owned();
-    }
+    let x = a.lu().solve(&b).ok_or_else(|| ControlError::Singular("control model matrix".into()))?;
     if x.iter().any(|v| !v.is_finite()) {
         return Err(ControlError::Singular("non-finite control solution".into()));
     }
