@@ -360,8 +360,8 @@ pub fn solve_with_mass(
     let nv = map.nv;
     let stance: Vec<usize> = (0..2).filter(|&k| on_ground(&legs[k]).is_some()).collect();
     let rolling: Vec<(usize, f64)> = (0..2).filter_map(|k| on_ground(&legs[k]).and_then(|g| g.3).map(|a| (k, a))).collect();
-    if rolling.len() > 1 {
-        return Err(ControlError::Singular("two rolling feet: one at a time".into()));
+    if !rolling.is_empty() && (stance.len() != 2 || rolling.len() != 1) {
+        return Err(ControlError::Singular("a rolling foot needs double stance with the other foot on the ground".into()));
     }
     if stance.is_empty() {
         return Err(ControlError::Singular("no stance leg: the torso cannot be controlled in flight".into()));
@@ -435,19 +435,6 @@ pub fn solve_with_mass(
     let jt = kin.frame_jacobian(map.hat, &map.hat_com)?;
     let jtdv = kin.frame_jacobian_dot_times_v(map.hat, &map.hat_com)?;
     for (r, sign, target) in [(0usize, 1.0, torso_acc[0]), (2, 1.0, torso_acc[1]), (4, -1.0, torso_acc[2])] {
-        if let (0, 1, Some(&(k, foot_acc))) = (r, stance.len(), rolling.first()) {
-            // Single stance on a rolling foot: its angular acceleration in place of the
-            // height (the height follows from the leg).
-            let hf = map.legs[k].hindfoot;
-            let jf = kin.frame_jacobian(hf, &Point3::origin())?;
-            let jfdv = kin.frame_jacobian_dot_times_v(hf, &Point3::origin())?;
-            for i in 0..nv {
-                a[(row, i)] = -jf[(4, i)];
-            }
-            b[row] = foot_acc + jfdv[4];
-            row += 1;
-            continue;
-        }
         for i in 0..nv {
             a[(row, i)] = sign * jt[(r, i)];
         }

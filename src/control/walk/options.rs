@@ -85,9 +85,6 @@ pub struct WalkOptions {
     /// landings of [`Landing::OnContact`] on the default gait (see
     /// `docs/experiments/2026-12-24-human-reference.md`).
     pub landing: Landing,
-    /// In a walk's single stances, turn a stance foot that has rolled onto one pad back
-    /// to flat under control, the HAT height let go.
-    pub single_stance_roll: bool,
 }
 
 /// A walking step's swing foot counts as landed before the reference's touchdown once it
@@ -185,7 +182,6 @@ impl Default for WalkOptions {
             planned_changes: Vec::new(),
             double_stance_forces: DoubleStanceForces::Parallel,
             landing: Landing::OnContact,
-            single_stance_roll: false,
         }
     }
 }

@@ -32,13 +32,7 @@ pub(super) fn leg_tasks(
         (Phase::Double { leading }, None) if m.plan.is_some() => leading,
         _ => None,
     };
-    let mut rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !s.flat[k]));
-    if let (true, Phase::Single { stance }, Some(_)) = (o.single_stance_roll, m.machine.phase, m.plan.as_ref())
-        && !s.flat[stance]
-        && s.feet.load[stance] > 0.0
-    {
-        rolling = Some(stance);
-    }
+    let rolling = lead.and_then(|lead| [lead, 1 - lead].into_iter().find(|&k| !s.flat[k]));
     let mut legs = [LegTask::Stance { cop: [0.0; 2], load: 0.0, flat: false }; 2];
     for k in 0..2 {
         let swinging = matches!(m.machine.phase, Phase::Single { stance } if stance != k);
@@ -50,10 +44,7 @@ pub(super) fn leg_tasks(
             let rate = -kin.frame_velocity(hf, &nalgebra::Point3::origin())?[4];
             let x = s.feet.cop[k].or(m.last_cop[k]).unwrap_or_else(|| foot_mid_x(d, map, model, &s.q, k));
             m.last_cop[k] = Some(x);
-            let single = matches!(m.machine.phase, Phase::Single { .. });
-            let kd = std::env::var("FOOT_KD").ok().and_then(|v| v.parse().ok()).unwrap_or(40.0);
-            // In single stance the rolled foot's turn is damped, not undone.
-            let foot_acc = if single { -kd * rate } else { -400.0 * (phi - b.flat_angle) - 40.0 * rate };
+            let foot_acc = -400.0 * (phi - b.flat_angle) - 40.0 * rate;
             LegTask::Rolling { cop: [x, 0.0], load: load[k], foot_acc }
         } else if swinging {
             let lm = &map.legs[k];
