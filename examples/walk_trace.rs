@@ -8,6 +8,8 @@
 //!
 //! `cargo run --release --example walk_trace -- SPEED REST_LENGTH COP_TRAVEL FOOT_POINT
 //! [EVERY [STEPS [URDF]]]` (EVERY 0: the end line only).
+use std::io::Write;
+
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::walk::{WalkOptions, Walker};
 
@@ -27,6 +29,7 @@ fn main() {
         Ok(w) => w,
         Err(e) => return println!("no start: {e}"),
     };
+    let mut out = std::io::stdout().lock();
     let mut i = 0;
     while walker.summary().steps_completed < steps {
         let s = match walker.step(&mut world) {
@@ -36,7 +39,9 @@ fn main() {
         };
         if every > 0 && i % every == 0 {
             let cop = s.cop.map(|c| c.map_or("-".to_string(), |x| format!("{x:.3}")));
-            println!(
+            // A closed pipe (`| head`) ends the trace.
+            let line = writeln!(
+                out,
                 "{:.3} {:?} x {:.3}/{:.3} z {:.3}/{:.3} torso {:.3} knee {:.2} {:.2} ankle {:.2} {:.2} load {:.0} {:.0} cop {} {} pads {:.0?} tau {:.0?}",
                 s.t,
                 s.phase,
@@ -56,12 +61,16 @@ fn main() {
                 s.pads,
                 s.tau
             );
+            if line.is_err() {
+                return;
+            }
         }
         i += 1;
     }
     let s = walker.summary();
     let knee = s.joint_torques.get("knee").map_or(f64::NAN, |t| t.p95_nm_per_kg);
-    println!(
+    let _ = writeln!(
+        out,
         "end: steps {} fell {} stop {:?} speed {:?} com error {:.4} m contacts {} knee p95 {:.2} N m/kg",
         s.steps_completed, s.fell, s.stop_reason, s.mean_speed_mps, s.max_com_tracking_error_m, s.contacts_per_stance, knee
     );
