@@ -1,6 +1,7 @@
 //! Walkers spawned into a caller's world (`Walker::spawn`, `walk::step_all`): several in
-//! one world each walk as they would alone (robots touch the ground, not each other), and
-//! a world that does not fit the options is refused.
+//! one world each walk as they would alone (robots touch the ground, not each other), a
+//! world that does not fit the options is refused, and a push (`Walker::push`) delivers
+//! its impulse.
 
 use gaitlab::control::gait::GaitSpec;
 use gaitlab::control::walk::{self, WalkOptions, WalkSummary, Walker};
@@ -64,4 +65,35 @@ fn a_world_stepping_at_another_dt_is_refused() {
     world.add_ground(GroundKind::HalfSpace);
     let e = Walker::spawn(&o, &mut world).err().expect("a 2 ms world for a 1 ms walk").to_string();
     assert!(e.contains("0.002") && e.contains("dt = 0.001"), "{e}");
+}
+
+/// Horizontal momentum of every body of the world's robots (N s).
+fn horizontal_momentum(world: &World) -> f64 {
+    world.robots.iter().flat_map(|r| &r.bodies).map(|&h| world.physics.bodies[h].mass() as f64 * world.body_velocity(h).0.x).sum()
+}
+
+#[test]
+fn a_push_delivers_its_impulse() {
+    // In a world with no ground the only horizontal force on the body is the push (the
+    // joint torques are internal, gravity vertical), so its horizontal momentum grows by
+    // the impulse at the push's rate: half of 20 N s after half of its 0.1 s, all of it at
+    // the end (within the integrator's drift with the legs moving: measured 0.04 N s).
+    let o = WalkOptions::default();
+    let mut world = World::new(o.dt).unwrap();
+    let mut walker = Walker::spawn(&o, &mut world).unwrap();
+    let before = horizontal_momentum(&world);
+    walker.push(20.0, 0.1).unwrap();
+    let mut at = Vec::new();
+    for _ in 0..2 {
+        for _ in 0..50 {
+            walker.step(&mut world).unwrap().expect("still up");
+        }
+        at.push(horizontal_momentum(&world) - before);
+    }
+    assert!((at[0] - 10.0).abs() < 0.1 && (at[1] - 20.0).abs() < 0.1, "{at:?} N s after 0.05 and 0.1 s");
+    // Out of range: named.
+    let e = walker.push(f64::NAN, 0.1).unwrap_err().to_string();
+    assert!(e.contains("push impulse"), "{e}");
+    let e = walker.push(10.0, 2.0).unwrap_err().to_string();
+    assert!(e.contains("push duration"), "{e}");
 }

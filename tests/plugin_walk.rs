@@ -2,7 +2,8 @@
 //! step and stop (checked on the world's physical state and the pads' forces), four
 //! steps of walking on the SLIP, and a walk begun from standing that stops standing,
 //! sends one `WalkTelemetry` per fixed step, and steps exactly what a plain
-//! `walk::run_with` steps; a `ChangeGait` message changes the walk's speed.
+//! `walk::run_with` steps; a `ChangeGait` message changes the walk's speed; a `Push`
+//! message pushes a planar walker along its plane.
 #![cfg(feature = "bevy")]
 
 use std::time::Duration;
@@ -11,8 +12,8 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use gaitlab::control::walk::{self, WalkOptions, WalkSample, Walker};
 use gaitlab::plugin::{
-    Character, CharacterEngine, CharacterError, CharacterTelemetry, CommandRefused, Controller, GaitPlugin, GaitSet, GaitStep, WalkCommand,
-    WalkTelemetry,
+    Character, CharacterEngine, CharacterError, CharacterTelemetry, CommandRefused, Controller, GaitPlugin, GaitSet, GaitStep, Push,
+    WalkCommand, WalkTelemetry,
 };
 use gaitlab::sim::dim2;
 
@@ -148,4 +149,28 @@ fn a_change_gait_message_changes_the_walks_speed() {
     let (a, b) = (&seen[seen.len() - 1001], &seen[seen.len() - 1]);
     let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
     assert!((speed - 0.8).abs() < 0.05, "{speed} m/s over the last second");
+}
+
+#[test]
+fn a_push_message_pushes_a_planar_walker_along_its_plane() {
+    // Two standing walkers, one pushed 8 N s forward (Bevy +x, the plane's x) after 0.5 s.
+    // A millisecond later the pushed one's HAT moves forward faster than the other's by
+    // between the impulse over the body's mass (8 / 80 = 0.10 m/s, what the whole body
+    // gains) and over the HAT's (8 / 54.24 = 0.147 m/s, had the legs not dragged).
+    let o = WalkOptions::default();
+    let ((mut a, ea), (mut b, eb)) = (app_with(&o), app_with(&o));
+    for _ in 0..5 {
+        a.update();
+        b.update();
+    }
+    a.world_mut().write_message(Push { character: ea, impulse: Vec3::new(8.0, 0.0, 0.0) });
+    a.update();
+    b.update();
+    // The push went in at the first of the batch's steps.
+    let (sa, sb) = (&a.world().resource::<Seen>().0, &b.world().resource::<Seen>().0);
+    let speed = |seen: &[WalkSample]| (seen[seen.len() - BATCH as usize + 2].com[0] - seen[seen.len() - BATCH as usize + 1].com[0]) / o.dt;
+    let dv = speed(sa) - speed(sb);
+    assert!(dv > 8.0 / 80.0 - 0.005 && dv < 8.0 / 54.24, "{dv} m/s");
+    assert!(b.world().get::<CharacterError>(eb).is_none());
+    assert!(a.world().get::<CharacterError>(ea).is_none());
 }

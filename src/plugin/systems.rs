@@ -254,11 +254,17 @@ pub(super) fn control_characters(
                     },
                 )
             }
-            CharacterEngine::Planar { world, walker, .. } => {
-                if push.is_some() {
-                    tracing::warn!("gaitlab: push for {entity} ignored: the planar walker takes no pushes");
-                }
-                walker.control(world).map_err(|e| e.to_string()).map(|s| s.map_or(Produced::Nothing, |s| Produced::Walker(Box::new(s))))
+            CharacterEngine::Planar { world, walker, placement, .. } => {
+                // A push acts along the walker's plane: its component on the plane's x
+                // axis (the walking direction), over one step as on the other characters.
+                let pushed = match push {
+                    Some(impulse) => walker.push(placement.inverse_transform_vector(&impulse).x, walker.options.dt),
+                    None => Ok(()),
+                };
+                pushed
+                    .and_then(|()| walker.control(world))
+                    .map_err(|e| e.to_string())
+                    .map(|s| s.map_or(Produced::Nothing, |s| Produced::Walker(Box::new(s))))
             }
         };
         match out {

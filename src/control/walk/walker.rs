@@ -43,6 +43,8 @@ pub struct Walker {
     stats: RunStats,
     /// Control steps taken.
     step: usize,
+    /// A push under way: its horizontal force (N) and the step it ends before.
+    push: Option<(f64, usize)>,
 }
 
 /// The immutable half of a walker: the model, its dynamics and index map, its start, and
@@ -59,6 +61,8 @@ pub(super) struct Body {
     state_joints: Vec<(usize, usize, usize)>,
     /// World joints of the six actuated joints, in [`ModelMap::actuated`] order.
     actuated: [usize; 6],
+    /// The HAT's body in the world (pushes go on it).
+    hat_body: crate::sim::dim2::rapier::dynamics::RigidBodyHandle,
     /// This walker's pads: indices into `World::pads` and into `World::rigid_pads`.
     pads: Range<usize>,
     rigid_pads: Range<usize>,
@@ -200,7 +204,9 @@ impl Walker {
         let weight = model.total_mass() * crate::sim::GRAVITY;
         let theta0 = plan.as_ref().map_or(0.0, GaitPlan::theta0);
         let slip_gait = plan.as_ref().map(|p| GaitInfo::of(p.gait.last()));
+        let hat_body = world.robots[robot].bodies[map.hat];
         let mut body = Body {
+            hat_body,
             model,
             d,
             map,
@@ -227,7 +233,7 @@ impl Walker {
             last_cop: [None, None],
         };
         let stats = RunStats::new(WalkSummary::empty(&body.map.actuated, weight, slip_gait));
-        Ok(Walker { options: o.clone(), body, modes, stats, step: 0 })
+        Ok(Walker { options: o.clone(), body, modes, stats, step: 0, push: None })
     }
 
     /// The model this walker controls.
@@ -266,6 +272,18 @@ impl Walker {
         Ok(())
     }
 
+    /// Pushes the HAT at its COM with `impulse_ns` (N s, +x forward) spread evenly over the
+    /// next `duration_s` (0.1 s is the push), as a force the controller is not told
+    /// of. Refused: a non-finite impulse or one over 500 N s, a duration outside one control
+    /// step to 1 s.
+    pub fn push(&mut self, impulse_ns: f64, duration_s: f64) -> Result<()> {
+        crate::range::within("push impulse (N s)", impulse_ns, -500.0, 500.0)?;
+        crate::range::within("push duration (s)", duration_s, self.options.dt, 1.0)?;
+        let steps = (duration_s / self.options.dt).round().max(1.0) as usize;
+        self.push = Some((impulse_ns / (steps as f64 * self.options.dt), self.step + steps));
+        Ok(())
+    }
+
     /// One control step of a walker alone in its world: the contact and spring passes,
     /// then [`Walker::control_after_passes`]. The caller then advances the world
     /// ([`World::advance`]) and calls [`Walker::advanced`], or calls [`Walker::step`].
@@ -286,6 +304,13 @@ impl Walker {
     pub fn control_after_passes(&mut self, world: &mut World) -> Result<Option<WalkSample>> {
         if self.stopped() {
             return Ok(None);
+        }
+        if let Some((force, until)) = self.push {
+            if self.step < until {
+                world.add_body_force(self.body.hat_body, nalgebra::Vector3::new(force, 0.0, 0.0))?;
+            } else {
+                self.push = None;
+            }
         }
         let (o, b) = (&self.options, &self.body);
         let t = self.step as f64 * o.dt;

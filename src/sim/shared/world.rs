@@ -562,6 +562,17 @@ impl World {
         self.physics.gravity = lift::to_vector(&g);
     }
 
+    /// Adds a force (N, lifted 3D, world frame) at a body's centre of mass for the coming
+    /// step (cleared after it, as every outside force is).
+    pub fn add_body_force(&mut self, h: RigidBodyHandle, force: Vector3<f64>) -> Result<(), SimError> {
+        for x in force.iter() {
+            finite("force", *x)?;
+        }
+        let rb = self.physics.bodies.get_mut(h).ok_or_else(|| SimError::NoBody(format!("{h:?}")))?;
+        rb.add_force(lift::to_vector(&force), true);
+        Ok(())
+    }
+
     /// A body's centre-of-mass velocity and angular velocity (lifted 3D).
     pub fn body_velocity(&self, h: RigidBodyHandle) -> (Vector3<f64>, Vector3<f64>) {
         lift::body_velocity(&self.physics.bodies, &self.physics.multibody_joints, h)
