@@ -11,14 +11,19 @@
 use std::io::Write;
 
 use gaitlab::control::gait::GaitSpec;
-use gaitlab::control::walk::{WalkOptions, Walker};
+use gaitlab::control::walk::{self, WalkOptions, Walker};
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
     let f = |i: usize, d: f64| a.get(i).map_or(d, |s| s.parse().expect("a number"));
     let (v, r0, travel, fp, every, steps) = (f(0, 1.2), f(1, 1.27), f(2, 0.13), f(3, 0.09), f(4, 20.0) as usize, f(5, 20.0) as usize);
     let base = WalkOptions { urdf: a.get(6).map_or(WalkOptions::default().urdf, Into::into), ..WalkOptions::default() };
-    let o = match GaitSpec::human(v, 54.24, r0, travel, fp)
+    // The reference carries the model's own HAT mass.
+    let hat_mass = match walk::load_model(&base) {
+        Ok((_, _, map)) => map.hat_mass,
+        Err(e) => return println!("no model: {e}"),
+    };
+    let o = match GaitSpec::human(v, hat_mass, r0, travel, fp)
         .map_err(|e| e.to_string())
         .and_then(|s| base.walking(s, steps).map_err(|e| e.to_string()))
     {

@@ -111,7 +111,7 @@ impl ModeState {
             }
             Mode::Shift => {
                 let Scenario::Step { shift_s, .. } = o.scenario else { unreachable!("a shift is a step's") };
-                shift(self.rest, self.landed.expect("a shift follows a landing"), (t - self.landed.map_or(t, |l| l.t)) / shift_s, shift_s)
+                shift(self.rest, self.landed.expect("a shift follows a landing"), t, shift_s)
             }
             Mode::Walk => {
                 let plan = self.plan.as_ref().expect("a walk has a gait plan");
@@ -141,12 +141,13 @@ fn unload(rest: TorsoTarget, leg: usize, r: f64) -> Reference {
     Reference { target: rest, load, sharing: Sharing::GroundForce, release: (r >= 1.0).then_some(leg), capture: None }
 }
 
-/// After a step's touchdown, at fraction `r` of `shift_s`: the leading leg's ground-force
+/// After a step's touchdown, at `t`, the shift lasting `shift_s`: the leading leg's ground-force
 /// share ramps 0 → 1 (continuous with swing, where it carried nothing) while the COM
 /// reference moves to the middle of the new base of support; the feet share the ground
 /// moments too (`Sharing::GroundWrench`), so neither foot is driven onto its toe or heel
 /// while the other has room.
-fn shift(rest: TorsoTarget, l: Landed, r: f64, shift_s: f64) -> Reference {
+fn shift(rest: TorsoTarget, l: Landed, t: f64, shift_s: f64) -> Reference {
+    let r = (t - l.t) / shift_s;
     let (b, db, ddb) = min_jerk(r);
     let mut load = [1.0, 1.0];
     let mut target = rest;
