@@ -11,6 +11,8 @@
 //!   plane of any point and normal.
 //! * [`budget`] — assumption-error budget (7.56–7.60), orbital energy (7.61–7.62), leg
 //!   stiffness (7.54–7.55), the change measures of Eq. 6.16.
+//! * [`capture_gait`] — walking by capture-point foot placement on the linear inverted
+//!   pendulum: a steady gait's offsets and the one-step (deadbeat) placement.
 //! * [`support`] — support polygon, inclusion tests and the instability measure of Sec. 8.2.
 //! * [`euler`] — the Euler pendulum (Sec. 7.1–7.3, App. C): rolling, rocking impact,
 //!   energy, stable regions, validity.
@@ -24,6 +26,7 @@
 //!   sense in which Eq. 6.2 counts `θ̇`.
 
 pub mod budget;
+pub mod capture_gait;
 pub mod euler;
 pub mod fpe;
 pub mod fpe3d;

@@ -15,6 +15,7 @@ mod sweep;
 mod text;
 mod trajectory;
 mod walk;
+mod walk3d;
 
 pub use output::StdoutError;
 

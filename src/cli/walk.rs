@@ -18,11 +18,22 @@ use crate::shortcuts;
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct WalkArgs {
+    /// `2`: the sagittal model (`urdf/sagittal11.urdf`, torso tracking of a SLIP
+    /// reference); `3`: the 3D humanoid (`urdf/humanoid3d.urdf`) walking on a velocity
+    /// command, its steps placed by the capture point [default: 2].
+    #[arg(long, value_name = "2|3", value_parser = clap::value_parser!(u8).range(2..=3), help_heading = "Mode")]
+    pub dim: Option<u8>,
+    /// --dim 3: turning rate (degrees per second, positive to the left), up to ±45.
+    #[arg(long, value_name = "DEG_S", help_heading = "Mode")]
+    pub turn_rate: Option<f64>,
+    /// --dim 3: sideways speed (m/s, positive to the left), up to ±0.2.
+    #[arg(long, value_name = "M_S", help_heading = "Mode")]
+    pub sideways: Option<f64>,
     /// `stand` (quiet standing), `step` (one step from standing and stop) or `walk`
     /// [default: walk].
     #[arg(long, value_name = "stand|step|walk", value_parser = parse_name::<Mode>, help_heading = "Mode")]
     pub mode: Option<Mode>,
-    /// Walk: steps to take, 2 or more [default: 20].
+    /// Walk: steps to take, 2 or more (--dim 3: 1 or more) [default: 20].
     #[arg(long, help_heading = "Mode")]
     pub steps: Option<usize>,
     /// Walk: begin from `standing` (quiet standing on the SLIP's double-stance feet) or
@@ -40,7 +51,7 @@ pub struct WalkArgs {
     /// (1.0 m/s) or `fast` (1.2 m/s, reached from standing through `brisk`).
     #[arg(long, value_name = "default|brisk|fast", value_parser = parse_name::<Preset>, help_heading = "Gait")]
     pub gait: Option<Preset>,
-    /// Walking speed of the SLIP reference (m/s) [default: 0.6].
+    /// Walking speed of the SLIP reference (m/s) [default: 0.6; with --dim 3, 0.8].
     #[arg(long, help_heading = "Gait")]
     pub speed: Option<f64>,
     /// The reference: `point` (the point-foot SLIP of the --slip-* options) or `human`
@@ -120,9 +131,15 @@ pub struct WalkArgs {
 }
 
 /// Bodies and pads are recorded every this many steps (50 Hz, a display rate); tracking and forces every step.
-const SNAPSHOT_EVERY: usize = 20;
+pub(super) const SNAPSHOT_EVERY: usize = 20;
 
 pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
+    if a.dim == Some(3) {
+        return super::walk3d::walk3d(a);
+    }
+    if let Some((flag, _)) = [("--turn-rate", a.turn_rate.is_some()), ("--sideways", a.sideways.is_some())].iter().find(|(_, g)| *g) {
+        anyhow::bail!("{flag} needs --dim 3 (the sagittal walker walks straight ahead)");
+    }
     let (stop, on_default) = (a.stop.then_some(true), a.start_on_default_slip.then_some(true));
     let (mut s, _) = a.scenario.load::<Walk>(shortcuts! {
         "mode" => a.mode, "steps" => a.steps, "start" => a.start, "stop" => stop, "stop_at" => a.stop_at,

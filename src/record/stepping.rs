@@ -106,3 +106,31 @@ pub fn log_skeleton(rec: &Recorder, world: &World, h: &Humanoid) -> Result<(), R
     let Ok(poses) = poses else { return Ok(()) };
     super::log_skeleton_lines(rec, world.time(), &h.model, |i| Some(poses[i]))
 }
+
+/// Logs one step of a 3D walk at the world's time: its capture point, the COP commanded,
+/// the COM on the ground, every footstep's target and placed pads (`world/steps/…`), and the
+/// series `walk/speed_mps` (COM speed along the heading), `walk/commanded_speed_mps`,
+/// `walk/heading_deg` and `walk/commanded_heading_deg` (the heading the walker steers to).
+pub fn log_walk(rec: &Recorder, world: &World, w: &crate::stepping::walk::Walker3d) -> Result<(), RecordError> {
+    let s = &rec.stream;
+    rec.set_time(world.time());
+    let t = &w.telemetry;
+    s.log(
+        "world/balance/capture_point",
+        &rerun::Points3D::new([ground(t.capture_point)]).with_radii([0.02]).with_colors([CAPTURE_COLOUR]),
+    )?;
+    s.log("world/balance/cop", &rerun::Points3D::new([ground(t.cop)]).with_radii([0.015]).with_colors([FPE_COLOUR]))?;
+    s.log("world/balance/com_ground", &rerun::Points3D::new([ground([t.com[0], t.com[1]])]).with_radii([0.01]))?;
+    if !w.footsteps.is_empty() {
+        let targets: Vec<[f32; 3]> = w.footsteps.iter().map(|e| ground(e.target)).collect();
+        let placed: Vec<[f32; 3]> = w.footsteps.iter().map(|e| ground(e.placed)).collect();
+        s.log("world/steps/targets", &rerun::Points3D::new(targets).with_radii([0.025]).with_colors([TARGET_COLOUR]))?;
+        s.log("world/steps/placed", &rerun::Points3D::new(placed).with_radii([0.015]).with_colors([PLACED_COLOUR]))?;
+    }
+    let (sn, cs) = w.heading().sin_cos();
+    rec.scalar("walk/speed_mps", t.com_velocity[0] * cs + t.com_velocity[1] * sn)?;
+    rec.scalar("walk/commanded_speed_mps", w.commanded().speed)?;
+    rec.scalar("walk/heading_deg", w.measured_heading().to_degrees())?;
+    rec.scalar("walk/commanded_heading_deg", w.heading().to_degrees())?;
+    Ok(())
+}

@@ -60,11 +60,13 @@
 //! * After some steps the stance controller settles into a ~4.5 Hz vertical oscillation
 //!   (±250 N on a foot) that decays only slowly.
 
+pub mod legs;
 pub mod push;
 pub mod stance;
 pub mod stand;
 pub mod swing;
 pub mod telemetry;
+pub mod walk;
 
 use std::collections::HashMap;
 

@@ -174,6 +174,14 @@ impl StanceController {
     /// Torques for the feet marked in `contact` (left, right) in the state `k` (of
     /// `h.dynamics`, with velocities).
     pub fn command(&self, h: &Humanoid, k: &Kinematics, contact: [bool; 2]) -> Result<StanceCommand> {
+        self.command_at(h, k, contact, None)
+    }
+
+    /// [`StanceController::command`] with the centre of pressure given (ground x, y) in
+    /// place of the one the horizontal COM task asks for: the COM then moves as the
+    /// pendulum on that COP does, while height and trunk are still tracked. A walker's
+    /// capture-point control sets the COP itself.
+    pub fn command_at(&self, h: &Humanoid, k: &Kinematics, contact: [bool; 2], cop: Option<[f64; 2]>) -> Result<StanceCommand> {
         let (q, v) = (k.q(), k.v());
         let g = &self.gains;
         let m = h.dynamics.total_mass();
@@ -197,7 +205,7 @@ impl StanceController {
         let et = (poses[h.torso].rotation * self.torso_target.inverse()).scaled_axis();
         let moment = -et * g.trunk_kp - Vector3::new(wt[3], wt[4], wt[5]) * g.trunk_kd;
         let height = c.z.max(0.05);
-        let wanted = [c.x - (moment.y + height * f.x) / f.z, c.y + (moment.x - height * f.y) / f.z];
+        let wanted = cop.unwrap_or([c.x - (moment.y + height * f.x) / f.z, c.y + (moment.x - height * f.y) / f.z]);
 
         let mut tau = k.bias_forces()?;
         let mut foot_cops = [None, None];

@@ -29,12 +29,12 @@
 //!   [`StepParams::touchdown_height`] of the ground; the stance controller then re-targets
 //!   the COM to the capture point clamped into the new double support.
 
-use nalgebra::{DMatrix, DVector, Point3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Point3, Vector3};
 
+use super::legs::{Legs, centroid};
 use super::stance::{StanceCommand, StanceController};
 use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result};
-use crate::control::swing::min_jerk;
 use crate::dynamics::Kinematics;
 use crate::sim::dim3::World;
 
@@ -145,13 +145,8 @@ pub struct Stepper {
     pub params: StepParams,
     pub steps: Vec<StepEvent>,
     phase: Phase,
-    /// Standing orientation of each hindfoot and its origin height.
-    foot_rotation: [UnitQuaternion<f64>; 2],
-    foot_height: f64,
-    /// Pad centroid minus hindfoot origin in the hindfoot frame.
-    foot_center: [Vector3<f64>; 2],
-    /// Swing leg joints (indices into `Humanoid::actuated`).
-    legs: [Vec<usize>; 2],
+    /// The feet as they stood and each leg's joints.
+    legs: Legs,
     /// Consecutive control steps the step condition has held.
     needed_for: usize,
     /// Torques commanded in the last control step (per `Humanoid::actuated`, before
@@ -168,42 +163,15 @@ fn side(foot: usize) -> f64 {
     if foot == 0 { 1.0 } else { -1.0 }
 }
 
-fn centroid(ps: &[Point3<f64>]) -> Point3<f64> {
-    Point3::from(ps.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / ps.len().max(1) as f64)
-}
-
 impl Stepper {
     pub fn new(h: &Humanoid, q: &DVector<f64>) -> Result<Stepper> {
         let stance = StanceController::new(h, q)?;
-        let k = h.dynamics.kinematics(q, None)?;
-        let poses = k.poses();
-        let mut foot_rotation = [UnitQuaternion::identity(); 2];
-        let mut foot_center = [Vector3::zeros(); 2];
-        let mut height = 0.0;
-        for i in 0..2 {
-            let x = poses[h.feet[i].body];
-            foot_rotation[i] = x.rotation;
-            let c = centroid(&h.pad_centers(&k, i));
-            foot_center[i] = x.rotation.inverse() * (c - Point3::from(x.translation.vector));
-            height += x.translation.vector.z / 2.0;
-        }
-        let tags = ["_l", "_r"];
-        let legs = [0, 1].map(|i| {
-            h.actuated
-                .iter()
-                .enumerate()
-                .filter(|(_, a)| a.name.ends_with(tags[i]) && !a.name.starts_with("lumbar"))
-                .map(|(k, _)| k)
-                .collect()
-        });
+        let legs = Legs::standing(h, q)?;
         Ok(Stepper {
             stance,
             params: StepParams::default(),
             steps: Vec::new(),
             phase: Phase::Stand,
-            foot_rotation,
-            foot_height: height,
-            foot_center,
             legs,
             needed_for: 0,
             last_torques: Vec::new(),
@@ -402,59 +370,8 @@ impl Stepper {
         let mut contact = [true, true];
         contact[foot] = false;
         let mut cmd = single.command(h, k, contact)?;
-        // Reference of the hindfoot origin: minimum jerk in (x, y), clearance bump in z,
-        // ending `touchdown_depth` below the standing height so that the pads load, and
-        // descending further if the swing runs late.
-        let period = p.swing_time;
-        let s = (elapsed / period).clamp(0.0, 1.0);
-        let (sm, dsm, ddsm) = min_jerk(s);
-        let (dsm, ddsm) = (dsm / period, ddsm / (period * period));
-        let off = self.foot_rotation[foot] * self.foot_center[foot];
-        let goal = Vector3::new(target[0] - off.x, target[1] - off.y, self.foot_height - p.touchdown_depth);
-        let late = ((elapsed - period) / period).max(0.0);
-        let pi = std::f64::consts::PI;
-        let swinging = f64::from(s < 1.0);
-        let bump = (
-            p.clearance * (pi * s).sin(),
-            p.clearance * pi / period * (pi * s).cos() * swinging,
-            -p.clearance * (pi / period).powi(2) * (pi * s).sin(),
-        );
-        let d = goal - start.coords;
-        let xr = start.coords + d * sm + Vector3::new(0.0, 0.0, bump.0 - p.touchdown_depth * 4.0 * late);
-        let vr = d * dsm + Vector3::new(0.0, 0.0, bump.1);
-        let ar = d * ddsm + Vector3::new(0.0, 0.0, bump.2);
-        // Computed torque on the swing leg (Eqs. 5.76–5.77): the task acceleration
-        // `a* = a_ref + Kp e + Kd ė` of the hindfoot frame, mapped to the leg's joint
-        // accelerations through its 6×6 Jacobian (pelvis acceleration taken as zero), times
-        // the leg's block of the mass matrix. The stance command already holds the bias
-        // forces, so the leg's torques become its inverse dynamics.
-        let body = h.feet[foot].body;
-        let origin = Point3::origin();
-        let pose = k.body_pose(body)?;
-        let vel = k.frame_velocity(body, &origin)?;
-        let x = pose.translation.vector;
-        let xd = Vector3::new(vel[0], vel[1], vel[2]);
-        let w = Vector3::new(vel[3], vel[4], vel[5]);
-        let a_lin = ar + (xr - x) * p.foot_kp + (vr - xd) * p.foot_kd;
-        let e = (pose.rotation * self.foot_rotation[foot].inverse()).scaled_axis();
-        let a_ang = -e * p.foot_kr - w * p.foot_dr;
-        let jdv = k.frame_jacobian_dot_times_v(body, &origin)?;
-        let task = nalgebra::Vector6::new(a_lin.x, a_lin.y, a_lin.z, a_ang.x, a_ang.y, a_ang.z) - jdv;
-        let jac = k.frame_jacobian(body, &origin)?;
-        let leg = &self.legs[foot];
-        let cols: Vec<usize> = leg.iter().map(|&k| h.actuated[k].v_index).collect();
-        let n = cols.len();
-        let jl = DMatrix::from_fn(6, n, |r, c| jac[(r, cols[c])]);
-        // Damped least squares: bounded joint accelerations near a straight knee.
-        let jjt = &jl * jl.transpose() + DMatrix::identity(6, 6) * p.ik_damping;
-        let qdd = match jjt.cholesky() {
-            Some(ch) => jl.transpose() * ch.solve(&DVector::from_column_slice(task.as_slice())),
-            None => DVector::zeros(n),
-        };
-        let mass = k.mass_matrix();
-        for (i, &k) in leg.iter().enumerate() {
-            cmd.torques[k] += (0..n).map(|j| mass[(cols[i], cols[j])] * qdd[j]).sum::<f64>();
-        }
+        let r = self.legs.path(foot, start, target, 0.0, elapsed, p.swing_time, p);
+        self.legs.track(h, k, foot, &r, p, &mut cmd.torques)?;
         Ok(cmd)
     }
 }

@@ -1,0 +1,131 @@
+//! A 3D walk from the command line of this example, printed step by step:
+//! `cargo run --release --example walk3d -- SPEED [STEPS [TURN_DEG_S [SIDEWAYS [STOP]]]]`.
+
+use gaitlab::stepping::walk::WalkCommand;
+use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let arg = |i: usize, d: f64| std::env::args().nth(i).and_then(|s| s.parse().ok()).unwrap_or(d);
+    let opts = Walk3dOptions {
+        command: WalkCommand { speed: arg(1, 0.5), turn_rate: arg(3, 0.0).to_radians(), sideways: arg(4, 0.0) },
+        steps: arg(2, 10.0) as usize,
+        stop: arg(5, 0.0) > 0.0,
+        ..Walk3dOptions::default()
+    };
+    let mut opts = opts;
+    let env = |k: &str| std::env::var(k).ok().and_then(|s| s.parse::<f64>().ok());
+    let w = &mut opts.params;
+    if let Some(x) = env("IK") {
+        w.swing.ik_damping = x;
+    }
+    if let Some(x) = env("KR") {
+        w.swing.foot_kr = x;
+        w.swing.foot_dr = 2.0 * x.sqrt();
+    }
+    if let Some(x) = env("KP") {
+        w.swing.foot_kp = x;
+        w.swing.foot_kd = 2.0 * x.sqrt();
+    }
+    if let Some(x) = env("GAIN") {
+        w.cop_gain = x;
+    }
+    if let Some(x) = env("MARGIN") {
+        w.cop_margin = x;
+    }
+    if let Some(x) = env("LOWER") {
+        w.lower = x;
+    }
+    if let Some(x) = env("CLEAR") {
+        w.swing.clearance = x;
+    }
+    if let Some(x) = env("DS") {
+        w.double_fraction = x;
+    }
+    if let Some(x) = env("WIDTH") {
+        w.width = x;
+    }
+    if let Some(x) = env("SPIN") {
+        w.stance.spin_radius = x;
+    }
+    if let Some(x) = env("TKP") {
+        w.stance.trunk_kp = x;
+        w.stance.trunk_kd = x / 5.0;
+    }
+    let trace = std::env::var("TRACE").is_ok();
+    let mut n = 0usize;
+    let s = run_with(&opts, |world, h, w| {
+        n += 1;
+        if trace && n % 20 == 0 {
+            let (q, _) = h.state(world).unwrap();
+            let k = h.dynamics.kinematics(&q, None).unwrap();
+            let c = |i: usize| {
+                let p = h.pad_centers(&k, i);
+                let n = p.len() as f64;
+                (p.iter().map(|p| p.x).sum::<f64>() / n, p.iter().map(|p| p.y).sum::<f64>() / n, p.iter().map(|p| p.z).sum::<f64>() / n)
+            };
+            let (l, r) = (c(0), c(1));
+            let yaw = |i: usize| k.poses()[h.feet[i].body].rotation.euler_angles();
+            let (yl, yr) = (yaw(0), yaw(1));
+            let pelvis = k.poses()[0].rotation.euler_angles();
+            let joints: Vec<String> = h
+                .actuated
+                .iter()
+                .zip(&w.last_torques)
+                .filter(|(a, _)| a.name.starts_with("hip_yaw") || a.name.starts_with("ankle_roll") || a.name.starts_with("hip_roll"))
+                .map(|(a, t)| format!("{} {:5.2} ({:5.0})", a.name, q[a.q_index], t))
+                .collect();
+            println!("   pelvis rpy ({:6.3},{:6.3},{:6.3}) {}", pelvis.0, pelvis.1, pelvis.2, joints.join(" "));
+            println!("   foot rpy L ({:6.3},{:6.3},{:6.3}) R ({:6.3},{:6.3},{:6.3})", yl.0, yl.1, yl.2, yr.0, yr.1, yr.2);
+            println!(
+                "   feet L ({:6.3},{:6.3},{:6.3}) {:5.0} N  R ({:6.3},{:6.3},{:6.3}) {:5.0} N",
+                l.0,
+                l.1,
+                l.2,
+                h.foot_load(world, 0),
+                r.0,
+                r.1,
+                r.2,
+                h.foot_load(world, 1)
+            );
+            let t = &w.telemetry;
+            println!(
+                "{:6.3} {} com ({:6.3},{:6.3},{:6.3}) v ({:6.3},{:6.3}) xi ({:6.3},{:6.3}) cop ({:6.3},{:6.3}) wanted ({:6.3},{:6.3}) planned ({:6.3},{:6.3}) ref ({:6.3},{:6.3})",
+                world.time(),
+                format!("{:?}", w.phase()).split_whitespace().next().unwrap_or(""),
+                t.com[0],
+                t.com[1],
+                t.com[2],
+                t.com_velocity[0],
+                t.com_velocity[1],
+                t.capture_point[0],
+                t.capture_point[1],
+                t.cop[0],
+                t.cop[1],
+                t.cop_wanted[0],
+                t.cop_wanted[1],
+                t.cop_planned[0],
+                t.cop_planned[1],
+                t.capture_reference[0],
+                t.capture_reference[1]
+            );
+        }
+    })?;
+    for f in &s.footsteps {
+        println!(
+            "t {:6.3} foot {} target ({:6.3},{:6.3}) placed ({:6.3},{:6.3}) com ({:6.3},{:6.3}) heading {:5.1}",
+            f.time,
+            f.foot,
+            f.target[0],
+            f.target[1],
+            f.placed[0],
+            f.placed[1],
+            f.com[0],
+            f.com[1],
+            f.heading.to_degrees()
+        );
+    }
+    let mut v = serde_json::to_value(&s)?;
+    v.as_object_mut().map(|o| o.remove("footsteps"));
+    println!("{}", serde_json::to_string_pretty(&v)?);
+    Ok(())
+}

@@ -1,0 +1,130 @@
+//! `walk --dim 3`: the 3D humanoid walking on a velocity command (issue 20), steps placed
+//! by the capture point (`stepping::walk`). The sagittal walker's gait flags do not apply
+//! and are refused by name.
+
+use gaitlab::stepping::walk::WalkCommand;
+use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
+
+use super::walk::WalkArgs;
+
+/// Forward speed when `--speed` is not given (m/s).
+const DEFAULT_SPEED: f64 = 0.8;
+/// Steps when `--steps` is not given.
+const DEFAULT_STEPS: usize = 20;
+
+/// The summary's `scenario`: what this run was asked.
+#[derive(serde::Serialize)]
+struct Echo {
+    command: &'static str,
+    dim: u8,
+    model: Option<std::path::PathBuf>,
+    speed_mps: f64,
+    turn_rate_deg_s: f64,
+    sideways_mps: f64,
+    steps: usize,
+    stop: bool,
+}
+
+pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
+    let planar_only = [
+        ("--mode", a.mode.is_some()),
+        ("--start", a.start.is_some()),
+        ("--stop-at", a.stop_at.is_some()),
+        ("--gait", a.gait.is_some()),
+        ("--reference", a.reference.is_some()),
+        ("--slip-rest-length", a.slip_rest_length.is_some()),
+        ("--slip-stiffness", a.slip_stiffness.is_some()),
+        ("--slip-leg-angle", a.slip_leg_angle.is_some()),
+        ("--slip-foot-point", a.slip_foot_point.is_some()),
+        ("--torso-lean", a.torso_lean.is_some()),
+        ("--landing-toe-down", a.landing_toe_down.is_some()),
+        ("--double-stance-forces", a.double_stance_forces.is_some()),
+        ("--landing", a.landing.is_some()),
+        ("--start-speed", a.start_speed.is_some()),
+        ("--contact", a.contact.is_some()),
+        ("--seconds", a.seconds.is_some()),
+        ("--reference-grf", a.reference_grf.is_some()),
+        ("--grf-csv", a.grf_csv.is_some()),
+        ("--csv", a.csv.is_some()),
+        ("--config", a.scenario.config.is_some()),
+        ("--set", !a.scenario.set.is_empty()),
+    ];
+    if let Some((flag, _)) = planar_only.iter().find(|(_, given)| *given) {
+        anyhow::bail!(
+            "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --model"
+        );
+    }
+    if let Some(dt) = a.dt
+        && (dt - gaitlab::sim::DEFAULT_DT).abs() > 1e-12
+    {
+        anyhow::bail!("--dt {dt}: the 3D walker runs at {} s only", gaitlab::sim::DEFAULT_DT);
+    }
+    let command = WalkCommand {
+        speed: a.speed.unwrap_or(DEFAULT_SPEED),
+        turn_rate: a.turn_rate.unwrap_or(0.0).to_radians(),
+        sideways: a.sideways.unwrap_or(0.0),
+    };
+    let opts = Walk3dOptions {
+        model: a.model.clone(),
+        command,
+        steps: a.steps.unwrap_or(DEFAULT_STEPS),
+        stop: a.stop,
+        ..Walk3dOptions::default()
+    };
+    opts.validate()?;
+    let echo = Echo {
+        command: "walk",
+        dim: 3,
+        model: a.model.clone(),
+        speed_mps: command.speed,
+        turn_rate_deg_s: command.turn_rate.to_degrees(),
+        sideways_mps: command.sideways,
+        steps: opts.steps,
+        stop: opts.stop,
+    };
+    let rec = a.output.recorder("gaitlab walk")?;
+    // A progress bar over the walk's expected time (a human step at the speed).
+    let expected = opts.steps as f64 * 60.0 / gaitlab::reduced::human_gait::human_cadence(command.speed.max(0.5)) + 1.0;
+    let bar = super::output::progress(expected, gaitlab::sim::DEFAULT_DT, a.output.json);
+    let mut error: Option<String> = None;
+    let mut k = 0usize;
+    let summary = run_with(&opts, |world, h, w| {
+        bar.inc(1);
+        #[cfg(feature = "rerun")]
+        if let Some(rec) = &rec {
+            use gaitlab::record::stepping::{log_skeleton, log_walk};
+            let go = || -> Result<(), gaitlab::record::RecordError> {
+                log_walk(rec, world, w)?;
+                if k.is_multiple_of(super::walk::SNAPSHOT_EVERY) {
+                    rec.log_snapshot(&world.snapshot())?;
+                    log_skeleton(rec, world, h)?;
+                }
+                Ok(())
+            };
+            if let Err(e) = go() {
+                error.get_or_insert(format!("recording failed: {e}"));
+            }
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (&rec, world, h, w);
+        k += 1;
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = error {
+        anyhow::bail!(e);
+    }
+    if let Some(r) = rec {
+        r.finish()?;
+    }
+    super::output::check_finite(&summary)?;
+    let report = super::output::with_scenario(&echo, &summary)?;
+    if a.output.json {
+        super::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report)?))
+    } else {
+        let mut brief = report;
+        if let Some(o) = brief.as_object_mut() {
+            o.remove("footsteps");
+        }
+        super::output::emit(&super::text::render(&brief, &["scenario"]))
+    }
+}

@@ -1,0 +1,561 @@
+//! Walking of the 3D humanoid from a velocity command (issue 20): steps placed by the
+//! capture point, stance by the whole-body [`StanceController`], swing by computed torque.
+//!
+//! * Gait: from the commanded speed, a human step (length and cadence from the walk ratio,
+//!   `reduced::human_gait`, the same source as the sagittal walker's reference), a fifth of
+//!   it in double stance ([`WalkParams::double_fraction`]); sideways the feet keep
+//!   [`WalkParams::width`] apart, plus the commanded sideways speed times the step time.
+//! * Balance is foot placement (Sec. 7.4): in single stance the centre of pressure is held
+//!   at the stance foot's pad centroid, so the capture point `ξ = c + ċ/ω` runs away from
+//!   it as the linear inverted pendulum's does; each control step the swing target is put
+//!   where that capture point, carried to touchdown and through the double stance, starts
+//!   the next step at the steady gait's offset ([`LipStep::place_foot`]): a speed change,
+//!   a turn or a push is taken up by the next placement. In double stance the COP travels
+//!   from the old foot to the new one. Height and trunk are tracked by the stance
+//!   controller throughout (`StanceController::command_at`: the COP given).
+//! * Heading turns at the commanded rate; each step frame is the heading's, the torso's yaw
+//!   target follows it and each landing foot is turned to it.
+//! * Start: a double stance of [`WalkParams::shift_time`] whose COP moves the capture point
+//!   to the first step's offset over the first stance foot, then the steps. Stop
+//!   ([`Walker3d::stop`]): the next foot goes where the capture point then lies midway
+//!   between the feet, and the stance controller stands on both.
+//! * A fall (COM below [`WalkParams::fall_height`] of its standing height, or the torso
+//!   tilted by more than 1 rad) ends the walk: [`Walker3d::fallen`].
+
+pub mod run;
+
+use nalgebra::{DVector, Point3, UnitQuaternion, Vector2, Vector3};
+
+use super::legs::{Legs, centroid};
+use super::stance::{StanceCommand, StanceController, StanceGains, clamp_to_polygon, hull};
+use super::swing::StepParams;
+use super::telemetry::{self, FOOT_CONTACT_FORCE};
+use super::{Humanoid, Result, SteppingError};
+use crate::balance::capture_gait::LipStep;
+use crate::dynamics::Kinematics;
+use crate::reduced::human_gait::{human_cadence, human_step_length};
+use crate::sim::GRAVITY;
+use crate::sim::dim3::World;
+
+/// What the walker is asked to do; may change at any time.
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct WalkCommand {
+    /// Forward speed along the heading (m/s), 0–1.4.
+    pub speed: f64,
+    /// Turning rate (rad/s, positive to the left), up to ±45°/s.
+    pub turn_rate: f64,
+    /// Sideways speed (m/s, positive to the left), up to ±0.2.
+    pub sideways: f64,
+}
+
+impl WalkCommand {
+    /// Forward speeds a command may ask (m/s).
+    pub const SPEED: (f64, f64) = (0.0, 1.4);
+    /// Largest turning rate (rad/s): 45°/s.
+    pub const TURN_RATE: f64 = std::f64::consts::FRAC_PI_4;
+    /// Largest sideways speed (m/s).
+    pub const SIDEWAYS: f64 = 0.2;
+
+    /// This command if every value is in its range, else the value that is not.
+    pub fn validate(&self) -> Result<()> {
+        crate::range::within("walk speed (m/s)", self.speed, Self::SPEED.0, Self::SPEED.1)?;
+        crate::range::within("turn rate (rad/s)", self.turn_rate, -Self::TURN_RATE, Self::TURN_RATE)?;
+        crate::range::within("sideways speed (m/s)", self.sideways, -Self::SIDEWAYS, Self::SIDEWAYS)?;
+        Ok(())
+    }
+
+    fn moving(&self) -> bool {
+        self.speed > 0.0 || self.turn_rate != 0.0 || self.sideways != 0.0
+    }
+}
+
+/// Parameters of the walker.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WalkParams {
+    /// The swing: clearance, foot gains, touchdown rules, reach and self-collision width
+    /// (`swing_time` is not used: the gait sets it).
+    pub swing: StepParams,
+    /// The stance controller's gains.
+    pub stance: StanceGains,
+    /// Share of each step spent in double stance.
+    pub double_fraction: f64,
+    /// Lateral distance between the feet's pad centroids (m).
+    pub width: f64,
+    /// The COM is held this much below its standing height while walking (m), so that the
+    /// legs reach the step.
+    pub lower: f64,
+    /// The weight shift before the first step (s).
+    pub shift_time: f64,
+    /// Speeds below this take this speed's step time (m/s): stepping in place keeps a cadence.
+    pub slowest_timing: f64,
+    /// A COM below this fraction of its standing height is a fall.
+    pub fall_height: f64,
+    /// Rate (1/s) at which the COP, within the stance foot, takes the capture point back to
+    /// its reference (the ankle's share of balance; the placement takes the rest).
+    pub cop_gain: f64,
+    /// The COP is kept inside each foot's pad polygon shrunk to this fraction (a COP on a
+    /// pad edge rolls the foot over it).
+    pub cop_margin: f64,
+}
+
+impl Default for WalkParams {
+    fn default() -> Self {
+        WalkParams {
+            // The swing foot's turn needs stiffer tracking than a recovery step's: the
+            // pelvis yaws under a walking swing (docs/experiments/2026-12-24-walk3d.md).
+            swing: StepParams {
+                clearance: 0.05,
+                max_reach: 0.75,
+                min_width: 0.12,
+                foot_kr: 1600.0,
+                foot_dr: 80.0,
+                ..StepParams::default()
+            },
+            stance: StanceGains::default(),
+            double_fraction: 0.2,
+            width: 0.18,
+            lower: 0.07,
+            shift_time: 0.4,
+            slowest_timing: 0.5,
+            fall_height: 0.6,
+            cop_gain: 6.0,
+            cop_margin: 0.6,
+        }
+    }
+}
+
+/// The gait phase. Each walking phase keeps the start of its capture-point reference
+/// (`xi0`, ground x, y) and the COP the reference is planned on.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "phase")]
+pub enum WalkPhase {
+    Stand,
+    /// Weight shift onto `stance` before the first step, on the constant COP `cop`.
+    Shift {
+        stance: usize,
+        t0: f64,
+        cop: [f64; 2],
+        xi0: [f64; 2],
+    },
+    /// `foot` swinging toward `target` (ground x, y), turned to `yaw`; the COP planned at
+    /// the stance foot's pad centroid.
+    Swing {
+        foot: usize,
+        t0: f64,
+        target: [f64; 2],
+        yaw: f64,
+        xi0: [f64; 2],
+    },
+    /// Double stance after `foot` landed, the COP planned from `from` to `to` in a straight
+    /// line, the capture point's reference ending at the next single stance's start.
+    Transfer {
+        foot: usize,
+        t0: f64,
+        from: [f64; 2],
+        to: [f64; 2],
+        xi0: [f64; 2],
+    },
+    /// Standing again after a stop.
+    Settle {
+        t0: f64,
+    },
+    Fallen,
+}
+
+/// One touchdown.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Footstep {
+    /// 0 left, 1 right.
+    pub foot: usize,
+    pub time: f64,
+    /// Target chosen and pad centroid placed (ground x, y).
+    pub target: [f64; 2],
+    pub placed: [f64; 2],
+    /// Whole-body COM (ground x, y) and heading (rad) at touchdown.
+    pub com: [f64; 2],
+    pub heading: f64,
+}
+
+/// The 3D walker: a humanoid's stance controller and legs, the command and the gait state.
+#[derive(Clone, Debug)]
+pub struct Walker3d {
+    pub params: WalkParams,
+    stance: StanceController,
+    legs: Legs,
+    command: WalkCommand,
+    stopping: bool,
+    phase: WalkPhase,
+    heading: f64,
+    /// The heading it stood at (the landing feet turn relative to their standing yaw).
+    heading0: f64,
+    /// Standing COM height (m).
+    standing_height: f64,
+    /// Hindfoot origin at lift-off.
+    swing_start: Point3<f64>,
+    /// Each foot's pads as it was planted (touchdown, or the start): centroid and COP
+    /// polygon on the ground. A stance plans on these, not on a foot rolling under load.
+    planted: [Planted; 2],
+    pub footsteps: Vec<Footstep>,
+    /// Torques commanded in the last control step (per `Humanoid::actuated`, before saturation).
+    pub last_torques: Vec<f64>,
+    /// What the last control step estimated and asked.
+    pub telemetry: WalkTelemetry,
+}
+
+/// What a control step estimated and asked (ground x, y).
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct WalkTelemetry {
+    /// Capture point of the pendulum, `c + ċ/ω`, and its reference.
+    pub capture_point: [f64; 2],
+    pub capture_reference: [f64; 2],
+    /// The COP planned (the reference's), asked (with the capture point's feedback, before
+    /// the support polygon's clamp) and commanded.
+    pub cop_planned: [f64; 2],
+    pub cop_wanted: [f64; 2],
+    pub cop: [f64; 2],
+    /// Whole-body COM (x, y, z) and its velocity.
+    pub com: [f64; 3],
+    pub com_velocity: [f64; 3],
+    /// The torso's yaw (rad).
+    pub torso_yaw: f64,
+}
+
+/// +1 for the left foot (0), −1 for the right.
+fn side(foot: usize) -> f64 {
+    if foot == 0 { 1.0 } else { -1.0 }
+}
+
+fn xy(p: &Point3<f64>) -> Vector2<f64> {
+    Vector2::new(p.x, p.y)
+}
+
+fn rotate(yaw: f64, v: Vector2<f64>) -> Vector2<f64> {
+    let (s, c) = yaw.sin_cos();
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+impl Walker3d {
+    /// A walker for `h` standing in the configuration `q`, heading along its torso's yaw.
+    pub fn new(h: &Humanoid, q: &DVector<f64>) -> Result<Walker3d> {
+        let stance = StanceController::new(h, q)?;
+        let legs = Legs::standing(h, q)?;
+        let heading = stance.torso_target.euler_angles().2;
+        Ok(Walker3d {
+            params: WalkParams::default(),
+            standing_height: stance.com_target.z,
+            stance,
+            legs,
+            command: WalkCommand::default(),
+            stopping: false,
+            phase: WalkPhase::Stand,
+            heading,
+            heading0: heading,
+            swing_start: Point3::origin(),
+            planted: Default::default(),
+            footsteps: Vec::new(),
+            last_torques: Vec::new(),
+            telemetry: WalkTelemetry::default(),
+        })
+    }
+
+    /// Sets the command (refused, naming the value, outside its range); a standing walker
+    /// starts, a stopping one walks on.
+    pub fn command(&mut self, c: WalkCommand) -> Result<()> {
+        c.validate()?;
+        self.command = c;
+        if c.moving() {
+            self.stopping = false;
+        }
+        Ok(())
+    }
+
+    /// Stops: the next foot placed stops the body and the walker stands.
+    pub fn stop(&mut self) {
+        self.stopping = true;
+    }
+
+    /// The command being walked.
+    pub fn commanded(&self) -> WalkCommand {
+        self.command
+    }
+
+    /// The torso's yaw in the last control step (rad): the heading walked.
+    pub fn measured_heading(&self) -> f64 {
+        self.telemetry.torso_yaw
+    }
+
+    pub fn phase(&self) -> WalkPhase {
+        self.phase
+    }
+
+    pub fn heading(&self) -> f64 {
+        self.heading
+    }
+
+    pub fn fallen(&self) -> bool {
+        self.phase == WalkPhase::Fallen
+    }
+
+    /// Standing still on both feet (never started, or stopped and settled).
+    pub fn standing(&self) -> bool {
+        self.phase == WalkPhase::Stand
+    }
+
+    /// The step timing at the commanded speed on a pendulum of height `height`.
+    pub fn timing(&self, height: f64) -> LipStep {
+        let v = self.command.speed.max(self.params.slowest_timing);
+        let step = 60.0 / human_cadence(v);
+        LipStep {
+            omega: (GRAVITY / height.max(0.1)).sqrt(),
+            single: step * (1.0 - self.params.double_fraction),
+            double: step * self.params.double_fraction,
+        }
+    }
+
+    /// The coming step of a stance on `stance`, in the heading frame (x forward, y left).
+    fn step_of(&self, stance: usize, t: &LipStep) -> Vector2<f64> {
+        let period = t.single + t.double;
+        let v = self.command.speed.max(0.0);
+        let length = if v > 0.0 { (v * period).min(human_step_length(WalkCommand::SPEED.1)) } else { 0.0 };
+        Vector2::new(length, -side(stance) * self.params.width + self.command.sideways * period)
+    }
+
+    /// One control step without the world step: reads the state, applies torques for the
+    /// coming step. Several walkers in one world each call this, then the world steps once.
+    pub fn control(&mut self, world: &mut World, h: &Humanoid) -> Result<StanceCommand> {
+        let (q, v) = h.state(world)?;
+        let k = h.dynamics.kinematics(&q, Some(&v))?;
+        let t = world.time();
+        let c = k.center_of_mass()?;
+        let cv = {
+            let x = k.com_jacobian()? * &v;
+            Vector3::new(x[0], x[1], x[2])
+        };
+        if !c.coords.iter().chain(cv.iter()).all(|x| x.is_finite()) {
+            return Err(SteppingError::Invalid(format!("the walk diverged at t = {t:.3} s (COM {c:?})")));
+        }
+        let tilt = k.poses()[h.torso].rotation.angle_to(&self.stance.torso_target);
+        if c.z < self.params.fall_height * self.standing_height || (self.phase != WalkPhase::Stand && tilt > 1.0) {
+            self.phase = WalkPhase::Fallen;
+        }
+        let timing = self.timing(c.z);
+        let xi = xy(&c) + Vector2::new(cv.x, cv.y) / timing.omega;
+        if !matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) {
+            self.heading += self.command.turn_rate * world.dt();
+        }
+        self.stance.torso_target = UnitQuaternion::from_euler_angles(0.0, 0.0, self.heading);
+        let feet = Feet { h, k: &k, margin: self.params.cop_margin };
+        self.transition(world, &feet, t, xi, &timing)?;
+
+        let walking_height = self.standing_height - self.params.lower;
+        let mut stance = self.stance.clone();
+        stance.gains = self.params.stance;
+        let v2 = |p: [f64; 2]| Vector2::new(p[0], p[1]);
+        // Each walking phase: the feet in contact, the COP planned, the capture point's
+        // reference on it.
+        let plan = match self.phase {
+            WalkPhase::Stand | WalkPhase::Settle { .. } | WalkPhase::Fallen => None,
+            WalkPhase::Shift { t0, cop, xi0, .. } => {
+                // Lower to the walking height over the shift.
+                let r = ((t - t0) / self.params.shift_time).clamp(0.0, 1.0);
+                stance.com_target.z = self.standing_height - self.params.lower * r;
+                Some(([true, true], v2(cop), timing.after_single(v2(xi0), v2(cop), t - t0)))
+            }
+            WalkPhase::Swing { foot, t0, xi0, .. } => {
+                stance.com_target.z = walking_height;
+                let mut contact = [true, true];
+                contact[foot] = false;
+                let planned = self.planted[1 - foot].centroid;
+                Some((contact, planned, timing.after_single(v2(xi0), planned, t - t0)))
+            }
+            WalkPhase::Transfer { t0, from, to, xi0, .. } => {
+                stance.com_target.z = walking_height;
+                let tt = (t - t0).min(timing.double);
+                let planned = v2(from) + (v2(to) - v2(from)) * (tt / timing.double.max(1e-9));
+                Some(([true, true], planned, timing.during_double(v2(xi0), v2(from), v2(to), tt)))
+            }
+        };
+        let mut cmd = match plan {
+            None => stance.command(h, &k, if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &k) })?,
+            Some((contact, planned, reference)) => {
+                let p = timing.tracking_cop(planned, xi, reference, self.params.cop_gain);
+                self.telemetry.cop_planned = [planned.x, planned.y];
+                self.telemetry.capture_reference = [reference.x, reference.y];
+                stance.command_at(h, &k, contact, Some([p.x, p.y]))?
+            }
+        };
+        if let WalkPhase::Swing { foot, t0, target, yaw, .. } = self.phase {
+            let period = timing.single / self.legs.landing_fraction(&self.params.swing);
+            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, t - t0, period, &self.params.swing);
+            self.legs.track(h, &k, foot, &r, &self.params.swing, &mut cmd.torques)?;
+        }
+        StanceController::apply(world, h, &cmd)?;
+        self.last_torques.clone_from(&cmd.torques);
+        self.telemetry = WalkTelemetry {
+            capture_point: [xi.x, xi.y],
+            capture_reference: self.telemetry.capture_reference,
+            cop_planned: self.telemetry.cop_planned,
+            cop_wanted: [cmd.cop_wanted.x, cmd.cop_wanted.y],
+            cop: [cmd.cop.x, cmd.cop.y],
+            com: [c.x, c.y, c.z],
+            com_velocity: [cv.x, cv.y, cv.z],
+            torso_yaw: k.poses()[h.torso].rotation.euler_angles().2,
+        };
+        Ok(cmd)
+    }
+
+    /// [`Walker3d::control`], then the world's step.
+    pub fn step(&mut self, world: &mut World, h: &Humanoid) -> Result<StanceCommand> {
+        let cmd = self.control(world, h)?;
+        world.step()?;
+        Ok(cmd)
+    }
+
+    /// The capture point at which a single stance on `stance` should begin: the steady
+    /// gait's offset for the command, in the heading frame.
+    fn planned_start(&self, stance: Vector2<f64>, foot: usize, timing: &LipStep) -> Vector2<f64> {
+        stance + rotate(self.heading, timing.steady_offset(self.step_of(foot, timing)))
+    }
+
+    fn transition(&mut self, world: &World, feet: &Feet, t: f64, xi: Vector2<f64>, timing: &LipStep) -> Result<()> {
+        let arr = |v: Vector2<f64>| [v.x, v.y];
+        match self.phase {
+            WalkPhase::Stand => {
+                if self.command.moving() && !self.stopping && world.steps() > 0 {
+                    // The first stance foot: the one on the side of the sideways command
+                    // (the other steps away from it), else the left. The shift's COP takes
+                    // the capture point to the first single stance's start over it.
+                    let stance = if self.command.sideways > 0.0 { 1 } else { 0 };
+                    self.planted = [feet.planted(0), feet.planted(1)];
+                    let goal = self.planned_start(self.planted[stance].centroid, stance, timing);
+                    let cop = timing.cop_toward(xi, goal, self.params.shift_time);
+                    let cop = clamp_to_polygon(arr(cop), &feet.support(&[0, 1]));
+                    self.phase = WalkPhase::Shift { stance, t0: t, cop, xi0: arr(xi) };
+                }
+            }
+            WalkPhase::Shift { stance, t0, .. } => {
+                if t - t0 >= self.params.shift_time {
+                    self.lift_off(feet, 1 - stance, t, timing);
+                }
+            }
+            WalkPhase::Swing { foot, t0, target, yaw, xi0 } => {
+                let s = (t - t0) / timing.single;
+                let low = telemetry::lowest_pad(feet.h, feet.k, foot);
+                let target = if s < 0.8 || low > self.params.swing.retarget_height {
+                    self.place(foot, xi, (timing.single - (t - t0)).max(0.0), t - t0, xi0, timing)
+                } else {
+                    target
+                };
+                if s > 0.8 && (feet.h.foot_load(world, foot) > FOOT_CONTACT_FORCE || low < self.params.swing.touchdown_height) {
+                    self.planted[foot] = feet.planted(foot);
+                    let placed = self.planted[foot].centroid;
+                    let c = feet.k.center_of_mass()?;
+                    self.footsteps.push(Footstep { foot, time: t, target, placed: arr(placed), com: [c.x, c.y], heading: self.heading });
+                    // The double stance's reference ends where the next single stance
+                    // begins; the feedback takes the capture point onto it from where it is.
+                    let from = self.planted[1 - foot].centroid;
+                    let xi0 = timing.before_double(self.planned_start(placed, foot, timing), from, placed);
+                    self.phase = WalkPhase::Transfer { foot, t0: t, from: arr(from), to: arr(placed), xi0: arr(xi0) };
+                } else {
+                    self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0 };
+                }
+            }
+            WalkPhase::Transfer { foot, t0, .. } => {
+                if t - t0 >= timing.double {
+                    if self.stopping {
+                        // Stand over the middle of the feet.
+                        let m = (feet.centroid(0) + feet.centroid(1)) / 2.0;
+                        self.stance.com_target = Point3::new(m.x, m.y, self.standing_height - self.params.lower);
+                        self.phase = WalkPhase::Settle { t0: t };
+                    } else {
+                        self.lift_off(feet, 1 - foot, t, timing);
+                    }
+                }
+            }
+            WalkPhase::Settle { t0 } => {
+                if t - t0 > 1.0 {
+                    self.phase = WalkPhase::Stand;
+                }
+            }
+            WalkPhase::Fallen => {}
+        }
+        Ok(())
+    }
+
+    fn lift_off(&mut self, feet: &Feet, foot: usize, t: f64, timing: &LipStep) {
+        self.swing_start = Point3::from(feet.k.poses()[feet.h.feet[foot].body].translation.vector);
+        let stance = self.planted[1 - foot].centroid;
+        let xi0 = self.planned_start(stance, 1 - foot, timing);
+        let target = self.place(foot, xi0, timing.single, 0.0, [xi0.x, xi0.y], timing);
+        // The landing foot turns to the heading it will have at touchdown.
+        let yaw = self.heading + self.command.turn_rate * (timing.single + timing.double);
+        self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y] };
+    }
+
+    /// The target of `foot`: the capture point, `xi` now with `remaining` of single stance
+    /// left (`elapsed` into it, on the reference from `xi0`), carried to touchdown through
+    /// the ankle's clamped feedback, then placed so that the next stance begins at its
+    /// steady offset (or, stopping, midway between the feet).
+    #[allow(clippy::too_many_arguments)]
+    fn place(&self, foot: usize, xi: Vector2<f64>, remaining: f64, elapsed: f64, xi0: [f64; 2], timing: &LipStep) -> [f64; 2] {
+        let p = &self.params.swing;
+        let stance = self.planted[1 - foot].centroid;
+        let polygon = &self.planted[1 - foot].polygon;
+        let xi0 = Vector2::new(xi0[0], xi0[1]);
+        let xi_td = timing.predict(xi, remaining, 10, |tau, x| {
+            let cop = timing.tracking_cop(stance, x, timing.after_single(xi0, stance, elapsed + tau), self.params.cop_gain);
+            let c = clamp_to_polygon([cop.x, cop.y], polygon);
+            Vector2::new(c[0], c[1])
+        });
+        let d_world = if self.stopping {
+            // The capture point midway between the feet: the stance controller can then
+            // hold it still.
+            (xi_td - stance) * 2.0
+        } else {
+            let offset = rotate(self.heading, timing.steady_offset(self.step_of(foot, timing)));
+            timing.place_foot(xi_td, stance, offset) - stance
+        };
+        // Clamps in the heading frame: the swing foot stays on its own side of the stance
+        // foot (self-collision), within reach.
+        let mut d = rotate(-self.heading, d_world);
+        if side(foot) * d.y < p.min_width {
+            d.y = side(foot) * p.min_width;
+        }
+        if d.norm() > p.max_reach {
+            d *= p.max_reach / d.norm();
+        }
+        let g = stance + rotate(self.heading, d);
+        [g.x, g.y]
+    }
+}
+
+/// A foot's pads where it was planted: centroid and COP polygon (ground x, y).
+#[derive(Clone, Debug, Default)]
+struct Planted {
+    centroid: Vector2<f64>,
+    polygon: Vec<[f64; 2]>,
+}
+
+/// The feet in one kinematic state: pad centroids and COP polygons.
+struct Feet<'a> {
+    h: &'a Humanoid,
+    k: &'a Kinematics<'a>,
+    /// Each foot's pad polygon is shrunk to this fraction for the COP.
+    margin: f64,
+}
+
+impl Feet<'_> {
+    fn centroid(&self, foot: usize) -> Vector2<f64> {
+        xy(&centroid(&self.h.pad_centers(self.k, foot)))
+    }
+
+    fn planted(&self, foot: usize) -> Planted {
+        Planted { centroid: self.centroid(foot), polygon: self.h.foot_polygon(self.k, foot, self.margin) }
+    }
+
+    /// The hull of the COP polygons of `feet`.
+    fn support(&self, feet: &[usize]) -> Vec<[f64; 2]> {
+        let pts: Vec<[f64; 2]> = feet.iter().flat_map(|&f| self.h.foot_polygon(self.k, f, self.margin)).collect();
+        hull(&pts)
+    }
+}

@@ -1,0 +1,196 @@
+//! The 3D walk runner: stand, walk `steps` steps on a command, stop if asked, and report
+//! what a gait lab measures (speed, step length, cadence, heading) beside the run's
+//! outcome, the JSON of `gaitlab walk --dim 3`.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use nalgebra::Vector2;
+
+use super::{Footstep, WalkCommand, WalkParams, Walker3d};
+use crate::sim::dim3::World;
+use crate::stepping::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
+
+/// Options of [`run`].
+#[derive(Clone, Debug)]
+pub struct Walk3dOptions {
+    /// URDF (default `urdf/humanoid3d.urdf`).
+    pub model: Option<PathBuf>,
+    pub command: WalkCommand,
+    /// Steps to walk (touchdowns), 1–100,000.
+    pub steps: usize,
+    /// Stop after the last step and stand.
+    pub stop: bool,
+    /// Quiet standing before the command (s).
+    pub settle_s: f64,
+    pub params: WalkParams,
+}
+
+impl Default for Walk3dOptions {
+    fn default() -> Self {
+        Walk3dOptions {
+            model: None,
+            command: WalkCommand { speed: 0.5, ..WalkCommand::default() },
+            steps: 10,
+            stop: false,
+            settle_s: 0.3,
+            params: WalkParams::default(),
+        }
+    }
+}
+
+/// What a 3D walk measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Walk3dSummary {
+    pub steps_completed: usize,
+    pub fell: bool,
+    /// Why the run ended: `steps` (all taken), `stopped` (standing after the stop), `fell`
+    /// or `time` (the time limit).
+    pub stop_reason: String,
+    /// Mean COM speed along the heading over the last (up to) 20 steps (m/s).
+    pub mean_speed_mps: Option<f64>,
+    /// Mean step length along the heading, and cadence, over the same steps.
+    pub step_length_m: Option<f64>,
+    pub cadence_steps_per_min: Option<f64>,
+    /// The commanded heading's change over the walk (degrees), and the largest difference
+    /// between the torso's yaw and the commanded heading while walking.
+    pub heading_change_deg: f64,
+    pub max_heading_error_deg: f64,
+    /// Standing COM height minus the lowest COM height of the walk (m).
+    pub max_com_height_drop_m: f64,
+    /// Largest |commanded torque| / effort limit, and the largest |commanded torque| of
+    /// each actuated joint (N m) beside its limit.
+    pub max_torque_ratio: f64,
+    pub peak_joint_torque_nm: BTreeMap<String, f64>,
+    pub effort_limit_nm: BTreeMap<String, f64>,
+    /// Standing on both feet at the end.
+    pub standing_at_end: bool,
+    pub seconds: f64,
+    /// Simulated over wall-clock time.
+    pub realtime_factor: f64,
+    pub footsteps: Vec<Footstep>,
+}
+
+impl Walk3dOptions {
+    pub fn validate(&self) -> Result<()> {
+        self.command.validate()?;
+        crate::range::count("walk steps", self.steps, 1, 100_000)?;
+        crate::range::within("settle time (s)", self.settle_s, 0.0, 60.0)?;
+        Ok(())
+    }
+}
+
+/// Gait-lab numbers over the last (up to) `last` steps of `steps`: mean COM speed along
+/// the heading, step length along it, cadence.
+pub fn gait_numbers(steps: &[Footstep], last: usize) -> (Option<f64>, Option<f64>, Option<f64>) {
+    if steps.len() < 3 {
+        return (None, None, None);
+    }
+    let window = &steps[steps.len().saturating_sub(last + 1)..];
+    let (a, b) = (window[0], window[window.len() - 1]);
+    let n = (window.len() - 1) as f64;
+    let dt = b.time - a.time;
+    let along = |s: &Footstep, p: [f64; 2]| {
+        let (sn, cs) = s.heading.sin_cos();
+        p[0] * cs + p[1] * sn
+    };
+    // The COM's path along each step's heading, summed step by step (a turn bends it).
+    let travel: f64 = window
+        .windows(2)
+        .map(|w| {
+            let d = Vector2::new(w[1].com[0] - w[0].com[0], w[1].com[1] - w[0].com[1]);
+            along(&w[1], [d.x, d.y])
+        })
+        .sum();
+    let length: f64 =
+        window.windows(2).map(|w| along(&w[1], [w[1].placed[0] - w[0].placed[0], w[1].placed[1] - w[0].placed[1]])).sum::<f64>() / n;
+    (Some(travel / dt), Some(length), Some(60.0 * n / dt))
+}
+
+/// Stand for `settle_s`, walk on the command until `steps` touchdowns, stop if asked.
+pub fn run(opts: &Walk3dOptions) -> Result<Walk3dSummary> {
+    run_with(opts, |_, _, _| {})
+}
+
+/// [`run`], calling `observe(world, humanoid, walker)` after every step.
+pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid, &Walker3d)) -> Result<Walk3dSummary> {
+    opts.validate()?;
+    let model = load_humanoid(opts.model.as_deref())?;
+    let (mut world, h) = standing_world(&model)?;
+    let (q, _) = h.state(&world)?;
+    let mut w = Walker3d::new(&h, &q)?;
+    w.params = opts.params;
+    let standing = h.dynamics.kinematics(&q, None)?.center_of_mass()?.z;
+    let heading0 = w.heading();
+    let clock = std::time::Instant::now();
+    let step_time = {
+        let mut probe = w.clone();
+        probe.command(opts.command)?;
+        let t = probe.timing(standing);
+        t.single + t.double
+    };
+    let limit = opts.settle_s + w.params.shift_time + step_time * (opts.steps as f64 * 1.5 + 4.0) + 3.0;
+    let mut lowest = standing;
+    let mut peaks: BTreeMap<String, f64> = BTreeMap::new();
+    let mut max_ratio = 0.0f64;
+    let mut commanded = false;
+    let mut reason = "time";
+    let mut heading_error = 0.0f64;
+    while world.time() < limit {
+        if !commanded && world.time() >= opts.settle_s {
+            w.command(opts.command)?;
+            commanded = true;
+        }
+        if w.footsteps.len() >= opts.steps {
+            if !opts.stop {
+                reason = "steps";
+                break;
+            }
+            w.stop();
+            if w.standing() {
+                reason = "stopped";
+                break;
+            }
+        }
+        w.step(&mut world, &h).map_err(|e| e.in_model(&h.model))?;
+        if w.fallen() {
+            reason = "fell";
+            break;
+        }
+        let (q, _) = h.state(&world)?;
+        lowest = lowest.min(h.dynamics.kinematics(&q, None)?.center_of_mass()?.z);
+        for (a, t) in h.actuated.iter().zip(&w.last_torques) {
+            let e = peaks.entry(a.name.clone()).or_insert(0.0);
+            *e = e.max(t.abs());
+            max_ratio = max_ratio.max(t.abs() / a.effort);
+        }
+        if !w.standing() {
+            let e = w.measured_heading() - w.heading();
+            heading_error = heading_error.max(e.sin().atan2(e.cos()).abs());
+        }
+        observe(&world, &h, &w);
+    }
+    if !world.time().is_finite() {
+        return Err(SteppingError::Invalid("the walk's time is not finite".into()));
+    }
+    let (speed, length, cadence) = gait_numbers(&w.footsteps, 20);
+    let seconds = world.time();
+    Ok(Walk3dSummary {
+        steps_completed: w.footsteps.len(),
+        fell: w.fallen(),
+        stop_reason: reason.into(),
+        mean_speed_mps: speed,
+        step_length_m: length,
+        cadence_steps_per_min: cadence,
+        heading_change_deg: (w.heading() - heading0).to_degrees(),
+        max_heading_error_deg: heading_error.to_degrees(),
+        max_com_height_drop_m: standing - lowest,
+        max_torque_ratio: max_ratio,
+        peak_joint_torque_nm: peaks,
+        effort_limit_nm: h.actuated.iter().map(|a| (a.name.clone(), a.effort)).collect(),
+        standing_at_end: w.standing(),
+        seconds,
+        realtime_factor: seconds / clock.elapsed().as_secs_f64().max(1e-9),
+        footsteps: w.footsteps.clone(),
+    })
+}

@@ -1,0 +1,58 @@
+//! `gaitlab walk --dim 3`: the 3D walker from the command line, its JSON and recording, and
+//! the sagittal walker's flags refused by name.
+
+use std::process::Command;
+
+fn gaitlab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gaitlab"))
+}
+
+#[test]
+fn walk_dim_3_walks_the_humanoid_and_reports_its_gait() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-walk3d-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let rrd = dir.join("walk3d.rrd");
+    let mut cmd = gaitlab();
+    cmd.args(["walk", "--dim", "3", "--speed", "0.8", "--steps", "8", "--stop", "--json"]);
+    if cfg!(feature = "rerun") {
+        cmd.arg("--rrd").arg(&rrd);
+    }
+    let out = cmd.output().expect("gaitlab runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["scenario"]["dim"], 3);
+    assert_eq!(v["fell"], false);
+    assert_eq!(v["stop_reason"], "stopped");
+    assert!(v["steps_completed"].as_u64().expect("steps") >= 8);
+    let speed = v["mean_speed_mps"].as_f64().expect("a speed");
+    assert!((speed / 0.8 - 1.0).abs() < 0.05, "{speed}");
+    for key in [
+        "step_length_m",
+        "cadence_steps_per_min",
+        "heading_change_deg",
+        "max_com_height_drop_m",
+        "realtime_factor",
+        "peak_joint_torque_nm",
+        "footsteps",
+    ] {
+        assert!(!v[key].is_null(), "no {key}");
+    }
+    if cfg!(feature = "rerun") {
+        assert!(std::fs::metadata(&rrd).expect("the recording").len() > 1000);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn walk_dim_3_refuses_the_sagittal_walkers_flags_by_name() {
+    for (args, flag) in
+        [(vec!["--gait", "fast"], "--gait"), (vec!["--slip-stiffness", "20000"], "--slip-stiffness"), (vec!["--dt", "0.002"], "--dt")]
+    {
+        let out = gaitlab().args(["walk", "--dim", "3"]).args(&args).output().expect("gaitlab runs");
+        assert!(!out.status.success());
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(e.contains(flag), "{e}");
+    }
+    let out = gaitlab().args(["walk", "--turn-rate", "10"]).output().expect("gaitlab runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dim 3"));
+}
