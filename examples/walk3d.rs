@@ -29,6 +29,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(x) = env("GAIN") {
         w.cop_gain = x;
     }
+    if let Some(x) = env("FGAIN") {
+        w.cop_gain_forward = x;
+    }
     if let Some(x) = env("MARGIN") {
         w.cop_margin = x;
     }
@@ -43,6 +46,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(x) = env("WIDTH") {
         w.width = x;
+    }
+    if let Some(x) = env("YAWD") {
+        w.stance.yaw_momentum_damping = x;
     }
     if let Some(x) = env("SPIN") {
         w.stance.spin_radius = x;
@@ -64,6 +70,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (p.iter().map(|p| p.x).sum::<f64>() / n, p.iter().map(|p| p.y).sum::<f64>() / n, p.iter().map(|p| p.z).sum::<f64>() / n)
             };
             let (l, r) = (c(0), c(1));
+            let forces = world.pad_forces();
+            let moment = |i: usize| {
+                let pads: Vec<_> = h.feet[i].pads.iter().filter_map(|p| forces.get(p.world_pad)).collect();
+                let n: f64 = pads.iter().map(|f| f.normal_force.z).sum();
+                if n < 1.0 {
+                    return (0.0, 0.0, 0.0);
+                }
+                let c = pads.iter().fold(nalgebra::Vector3::zeros(), |a, f| a + f.cop.coords * f.normal_force.z) / n;
+                let mz: f64 = pads.iter().map(|f| (f.cop.coords - c).cross(&f.force()).z + f.couple().z).sum();
+                let cap: f64 = pads.iter().map(|f| 0.5 * f.normal_force.z * ((f.cop.x - c.x).hypot(f.cop.y - c.y))).sum();
+                let fh: f64 = pads.iter().map(|f| f.friction_force.norm()).sum();
+                (mz, cap, fh)
+            };
+            let (ml, mr) = (moment(0), moment(1));
+            println!(
+                "   yaw moment L {:6.1} (cap {:5.1}, friction {:5.0} N) R {:6.1} (cap {:5.1}, friction {:5.0} N)",
+                ml.0, ml.1, ml.2, mr.0, mr.1, mr.2
+            );
             let yaw = |i: usize| k.poses()[h.feet[i].body].rotation.euler_angles();
             let (yl, yr) = (yaw(0), yaw(1));
             let pelvis = k.poses()[0].rotation.euler_angles();

@@ -61,6 +61,10 @@ pub struct StanceGains {
     /// (m): the pads' friction couple about the foot's COP is about μ times the load times
     /// the pads' distance from it.
     pub spin_radius: f64,
+    /// Yaw moment asked per unit of the whole-body angular momentum about the vertical
+    /// through the COM, beyond the torso's yaw-rate target (1/s; 0 leaves it out): it takes
+    /// a swinging leg's momentum out through the feet as it builds, before the trunk turns.
+    pub yaw_momentum_damping: f64,
 }
 
 impl Default for StanceGains {
@@ -77,6 +81,7 @@ impl Default for StanceGains {
             friction: 0.5,
             min_share: 0.05,
             spin_radius: 0.02,
+            yaw_momentum_damping: 0.0,
         }
     }
 }
@@ -89,6 +94,8 @@ pub struct StanceController {
     pub com_target: Point3<f64>,
     /// Torso orientation target (world).
     pub torso_target: UnitQuaternion<f64>,
+    /// The torso's yaw rate target (rad/s), a turning walk's.
+    pub yaw_rate_target: f64,
 }
 
 /// What one control step computed.
@@ -168,6 +175,7 @@ impl StanceController {
             gains: StanceGains::default(),
             com_target: Point3::new(mid[0], mid[1], c.z),
             torso_target: yaw(&poses[h.torso].rotation),
+            yaw_rate_target: 0.0,
         })
     }
 
@@ -203,7 +211,12 @@ impl StanceController {
         let origin = Point3::origin();
         let wt = k.frame_velocity(h.torso, &origin)?;
         let et = (poses[h.torso].rotation * self.torso_target.inverse()).scaled_axis();
-        let moment = -et * g.trunk_kp - Vector3::new(wt[3], wt[4], wt[5]) * g.trunk_kd;
+        let mut moment = -et * g.trunk_kp - (Vector3::new(wt[3], wt[4], wt[5]) - Vector3::z() * self.yaw_rate_target) * g.trunk_kd;
+        if g.yaw_momentum_damping > 0.0 {
+            let body = crate::dynamics::WholeBody::from_segments(&k.segment_states())?;
+            let spin = body.inertia_com[(2, 2)] * self.yaw_rate_target;
+            moment.z -= g.yaw_momentum_damping * (body.angular_momentum_com.z - spin);
+        }
         let height = c.z.max(0.05);
         let wanted = cop.unwrap_or([c.x - (moment.y + height * f.x) / f.z, c.y + (moment.x - height * f.y) / f.z]);
 

@@ -93,6 +93,9 @@ pub struct WalkParams {
     /// Rate (1/s) at which the COP, within the stance foot, takes the capture point back to
     /// its reference (the ankle's share of balance; the placement takes the rest).
     pub cop_gain: f64,
+    /// The same along the heading (1/s): the placement takes the fore–aft error well, and
+    /// a COP run to the toe leaves the foot little grip against turning.
+    pub cop_gain_forward: f64,
     /// The COP is kept inside each foot's pad polygon shrunk to this fraction (a COP on a
     /// pad edge rolls the foot over it).
     pub cop_margin: f64,
@@ -118,7 +121,8 @@ impl Default for WalkParams {
             shift_time: 0.4,
             slowest_timing: 0.5,
             fall_height: 0.6,
-            cop_gain: 6.0,
+            cop_gain: 4.0,
+            cop_gain_forward: 0.5,
             cop_margin: 0.6,
         }
     }
@@ -344,6 +348,7 @@ impl Walker3d {
             self.heading += self.command.turn_rate * world.dt();
         }
         self.stance.torso_target = UnitQuaternion::from_euler_angles(0.0, 0.0, self.heading);
+        self.stance.yaw_rate_target = if matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) { 0.0 } else { self.command.turn_rate };
         let feet = Feet { h, k: &k, margin: self.params.cop_margin };
         self.transition(world, &feet, t, xi, &timing)?;
 
@@ -378,7 +383,7 @@ impl Walker3d {
         let mut cmd = match plan {
             None => stance.command(h, &k, if world.steps() == 0 { [true, true] } else { telemetry::feet_on_ground(world, h, &k) })?,
             Some((contact, planned, reference)) => {
-                let p = timing.tracking_cop(planned, xi, reference, self.params.cop_gain);
+                let p = self.tracking_cop(&timing, planned, xi, reference);
                 self.telemetry.cop_planned = [planned.x, planned.y];
                 self.telemetry.capture_reference = [reference.x, reference.y];
                 stance.command_at(h, &k, contact, Some([p.x, p.y]))?
@@ -409,6 +414,15 @@ impl Walker3d {
         let cmd = self.control(world, h)?;
         world.step()?;
         Ok(cmd)
+    }
+
+    /// The COP that takes the capture point back to its reference at `cop_gain` across the
+    /// heading and `cop_gain_forward` along it ([`LipStep::tracking_cop`] per axis).
+    fn tracking_cop(&self, timing: &LipStep, planned: Vector2<f64>, xi: Vector2<f64>, reference: Vector2<f64>) -> Vector2<f64> {
+        let e = rotate(-self.heading, xi - reference);
+        let along = timing.tracking_cop(Vector2::zeros(), Vector2::new(e.x, 0.0), Vector2::zeros(), self.params.cop_gain_forward);
+        let across = timing.tracking_cop(Vector2::zeros(), Vector2::new(0.0, e.y), Vector2::zeros(), self.params.cop_gain);
+        planned + rotate(self.heading, along + across)
     }
 
     /// The capture point at which a single stance on `stance` should begin: the steady
@@ -503,7 +517,7 @@ impl Walker3d {
         let polygon = &self.planted[1 - foot].polygon;
         let xi0 = Vector2::new(xi0[0], xi0[1]);
         let xi_td = timing.predict(xi, remaining, 10, |tau, x| {
-            let cop = timing.tracking_cop(stance, x, timing.after_single(xi0, stance, elapsed + tau), self.params.cop_gain);
+            let cop = self.tracking_cop(timing, stance, x, timing.after_single(xi0, stance, elapsed + tau));
             let c = clamp_to_polygon([cop.x, cop.y], polygon);
             Vector2::new(c[0], c[1])
         });
