@@ -55,4 +55,9 @@ fn walk_dim_3_refuses_the_sagittal_walkers_flags_by_name() {
     }
     let out = gaitlab().args(["walk", "--turn-rate", "10"]).output().expect("gaitlab runs");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dim 3"));
+    for (push, what) in [("24@x@5", "direction 'x'"), ("24@5", "NS@DEG@S"), ("-3@0@5", "push impulse")] {
+        let out = gaitlab().args(["walk", "--dim", "3", &format!("--push={push}")]).output().expect("gaitlab runs");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && e.contains(push) && e.contains(what), "{e}");
+    }
 }

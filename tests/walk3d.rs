@@ -3,7 +3,7 @@
 
 use gaitlab::reduced::human_gait::{human_cadence, human_step_length};
 use gaitlab::stepping::walk::WalkCommand;
-use gaitlab::stepping::walk::run::{Walk3dOptions, Walk3dSummary, run};
+use gaitlab::stepping::walk::run::{Walk3dOptions, Walk3dSummary, WalkPush, run};
 
 fn walk(speed: f64, turn_deg_s: f64, steps: usize, stop: bool) -> Walk3dSummary {
     let opts = Walk3dOptions {
@@ -76,4 +76,21 @@ fn a_command_out_of_range_is_refused_by_name() {
     assert!(e.contains("walk speed") && e.contains('3'), "{e}");
     let opts = Walk3dOptions { command: WalkCommand { turn_rate: 2.0, ..WalkCommand::default() }, ..Walk3dOptions::default() };
     assert!(run(&opts).expect_err("2 rad/s is refused").to_string().contains("turn rate"));
+}
+
+#[test]
+fn a_backward_push_of_the_issues_size_is_walked_through() {
+    // Issue 20: 0.1 s pushes at the pelvis of Δv = 0.3 m/s (24 N s on 80 kg) while walking
+    // at 1.0 m/s; here from behind the walker's back (180°: against the walk), after 6 s.
+    let push = WalkPush { impulse_ns: 24.0, direction_deg: 180.0, at_s: 6.0, duration_s: WalkPush::DURATION_S };
+    let opts = Walk3dOptions {
+        command: WalkCommand { speed: 1.0, ..WalkCommand::default() },
+        steps: 16,
+        pushes: vec![push],
+        ..Walk3dOptions::default()
+    };
+    let s = run(&opts).expect("the walk runs");
+    let p = &s.pushes[0];
+    assert!(p.time_s.is_some() && p.recovered && !s.fell, "{p:?}, {} steps", s.steps_completed);
+    assert!((p.world_direction_deg.expect("pushed") - 180.0).abs() < 1e-9);
 }

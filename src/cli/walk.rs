@@ -29,6 +29,11 @@ pub struct WalkArgs {
     /// --dim 3: sideways speed (m/s, positive to the left), up to ±0.2.
     #[arg(long, value_name = "M_S", help_heading = "Mode")]
     pub sideways: Option<f64>,
+    /// --dim 3: a 0.1 s push at the pelvis while walking, `NS@DEG@S`: impulse (N s), from
+    /// this many degrees off the walking direction (90: to the left), this many seconds
+    /// after the walk begins; repeatable.
+    #[arg(long, value_name = "NS@DEG@S", help_heading = "Mode")]
+    pub push: Vec<String>,
     /// `stand` (quiet standing), `step` (one step from standing and stop) or `walk`
     /// [default: walk].
     #[arg(long, value_name = "stand|step|walk", value_parser = parse_name::<Mode>, help_heading = "Mode")]
@@ -137,8 +142,11 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if a.dim == Some(3) {
         return super::walk3d::walk3d(a);
     }
-    if let Some((flag, _)) = [("--turn-rate", a.turn_rate.is_some()), ("--sideways", a.sideways.is_some())].iter().find(|(_, g)| *g) {
-        anyhow::bail!("{flag} needs --dim 3 (the sagittal walker walks straight ahead)");
+    if let Some((flag, _)) = [("--turn-rate", a.turn_rate.is_some()), ("--sideways", a.sideways.is_some()), ("--push", !a.push.is_empty())]
+        .iter()
+        .find(|(_, g)| *g)
+    {
+        anyhow::bail!("{flag} is a flag of the 3D walker: add --dim 3");
     }
     let (stop, on_default) = (a.stop.then_some(true), a.start_on_default_slip.then_some(true));
     let (mut s, _) = a.scenario.load::<Walk>(shortcuts! {

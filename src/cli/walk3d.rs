@@ -3,7 +3,7 @@
 //! and are refused by name.
 
 use gaitlab::stepping::walk::WalkCommand;
-use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
+use gaitlab::stepping::walk::run::{Walk3dOptions, WalkPush, run_with};
 
 use super::walk::WalkArgs;
 
@@ -23,6 +23,27 @@ struct Echo {
     sideways_mps: f64,
     steps: usize,
     stop: bool,
+    pushes: Vec<WalkPush>,
+}
+
+/// `NS@DEG@S` → a 0.1 s push.
+fn parse_push(text: &str) -> anyhow::Result<WalkPush> {
+    let parts: Vec<&str> = text.split('@').collect();
+    let number = |i: usize, what: &str| -> anyhow::Result<f64> {
+        let s = parts.get(i).ok_or_else(|| anyhow::anyhow!("--push {text}: expected NS@DEG@S (impulse, direction, time); no {what}"))?;
+        s.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--push {text}: the {what} '{s}' is not a number"))
+    };
+    if parts.len() != 3 {
+        anyhow::bail!("--push {text}: expected NS@DEG@S (impulse N s, direction degrees, time s), e.g. 24@90@5");
+    }
+    let push = WalkPush {
+        impulse_ns: number(0, "impulse")?,
+        direction_deg: number(1, "direction")?,
+        at_s: number(2, "time")?,
+        duration_s: WalkPush::DURATION_S,
+    };
+    push.validate().map_err(|e| anyhow::anyhow!("--push {text}: {e}"))?;
+    Ok(push)
 }
 
 pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
@@ -64,11 +85,13 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         turn_rate: a.turn_rate.unwrap_or(0.0).to_radians(),
         sideways: a.sideways.unwrap_or(0.0),
     };
+    let pushes = a.push.iter().map(|p| parse_push(p)).collect::<anyhow::Result<Vec<_>>>()?;
     let opts = Walk3dOptions {
         model: a.model.clone(),
         command,
         steps: a.steps.unwrap_or(DEFAULT_STEPS),
         stop: a.stop,
+        pushes: pushes.clone(),
         ..Walk3dOptions::default()
     };
     opts.validate()?;
@@ -81,6 +104,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         sideways_mps: command.sideways,
         steps: opts.steps,
         stop: opts.stop,
+        pushes,
     };
     let rec = a.output.recorder("gaitlab walk")?;
     // A progress bar over the walk's expected time (a human step at the speed).

@@ -11,6 +11,46 @@ use super::{Footstep, WalkCommand, WalkParams, Walker3d};
 use crate::sim::dim3::World;
 use crate::stepping::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
 
+/// A push while walking: `impulse_ns` spread over `duration_s` at the pelvis, from
+/// `direction_deg` off the walking direction (counter-clockwise seen from above: 0° pushes
+/// forward, 90° to the left), beginning `at_s` after the command.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct WalkPush {
+    pub impulse_ns: f64,
+    pub direction_deg: f64,
+    pub at_s: f64,
+    pub duration_s: f64,
+}
+
+impl WalkPush {
+    /// The push: 0.1 s long.
+    pub const DURATION_S: f64 = 0.1;
+
+    pub fn validate(&self) -> Result<()> {
+        crate::range::within("push impulse (N s)", self.impulse_ns, 0.0, 1e3)?;
+        crate::range::within("push direction (degrees)", self.direction_deg, -360.0, 360.0)?;
+        crate::range::within("push time (s)", self.at_s, 0.0, 1e5)?;
+        crate::range::above("push duration (s)", self.duration_s, 0.0, 5.0)?;
+        Ok(())
+    }
+}
+
+/// What became of a push: recovered when the walker took [`RECOVERY_STEPS`] steps after it
+/// ended without falling.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct PushOutcome {
+    #[serde(flatten)]
+    pub push: WalkPush,
+    /// World time the push began (s) and the world direction it pushed (degrees); `None`
+    /// when the walk ended before it.
+    pub time_s: Option<f64>,
+    pub world_direction_deg: Option<f64>,
+    pub recovered: bool,
+}
+
+/// Steps after a push that count it recovered.
+pub const RECOVERY_STEPS: usize = 3;
+
 /// Options of [`run`].
 #[derive(Clone, Debug)]
 pub struct Walk3dOptions {
@@ -24,6 +64,8 @@ pub struct Walk3dOptions {
     /// Quiet standing before the command (s).
     pub settle_s: f64,
     pub params: WalkParams,
+    /// Pushes while walking.
+    pub pushes: Vec<WalkPush>,
 }
 
 impl Default for Walk3dOptions {
@@ -35,6 +77,7 @@ impl Default for Walk3dOptions {
             stop: false,
             settle_s: 0.3,
             params: WalkParams::default(),
+            pushes: Vec::new(),
         }
     }
 }
@@ -69,11 +112,15 @@ pub struct Walk3dSummary {
     /// Simulated over wall-clock time.
     pub realtime_factor: f64,
     pub footsteps: Vec<Footstep>,
+    pub pushes: Vec<PushOutcome>,
 }
 
 impl Walk3dOptions {
     pub fn validate(&self) -> Result<()> {
         self.command.validate()?;
+        for p in &self.pushes {
+            p.validate()?;
+        }
         crate::range::count("walk steps", self.steps, 1, 100_000)?;
         crate::range::within("settle time (s)", self.settle_s, 0.0, 60.0)?;
         Ok(())
@@ -136,6 +183,8 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     let mut commanded = false;
     let mut reason = "time";
     let mut heading_error = 0.0f64;
+    // Per push: world time it began, its world direction, footsteps by then.
+    let mut outcomes: Vec<Option<(f64, f64, usize)>> = vec![None; opts.pushes.len()];
     while world.time() < limit {
         if !commanded && world.time() >= opts.settle_s {
             w.command(opts.command)?;
@@ -150,6 +199,18 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
             if w.standing() {
                 reason = "stopped";
                 break;
+            }
+        }
+        // Pushes: a force at the pelvis over their duration, which the walker is not told of.
+        let since = world.time() - opts.settle_s;
+        for (i, p) in opts.pushes.iter().enumerate() {
+            if since >= p.at_s && since < p.at_s + p.duration_s {
+                let angle = w.heading() + p.direction_deg.to_radians();
+                if outcomes[i].is_none() {
+                    outcomes[i] = Some((world.time(), angle.to_degrees(), w.footsteps.len()));
+                }
+                let f = nalgebra::Vector3::new(angle.cos(), angle.sin(), 0.0) * (p.impulse_ns / p.duration_s);
+                world.add_body_force(world.robots[h.robot].bodies[0], f)?;
             }
         }
         w.step(&mut world, &h).map_err(|e| e.in_model(&h.model))?;
@@ -191,6 +252,21 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
         standing_at_end: w.standing(),
         seconds,
         realtime_factor: seconds / clock.elapsed().as_secs_f64().max(1e-9),
+        pushes: opts
+            .pushes
+            .iter()
+            .zip(&outcomes)
+            .map(|(p, o)| {
+                // Steps landed after the push ended.
+                let after = o.map_or(0, |(t, _, before)| w.footsteps.iter().skip(before).filter(|f| f.time > t + p.duration_s).count());
+                PushOutcome {
+                    push: *p,
+                    time_s: o.map(|o| o.0),
+                    world_direction_deg: o.map(|o| o.1),
+                    recovered: o.is_some() && !w.fallen() && after >= RECOVERY_STEPS,
+                }
+            })
+            .collect(),
         footsteps: w.footsteps.clone(),
     })
 }
