@@ -26,6 +26,7 @@ use crate::control::walk::{WalkOptions, WalkSample, Walker};
 use crate::dynamics::Dynamics;
 use crate::model::{Model, Shape};
 use crate::sim::dim2;
+use crate::stepping::walk::{Footstep, WalkPhase, Walker3d};
 use crate::stepping::{BalanceTelemetry, Humanoid, Side, StepEvent, Stepper};
 
 /// What moves a character.
@@ -42,6 +43,11 @@ pub enum Controller {
     /// The planar torso-tracking walker (Ch. 5.5) on its own sagittal plane, placed in the
     /// scene by the character's `Transform`. Its model is `options.urdf`.
     PlanarWalk(Box<WalkOptions>),
+    /// A humanoid that walks where its [`WalkVelocity`] component says (issue 20: steps
+    /// placed by the capture point, `stepping::walk`); it stands until the component asks
+    /// it to move, and stops when the component goes back to zero. Placed like
+    /// `PushRecovery`, heading along the engine's +x.
+    Walk,
 }
 
 /// A character to spawn: its model and its controller. Needs a `Transform`.
@@ -69,6 +75,12 @@ impl Character {
     }
 }
 
+/// What a walking character ([`Controller::Walk`]) is asked to do; game code writes it
+/// whenever it likes (speed along the heading, turning rate, sideways speed; engine axes,
+/// z up, so a positive turn is to the left seen from above). Zero stops it.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct WalkVelocity(pub crate::stepping::walk::WalkCommand);
+
 /// The engine-side state of a spawned character.
 pub enum CharacterEngine {
     /// A multibody in the shared world, its joints by name, its pads by world index.
@@ -81,6 +93,8 @@ pub enum CharacterEngine {
         steps_per_push: usize,
         joints: BTreeMap<String, usize>,
     },
+    /// A humanoid in the shared world under the 3D walker, and the command it walks on.
+    Walking { humanoid: Box<Humanoid>, walker: Box<Walker3d>, command: crate::stepping::walk::WalkCommand, joints: BTreeMap<String, usize> },
     /// The planar walker and its own world, placed in the scene by `placement`.
     Planar {
         world: Box<dim2::World>,
@@ -100,9 +114,10 @@ impl CharacterEngine {
     /// The joint of this character called `name`, as an index into its world's joints.
     pub fn joint(&self, name: &str) -> Option<usize> {
         match self {
-            CharacterEngine::Limp { joints, .. } | CharacterEngine::Humanoid { joints, .. } | CharacterEngine::Planar { joints, .. } => {
-                joints.get(name).copied()
-            }
+            CharacterEngine::Limp { joints, .. }
+            | CharacterEngine::Humanoid { joints, .. }
+            | CharacterEngine::Walking { joints, .. }
+            | CharacterEngine::Planar { joints, .. } => joints.get(name).copied(),
         }
     }
 }
@@ -228,6 +243,20 @@ pub struct StepTelemetry {
 pub struct WalkTelemetry {
     pub character: Entity,
     pub sample: WalkSample,
+}
+
+/// A walking humanoid ([`Controller::Walk`]) after one engine step (engine axes).
+#[derive(Message, Debug, Clone)]
+pub struct Walk3dTelemetry {
+    pub character: Entity,
+    /// The gait phase, with the swing's target while a foot swings.
+    pub phase: WalkPhase,
+    /// Capture point, COP, COM of the step.
+    pub telemetry: crate::stepping::walk::WalkTelemetry,
+    /// The heading walked toward (rad, about z from +x).
+    pub heading: f64,
+    /// Footsteps that touched down in this step.
+    pub new_footsteps: Vec<Footstep>,
 }
 
 /// A pad's force in the character's telemetry.

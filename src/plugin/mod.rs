@@ -10,10 +10,12 @@
 //! the accumulator.
 //!
 //! One engine step is [`GaitStep`], its sets chained: `Command` (messages to the
-//! characters: [`Push`], [`WalkCommand`]), `Control` (each character's controller, then
+//! characters: [`Push`], [`WalkCommand`]; a walking humanoid reads its [`WalkVelocity`]
+//! component in `Control`), `Control` (each character's controller, then
 //! its [`JointDrives`]; user systems that apply their own control go here), `Step` (the
 //! shared 3D world's contact, springs and Rapier step; planar walkers' own worlds), and
-//! `WriteBack` (poses, [`CharacterTelemetry`], [`StepTelemetry`] / [`WalkTelemetry`]).
+//! `WriteBack` (poses, [`CharacterTelemetry`], [`StepTelemetry`] / [`WalkTelemetry`] /
+//! [`Walk3dTelemetry`]).
 //!
 //! Characters are entities ([`character`]): an entity with a [`Character`] (a model and a
 //! [`Controller`]) and a `Transform` is spawned into the engine at the next frame; it
@@ -36,7 +38,7 @@ mod systems;
 pub use axes::{from_bevy, to_bevy, vec_from_bevy, vec_to_bevy};
 pub use character::{
     Character, CharacterEngine, CharacterError, CharacterLink, CharacterStopped, CharacterTelemetry, CommandRefused, Controller,
-    JointDrive, JointDrives, LinkShapes, PadReading, Push, StepTelemetry, WalkCommand, WalkTelemetry,
+    JointDrive, JointDrives, LinkShapes, PadReading, Push, StepTelemetry, Walk3dTelemetry, WalkCommand, WalkTelemetry, WalkVelocity,
 };
 
 use std::time::Duration;
@@ -169,6 +171,7 @@ impl Plugin for GaitPlugin {
             .add_message::<WalkCommand>()
             .add_message::<StepTelemetry>()
             .add_message::<WalkTelemetry>()
+            .add_message::<Walk3dTelemetry>()
             .add_message::<CharacterStopped>()
             .configure_sets(GaitStep, (GaitSet::Command, GaitSet::Control, GaitSet::Step, GaitSet::WriteBack).chain())
             .add_systems(

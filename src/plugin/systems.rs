@@ -14,6 +14,7 @@ use super::{GaitClock, GaitStep, GaitWorld, PadTelemetry};
 use crate::dynamics::Dynamics;
 use crate::model::StartPose;
 use crate::sim::{dim2, dim3};
+use crate::stepping::walk::{WalkPhase, Walker3d};
 use crate::stepping::{Humanoid, Stepper, standing_joints};
 
 /// Builds every new [`Character`] in the engine, with its link entities.
@@ -142,6 +143,16 @@ fn build(world: &mut dim3::World, c: &Character, placement: &Isometry3<f64>) -> 
             let p = seeds(&c.model, world, h.robot, &here)?;
             Ok((CharacterEngine::Humanoid { humanoid: Box::new(h), stepper: Box::new(stepper), steps_per_push, joints }, p))
         }
+        Controller::Walk => {
+            let at = placement.translation.vector;
+            let h = Humanoid::spawn_at(world, &c.model, standing_joints(), Vector2::new(at.x, at.y)).map_err(|e| e.to_string())?;
+            let (q, _) = h.state(world).map_err(|e| e.to_string())?;
+            let walker = Walker3d::new(&h, &q).map_err(|e| e.to_string())?;
+            let joints = robot_joints!(world, h.robot);
+            let p = seeds(&c.model, world, h.robot, &here)?;
+            let command = crate::stepping::walk::WalkCommand::default();
+            Ok((CharacterEngine::Walking { humanoid: Box::new(h), walker: Box::new(walker), command, joints }, p))
+        }
         Controller::PlanarWalk(o) => {
             let (walker, plane) = crate::control::walk::Walker::new(o).map_err(|e| e.to_string())?;
             let dynamics = Dynamics::new(walker.model()).map_err(|e| e.to_string())?;
@@ -194,6 +205,9 @@ pub(super) fn take_commands(
         let refused = match engines.get_mut(w.character) {
             Ok((mut engine, _)) => match &mut *engine {
                 CharacterEngine::Planar { walker, .. } => walker.change_gait(w.gait, w.steps).err().map(|e| e.to_string()),
+                CharacterEngine::Walking { .. } => {
+                    Some("a walking humanoid walks on its WalkVelocity component, not on WalkCommand messages".into())
+                }
                 _ => Some("walk commands go to planar walkers; this character does not walk".into()),
             },
             Err(_) => Some("not a running character".into()),
@@ -215,6 +229,7 @@ pub(super) fn take_commands(
 pub(super) enum Produced {
     Humanoid { telemetry: Box<crate::stepping::BalanceTelemetry>, push: Option<Vector3<f64>>, torque_ratio: f64, applied_ratio: f64 },
     Walker(Box<crate::control::walk::WalkSample>),
+    Walking,
     Nothing,
 }
 
@@ -222,14 +237,14 @@ pub(super) enum Produced {
 pub(super) fn control_characters(
     mut commands: Commands,
     gait: Option<ResMut<GaitWorld>>,
-    mut characters: Query<(Entity, &mut CharacterEngine, &mut Pending, &mut Produced), Without<CharacterError>>,
+    mut characters: Query<(Entity, &mut CharacterEngine, &mut Pending, &mut Produced, Option<&WalkVelocity>), Without<CharacterError>>,
     mut stopped: MessageWriter<CharacterStopped>,
 ) {
     let Some(mut gait) = gait else { return };
     if gait.error.is_some() {
         return;
     }
-    for (entity, mut engine, mut pending, mut produced) in &mut characters {
+    for (entity, mut engine, mut pending, mut produced, velocity) in &mut characters {
         let push = pending.push.take();
         let out: Result<Produced, String> = match &mut *engine {
             CharacterEngine::Limp { robot, .. } => match push {
@@ -253,6 +268,32 @@ pub(super) fn control_characters(
                         applied_ratio,
                     },
                 )
+            }
+            CharacterEngine::Walking { humanoid, walker, command, .. } => {
+                let world = &mut gait.world;
+                let wanted = velocity.map(|v| v.0).unwrap_or_default();
+                if wanted != *command {
+                    match walker.command(wanted) {
+                        Ok(()) => {
+                            *command = wanted;
+                            commands.entity(entity).remove::<CommandRefused>();
+                        }
+                        Err(e) => {
+                            // Refused once per change: the walker goes on as before.
+                            *command = wanted;
+                            tracing::warn!("gaitlab: walk velocity for {entity} refused: {e}");
+                            commands.entity(entity).insert(CommandRefused { message: e.to_string() });
+                        }
+                    }
+                }
+                let pushed = match &push {
+                    Some(impulse) => humanoid.apply_impulse(world, impulse),
+                    None => Ok(()),
+                };
+                pushed
+                    .and_then(|()| walker.control(world, humanoid))
+                    .map_err(|e| e.to_string())
+                    .and_then(|_| if walker.fallen() { Err("the walking humanoid fell".to_string()) } else { Ok(Produced::Walking) })
             }
             CharacterEngine::Planar { world, walker, placement, .. } => {
                 // A push acts along the walker's plane: its component on the plane's x
@@ -379,6 +420,7 @@ pub(super) fn write_back(
     mut links: Query<(&CharacterLink, &mut LinkPoses)>,
     mut steps: MessageWriter<StepTelemetry>,
     mut walks: MessageWriter<WalkTelemetry>,
+    mut walks3d: MessageWriter<Walk3dTelemetry>,
 ) {
     let Some(gait) = gait else { return };
     for (entity, engine, produced, mut pending, mut tel, children) in &mut characters {
@@ -386,7 +428,9 @@ pub(super) fn write_back(
         let pose = |body: usize| -> Option<Isometry3<f64>> {
             match engine {
                 CharacterEngine::Limp { robot, .. } => gait.world.robot_body_pose(*robot, body).ok(),
-                CharacterEngine::Humanoid { humanoid, .. } => gait.world.robot_body_pose(humanoid.robot, body).ok(),
+                CharacterEngine::Humanoid { humanoid, .. } | CharacterEngine::Walking { humanoid, .. } => {
+                    gait.world.robot_body_pose(humanoid.robot, body).ok()
+                }
                 CharacterEngine::Planar { world, placement, .. } => world.robot_body_pose(0, body).ok().map(|p| placement * p),
             }
         };
@@ -443,6 +487,39 @@ pub(super) fn write_back(
                         swinging: stepper.swinging().map(|f| humanoid.feet[f].side),
                         torque_ratio: *torque_ratio,
                         applied_ratio: *applied_ratio,
+                    });
+                }
+            }
+            CharacterEngine::Walking { humanoid, walker, .. } => {
+                let w = &gait.world;
+                let forces = w.pad_forces();
+                tel.time = w.time();
+                tel.pads = humanoid
+                    .feet
+                    .iter()
+                    .flat_map(|f| &f.pads)
+                    .filter_map(|p| forces.get(p.world_pad).map(|f| pad_reading(&w.pads[p.world_pad].name, f, &Isometry3::identity())))
+                    .collect();
+                let phase = walker.phase();
+                tel.phase = match phase {
+                    WalkPhase::Swing { foot, .. } => format!("swing {:?}", humanoid.feet[foot].side).to_lowercase(),
+                    other => format!("{other:?}").split_whitespace().next().unwrap_or("").to_lowercase(),
+                };
+                let t = walker.telemetry;
+                let ground = |p: [f64; 2]| vec_to_bevy(&Vector3::new(p[0], p[1], 0.0));
+                tel.com = vec_to_bevy(&Vector3::from(t.com));
+                tel.com_velocity = vec_to_bevy(&Vector3::from(t.com_velocity));
+                tel.capture_point = Some(ground(t.capture_point));
+                tel.fpe = None;
+                if matches!(produced, Produced::Walking) {
+                    let from = pending.reported.min(walker.footsteps.len());
+                    pending.reported = walker.footsteps.len();
+                    walks3d.write(Walk3dTelemetry {
+                        character: entity,
+                        phase,
+                        telemetry: t,
+                        heading: walker.heading(),
+                        new_footsteps: walker.footsteps[from..].to_vec(),
                     });
                 }
             }

@@ -142,13 +142,14 @@ pub enum WalkPhase {
         xi0: [f64; 2],
     },
     /// `foot` swinging toward `target` (ground x, y), turned to `yaw`; the COP planned at
-    /// the stance foot's pad centroid.
+    /// the stance foot's pad centroid; `last`: the stopping step.
     Swing {
         foot: usize,
         t0: f64,
         target: [f64; 2],
         yaw: f64,
         xi0: [f64; 2],
+        last: bool,
     },
     /// Double stance after `foot` landed, the COP planned from `from` to `to` in a straight
     /// line, the capture point's reference ending at the next single stance's start.
@@ -158,6 +159,7 @@ pub enum WalkPhase {
         from: [f64; 2],
         to: [f64; 2],
         xi0: [f64; 2],
+        last: bool,
     },
     /// Standing again after a stop.
     Settle {
@@ -263,12 +265,17 @@ impl Walker3d {
     }
 
     /// Sets the command (refused, naming the value, outside its range); a standing walker
-    /// starts, a stopping one walks on.
+    /// starts, a stopping one walks on. A command to stand still while walking is a
+    /// [`Walker3d::stop`]: the steps under way keep their gait, the next one stops.
     pub fn command(&mut self, c: WalkCommand) -> Result<()> {
         c.validate()?;
-        self.command = c;
         if c.moving() {
+            self.command = c;
             self.stopping = false;
+        } else if matches!(self.phase, WalkPhase::Stand | WalkPhase::Settle { .. } | WalkPhase::Fallen) {
+            self.command = c;
+        } else {
+            self.stopping = true;
         }
         Ok(())
     }
@@ -452,11 +459,11 @@ impl Walker3d {
                     self.lift_off(feet, 1 - stance, t, timing);
                 }
             }
-            WalkPhase::Swing { foot, t0, target, yaw, xi0 } => {
+            WalkPhase::Swing { foot, t0, target, yaw, xi0, last } => {
                 let s = (t - t0) / timing.single;
                 let low = telemetry::lowest_pad(feet.h, feet.k, foot);
                 let target = if s < 0.8 || low > self.params.swing.retarget_height {
-                    self.place(foot, xi, (timing.single - (t - t0)).max(0.0), t - t0, xi0, timing)
+                    self.place(foot, xi, (timing.single - (t - t0)).max(0.0), t - t0, xi0, last, timing)
                 } else {
                     target
                 };
@@ -469,14 +476,14 @@ impl Walker3d {
                     // begins; the feedback takes the capture point onto it from where it is.
                     let from = self.planted[1 - foot].centroid;
                     let xi0 = timing.before_double(self.planned_start(placed, foot, timing), from, placed);
-                    self.phase = WalkPhase::Transfer { foot, t0: t, from: arr(from), to: arr(placed), xi0: arr(xi0) };
+                    self.phase = WalkPhase::Transfer { foot, t0: t, from: arr(from), to: arr(placed), xi0: arr(xi0), last };
                 } else {
-                    self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0 };
+                    self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0, last };
                 }
             }
-            WalkPhase::Transfer { foot, t0, .. } => {
+            WalkPhase::Transfer { foot, t0, last, .. } => {
                 if t - t0 >= timing.double {
-                    if self.stopping {
+                    if last {
                         // Stand over the middle of the feet.
                         let m = (feet.centroid(0) + feet.centroid(1)) / 2.0;
                         self.stance.com_target = Point3::new(m.x, m.y, self.standing_height - self.params.lower);
@@ -500,10 +507,12 @@ impl Walker3d {
         self.swing_start = Point3::from(feet.k.poses()[feet.h.feet[foot].body].translation.vector);
         let stance = self.planted[1 - foot].centroid;
         let xi0 = self.planned_start(stance, 1 - foot, timing);
-        let target = self.place(foot, xi0, timing.single, 0.0, [xi0.x, xi0.y], timing);
+        // A stop asked during a swing takes effect from the next one.
+        let last = self.stopping;
+        let target = self.place(foot, xi0, timing.single, 0.0, [xi0.x, xi0.y], last, timing);
         // The landing foot turns to the heading it will have at touchdown.
         let yaw = self.heading + self.command.turn_rate * (timing.single + timing.double);
-        self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y] };
+        self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y], last };
     }
 
     /// The target of `foot`: the capture point, `xi` now with `remaining` of single stance
@@ -511,7 +520,7 @@ impl Walker3d {
     /// the ankle's clamped feedback, then placed so that the next stance begins at its
     /// steady offset (or, stopping, midway between the feet).
     #[allow(clippy::too_many_arguments)]
-    fn place(&self, foot: usize, xi: Vector2<f64>, remaining: f64, elapsed: f64, xi0: [f64; 2], timing: &LipStep) -> [f64; 2] {
+    fn place(&self, foot: usize, xi: Vector2<f64>, remaining: f64, elapsed: f64, xi0: [f64; 2], last: bool, timing: &LipStep) -> [f64; 2] {
         let p = &self.params.swing;
         let stance = self.planted[1 - foot].centroid;
         let polygon = &self.planted[1 - foot].polygon;
@@ -521,7 +530,7 @@ impl Walker3d {
             let c = clamp_to_polygon([cop.x, cop.y], polygon);
             Vector2::new(c[0], c[1])
         });
-        let d_world = if self.stopping {
+        let d_world = if last {
             // The capture point midway between the feet: the stance controller can then
             // hold it still.
             (xi_td - stance) * 2.0
