@@ -29,6 +29,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(x) = env("GAIN") {
         w.cop_gain = x;
     }
+    if let Some(x) = env("EARLY") {
+        w.early_step = x;
+    }
+    if let Some(x) = env("REACH") {
+        w.swing.max_reach = x;
+    }
     if let Some(x) = env("FGAIN") {
         w.cop_gain_forward = x;
     }

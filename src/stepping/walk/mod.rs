@@ -99,6 +99,9 @@ pub struct WalkParams {
     /// The COP is kept inside each foot's pad polygon shrunk to this fraction (a COP on a
     /// pad edge rolls the foot over it).
     pub cop_margin: f64,
+    /// A step that would land beyond this fraction of the swing's `max_reach` is taken
+    /// sooner (step timing: a forward push or a speed-up).
+    pub early_step: f64,
 }
 
 impl Default for WalkParams {
@@ -124,6 +127,7 @@ impl Default for WalkParams {
             cop_gain: 4.0,
             cop_gain_forward: 0.5,
             cop_margin: 0.6,
+            early_step: 1.1,
         }
     }
 }
@@ -150,6 +154,11 @@ pub enum WalkPhase {
         yaw: f64,
         xi0: [f64; 2],
         last: bool,
+        /// The swing path's parameter, its rate (1/s) and the touchdown time planned
+        /// (world, s): a step that would land out of reach is taken sooner.
+        progress: f64,
+        rate: f64,
+        end: f64,
     },
     /// Double stance after `foot` landed, the COP planned from `from` to `to` in a straight
     /// line, the capture point's reference ending at the next single stance's start.
@@ -396,9 +405,9 @@ impl Walker3d {
                 stance.command_at(h, &k, contact, Some([p.x, p.y]))?
             }
         };
-        if let WalkPhase::Swing { foot, t0, target, yaw, .. } = self.phase {
-            let period = timing.single / self.legs.landing_fraction(&self.params.swing);
-            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, t - t0, period, &self.params.swing);
+        if let WalkPhase::Swing { foot, target, yaw, progress, rate, .. } = self.phase {
+            let period = 1.0 / rate.max(1e-6);
+            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, progress * period, period, &self.params.swing);
             self.legs.track(h, &k, foot, &r, &self.params.swing, &mut cmd.torques)?;
         }
         StanceController::apply(world, h, &cmd)?;
@@ -459,14 +468,19 @@ impl Walker3d {
                     self.lift_off(feet, 1 - stance, t, timing);
                 }
             }
-            WalkPhase::Swing { foot, t0, target, yaw, xi0, last } => {
-                let s = (t - t0) / timing.single;
+            WalkPhase::Swing { foot, t0, target, yaw, xi0, last, progress, rate, end } => {
+                let land = self.legs.landing_fraction(&self.params.swing);
+                let s = progress / land;
                 let low = telemetry::lowest_pad(feet.h, feet.k, foot);
-                let target = if s < 0.8 || low > self.params.swing.retarget_height {
-                    self.place(foot, xi, (timing.single - (t - t0)).max(0.0), t - t0, xi0, last, timing)
+                let (target, end) = if s < 0.8 || low > self.params.swing.retarget_height {
+                    self.place(foot, xi, t, end, t0, xi0, last, timing)
                 } else {
-                    target
+                    (target, end)
                 };
+                // The path's parameter reaches its landing value at `end`, then goes on at
+                // the rate it had (a late foot keeps descending).
+                let rate = if progress < land && end - t > 1e-3 { (land - progress) / (end - t) } else { rate };
+                let progress = progress + rate * world.dt();
                 if s > 0.8 && (feet.h.foot_load(world, foot) > FOOT_CONTACT_FORCE || low < self.params.swing.touchdown_height) {
                     self.planted[foot] = feet.planted(foot);
                     let placed = self.planted[foot].centroid;
@@ -478,7 +492,7 @@ impl Walker3d {
                     let xi0 = timing.before_double(self.planned_start(placed, foot, timing), from, placed);
                     self.phase = WalkPhase::Transfer { foot, t0: t, from: arr(from), to: arr(placed), xi0: arr(xi0), last };
                 } else {
-                    self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0, last };
+                    self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0, last, progress, rate, end };
                 }
             }
             WalkPhase::Transfer { foot, t0, last, .. } => {
@@ -509,19 +523,75 @@ impl Walker3d {
         let xi0 = self.planned_start(stance, 1 - foot, timing);
         // A stop asked during a swing takes effect from the next one.
         let last = self.stopping;
-        let target = self.place(foot, xi0, timing.single, 0.0, [xi0.x, xi0.y], last, timing);
+        let (target, end) = self.place(foot, xi0, t, t + timing.single, t, [xi0.x, xi0.y], last, timing);
         // The landing foot turns to the heading it will have at touchdown.
         let yaw = self.heading + self.command.turn_rate * (timing.single + timing.double);
-        self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y], last };
+        let land = self.legs.landing_fraction(&self.params.swing);
+        self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y], last, progress: 0.0, rate: land / (end - t), end };
     }
 
-    /// The target of `foot`: the capture point, `xi` now with `remaining` of single stance
-    /// left (`elapsed` into it, on the reference from `xi0`), carried to touchdown through
-    /// the ankle's clamped feedback, then placed so that the next stance begins at its
-    /// steady offset (or, stopping, midway between the feet).
+    /// The target of `foot` and its touchdown time, now `t` with touchdown planned at
+    /// `end` (the single stance begun at `t0`, its capture-point reference from `xi0`): the
+    /// capture point `xi`, carried to touchdown through the ankle's clamped feedback, then
+    /// placed so that the next stance begins at its steady offset (or, stopping, midway
+    /// between the feet). A step that would land beyond [`WalkParams::early_step`] of the
+    /// reach is taken sooner, when the capture point has run less far (not sooner than
+    /// [`MIN_SWING_LEFT`] from now).
     #[allow(clippy::too_many_arguments)]
-    fn place(&self, foot: usize, xi: Vector2<f64>, remaining: f64, elapsed: f64, xi0: [f64; 2], last: bool, timing: &LipStep) -> [f64; 2] {
+    fn place(
+        &self,
+        foot: usize,
+        xi: Vector2<f64>,
+        t: f64,
+        end: f64,
+        t0: f64,
+        xi0: [f64; 2],
+        last: bool,
+        timing: &LipStep,
+    ) -> ([f64; 2], f64) {
         let p = &self.params.swing;
+        let stance = self.planted[1 - foot].centroid;
+        let step = |remaining: f64| rotate(-self.heading, self.wanted_step(foot, xi, remaining, t - t0, xi0, last, timing) - stance);
+        let mut end = end;
+        let mut d = step((end - t).max(0.0));
+        let far = self.params.early_step * p.max_reach;
+        if !last && d.norm() > far && end - t > MIN_SWING_LEFT {
+            // The step grows with the time left: bisect for the time that lands it at `far`.
+            let (mut lo, mut hi) = (MIN_SWING_LEFT, end - t);
+            if step(lo).norm() < far {
+                for _ in 0..20 {
+                    let mid = 0.5 * (lo + hi);
+                    if step(mid).norm() > far { hi = mid } else { lo = mid }
+                }
+            }
+            end = t + lo;
+            d = step(lo);
+        }
+        // Clamps in the heading frame: the swing foot stays on its own side of the stance
+        // foot (self-collision), within reach.
+        if side(foot) * d.y < p.min_width {
+            d.y = side(foot) * p.min_width;
+        }
+        if d.norm() > p.max_reach {
+            d *= p.max_reach / d.norm();
+        }
+        let g = stance + rotate(self.heading, d);
+        ([g.x, g.y], end)
+    }
+
+    /// Where `foot` should land (world, before the clamps) with `remaining` of single
+    /// stance left, `elapsed` into it.
+    #[allow(clippy::too_many_arguments)]
+    fn wanted_step(
+        &self,
+        foot: usize,
+        xi: Vector2<f64>,
+        remaining: f64,
+        elapsed: f64,
+        xi0: [f64; 2],
+        last: bool,
+        timing: &LipStep,
+    ) -> Vector2<f64> {
         let stance = self.planted[1 - foot].centroid;
         let polygon = &self.planted[1 - foot].polygon;
         let xi0 = Vector2::new(xi0[0], xi0[1]);
@@ -530,27 +600,20 @@ impl Walker3d {
             let c = clamp_to_polygon([cop.x, cop.y], polygon);
             Vector2::new(c[0], c[1])
         });
-        let d_world = if last {
+        if last {
             // The capture point midway between the feet: the stance controller can then
             // hold it still.
-            (xi_td - stance) * 2.0
+            stance + (xi_td - stance) * 2.0
         } else {
             let offset = rotate(self.heading, timing.steady_offset(self.step_of(foot, timing)));
-            timing.place_foot(xi_td, stance, offset) - stance
-        };
-        // Clamps in the heading frame: the swing foot stays on its own side of the stance
-        // foot (self-collision), within reach.
-        let mut d = rotate(-self.heading, d_world);
-        if side(foot) * d.y < p.min_width {
-            d.y = side(foot) * p.min_width;
+            timing.place_foot(xi_td, stance, offset)
         }
-        if d.norm() > p.max_reach {
-            d *= p.max_reach / d.norm();
-        }
-        let g = stance + rotate(self.heading, d);
-        [g.x, g.y]
     }
 }
+
+/// The shortest single stance left when a step is taken sooner (s): the swing leg's time
+/// to reach the ground.
+pub const MIN_SWING_LEFT: f64 = 0.12;
 
 /// A foot's pads where it was planted: centroid and COP polygon (ground x, y).
 #[derive(Clone, Debug, Default)]
