@@ -67,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut n = 0usize;
     let s = run_with(&opts, |world, h, w| {
         n += 1;
-        if trace && n % 20 == 0 {
+        if trace && n.is_multiple_of(20) {
             let (q, _) = h.state(world).unwrap();
             let k = h.dynamics.kinematics(&q, None).unwrap();
             let c = |i: usize| {

@@ -50,7 +50,7 @@ pub enum Command {
     Stand(stepping::StandArgs),
     /// The 11-dof sagittal model on its volumetric feet under torso-tracking control
     /// (Ch. 5.5): quiet standing, one step, or a walk on the SLIP (`--steps N`).
-    Walk(walk::WalkArgs),
+    Walk(Box<walk::WalkArgs>),
     /// The thesis's Ch. 3 walker: Fourier joint trajectories (Eq. 3.3) under PD control
     /// with a pitch controller, on two-point Hunt–Crossley feet (Sec. 3.1–3.4).
     TrajectoryWalk(trajectory::TrajectoryArgs),

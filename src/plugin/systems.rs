@@ -233,11 +233,14 @@ pub(super) enum Produced {
     Nothing,
 }
 
+/// What `control_characters` reads and writes of each character.
+type Controlled = (Entity, &'static mut CharacterEngine, &'static mut Pending, &'static mut Produced, Option<&'static WalkVelocity>);
+
 /// Each character's controller, on the state at the start of the step.
 pub(super) fn control_characters(
     mut commands: Commands,
     gait: Option<ResMut<GaitWorld>>,
-    mut characters: Query<(Entity, &mut CharacterEngine, &mut Pending, &mut Produced, Option<&WalkVelocity>), Without<CharacterError>>,
+    mut characters: Query<Controlled, Without<CharacterError>>,
     mut stopped: MessageWriter<CharacterStopped>,
 ) {
     let Some(mut gait) = gait else { return };

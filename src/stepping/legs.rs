@@ -22,6 +22,13 @@ pub struct FootReference {
     pub rotation: UnitQuaternion<f64>,
 }
 
+/// Where a swing is in its time: `elapsed` of a swing lasting `period` (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingClock {
+    pub elapsed: f64,
+    pub period: f64,
+}
+
 /// The feet as they stand, and each leg's joints: what a swing needs.
 #[derive(Clone, Debug)]
 pub struct Legs {
@@ -67,19 +74,11 @@ impl Legs {
         Ok(Legs { foot_rotation, foot_height: height, foot_center, joints })
     }
 
-    /// The swing reference of `foot` `elapsed` seconds into a swing of `period` from the
-    /// hindfoot origin `start`, so that its pad centroid lands on `target` (ground x, y)
-    /// turned by `yaw` (rad, about z) from its standing orientation.
-    pub fn path(
-        &self,
-        foot: usize,
-        start: &Point3<f64>,
-        target: [f64; 2],
-        yaw: f64,
-        elapsed: f64,
-        period: f64,
-        p: &StepParams,
-    ) -> FootReference {
+    /// The swing reference of `foot` `clock.elapsed` seconds into a swing of `clock.period`
+    /// from the hindfoot origin `start`, so that its pad centroid lands on `target` (ground
+    /// x, y) turned by `yaw` (rad, about z) from its standing orientation.
+    pub fn path(&self, foot: usize, start: &Point3<f64>, target: [f64; 2], yaw: f64, clock: SwingClock, p: &StepParams) -> FootReference {
+        let SwingClock { elapsed, period } = clock;
         let s = (elapsed / period).clamp(0.0, 1.0);
         let (sm, dsm, ddsm) = min_jerk(s);
         let (dsm, ddsm) = (dsm / period, ddsm / (period * period));

@@ -17,6 +17,11 @@
 //!   target on the FPE–capture-point segment, swing, touchdown, re-stand, further steps.
 //! * [`push`] — a push as a one-step force `impulse / dt` at the torso COM, and the runner
 //!   [`push::run`].
+//! * [`legs`] — the swing leg (path and computed-torque tracking) the stepper and the
+//!   walker share.
+//! * [`walk`] — walking on a velocity command ([`walk::Walker3d`], issue 20): steps placed
+//!   by the capture point, stance by [`stance`] with the COP given; its measured status is in
+//!   `docs/experiments/2026-12-24-walk3d.md`.
 //!
 //! # Status (measured; see `tests/stepping_*.rs`)
 //! * Quiet standing: COM sway under 1 mm over 10 s, the pads carry the weight to 1e-6

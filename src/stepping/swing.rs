@@ -31,7 +31,7 @@
 
 use nalgebra::{DVector, Point3, Vector3};
 
-use super::legs::{Legs, centroid};
+use super::legs::{Legs, SwingClock, centroid};
 use super::stance::{StanceCommand, StanceController};
 use super::telemetry::{self, BalanceTelemetry};
 use super::{Humanoid, Result};
@@ -370,7 +370,7 @@ impl Stepper {
         let mut contact = [true, true];
         contact[foot] = false;
         let mut cmd = single.command(h, k, contact)?;
-        let r = self.legs.path(foot, start, target, 0.0, elapsed, p.swing_time, p);
+        let r = self.legs.path(foot, start, target, 0.0, SwingClock { elapsed, period: p.swing_time }, p);
         self.legs.track(h, k, foot, &r, p, &mut cmd.torques)?;
         Ok(cmd)
     }

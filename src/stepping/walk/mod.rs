@@ -26,7 +26,7 @@ pub mod run;
 
 use nalgebra::{DVector, Point3, UnitQuaternion, Vector2, Vector3};
 
-use super::legs::{Legs, centroid};
+use super::legs::{Legs, SwingClock, centroid};
 use super::stance::{StanceCommand, StanceController, StanceGains, clamp_to_polygon, hull};
 use super::swing::StepParams;
 use super::telemetry::{self, FOOT_CONTACT_FORCE};
@@ -407,7 +407,8 @@ impl Walker3d {
         };
         if let WalkPhase::Swing { foot, target, yaw, progress, rate, .. } = self.phase {
             let period = 1.0 / rate.max(1e-6);
-            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, progress * period, period, &self.params.swing);
+            let clock = SwingClock { elapsed: progress * period, period };
+            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, clock, &self.params.swing);
             self.legs.track(h, &k, foot, &r, &self.params.swing, &mut cmd.torques)?;
         }
         StanceController::apply(world, h, &cmd)?;
