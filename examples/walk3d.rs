@@ -63,6 +63,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         w.stance.trunk_kp = x;
         w.stance.trunk_kd = x / 5.0;
     }
+    if let Ok(g) = std::env::var("GROUND") {
+        opts.ground = g.parse()?;
+    }
     let trace = std::env::var("TRACE").is_ok();
     let mut n = 0usize;
     let s = run_with(&opts, |world, h, w| {

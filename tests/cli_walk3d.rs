@@ -13,7 +13,7 @@ fn walk_dim_3_walks_the_humanoid_and_reports_its_gait() {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let rrd = dir.join("walk3d.rrd");
     let mut cmd = gaitlab();
-    cmd.args(["walk", "--dim", "3", "--speed", "0.8", "--steps", "8", "--stop", "--json"]);
+    cmd.args(["walk", "--dim", "3", "--speed", "0.8", "--steps", "8", "--stop", "--ground", "bumps:0.01", "--json"]);
     if cfg!(feature = "rerun") {
         cmd.arg("--rrd").arg(&rrd);
     }
@@ -21,6 +21,7 @@ fn walk_dim_3_walks_the_humanoid_and_reports_its_gait() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(v["scenario"]["dim"], 3);
+    assert_eq!(v["scenario"]["ground"], "bumps:0.01");
     assert_eq!(v["fell"], false);
     assert_eq!(v["stop_reason"], "stopped");
     assert!(v["steps_completed"].as_u64().expect("steps") >= 8);
@@ -53,6 +54,8 @@ fn walk_dim_3_refuses_the_sagittal_walkers_flags_by_name() {
         let e = String::from_utf8_lossy(&out.stderr);
         assert!(e.contains(flag), "{e}");
     }
+    let out = gaitlab().args(["walk", "--dim", "3", "--ground", "hills"]).output().expect("gaitlab runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("expected flat, slope:DEG or bumps:M"));
     let out = gaitlab().args(["walk", "--turn-rate", "10"]).output().expect("gaitlab runs");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dim 3"));
     for (push, what) in [("24@x@5", "direction 'x'"), ("24@5", "NS@DEG@S"), ("-3@0@5", "push impulse")] {

@@ -171,7 +171,9 @@ mod tests {
             let p = foot;
             xi = integrate(s, xi, s.single, |_| p);
             let next = s.place_foot(xi, foot, s.steady_offset(Vector2::new(length, -lateral)));
-            xi = integrate(s, xi, s.double, |t| p + (next - p) * (t / s.double));
+            if s.double > 0.0 {
+                xi = integrate(s, xi, s.double, |t| p + (next - p) * (t / s.double));
+            }
             foot = next;
             feet.push(foot);
             lateral = -lateral;

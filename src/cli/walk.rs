@@ -34,6 +34,10 @@ pub struct WalkArgs {
     /// after the walk begins; repeatable.
     #[arg(long, value_name = "NS@DEG@S", help_heading = "Mode")]
     pub push: Vec<String>,
+    /// --dim 3: the ground, `flat`, `slope:DEG` (rising along +x beyond the first 0.6 m)
+    /// or `bumps:M` (random heights within ±M on a 0.1 m grid) [default: flat].
+    #[arg(long, value_name = "flat|slope:DEG|bumps:M", value_parser = |s: &str| s.parse::<gaitlab::sim::terrain::Terrain>(), help_heading = "Simulation")]
+    pub ground: Option<gaitlab::sim::terrain::Terrain>,
     /// `stand` (quiet standing), `step` (one step from standing and stop) or `walk`
     /// [default: walk].
     #[arg(long, value_name = "stand|step|walk", value_parser = parse_name::<Mode>, help_heading = "Mode")]
@@ -142,9 +146,14 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
     if a.dim == Some(3) {
         return super::walk3d::walk3d(a);
     }
-    if let Some((flag, _)) = [("--turn-rate", a.turn_rate.is_some()), ("--sideways", a.sideways.is_some()), ("--push", !a.push.is_empty())]
-        .iter()
-        .find(|(_, g)| *g)
+    if let Some((flag, _)) = [
+        ("--turn-rate", a.turn_rate.is_some()),
+        ("--sideways", a.sideways.is_some()),
+        ("--push", !a.push.is_empty()),
+        ("--ground", a.ground.is_some()),
+    ]
+    .iter()
+    .find(|(_, g)| *g)
     {
         anyhow::bail!("{flag} is a flag of the 3D walker: add --dim 3");
     }

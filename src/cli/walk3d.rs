@@ -24,6 +24,7 @@ struct Echo {
     steps: usize,
     stop: bool,
     pushes: Vec<WalkPush>,
+    ground: String,
 }
 
 /// `NS@DEG@S` → a 0.1 s push.
@@ -92,6 +93,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         steps: a.steps.unwrap_or(DEFAULT_STEPS),
         stop: a.stop,
         pushes: pushes.clone(),
+        ground: a.ground.unwrap_or(gaitlab::sim::terrain::Terrain::Flat),
         ..Walk3dOptions::default()
     };
     opts.validate()?;
@@ -105,6 +107,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         steps: opts.steps,
         stop: opts.stop,
         pushes,
+        ground: opts.ground.to_string(),
     };
     let rec = a.output.recorder("gaitlab walk")?;
     // A progress bar over the walk's expected time (a human step at the speed).

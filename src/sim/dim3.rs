@@ -186,3 +186,64 @@ pub(crate) mod lift {
         None
     }
 }
+
+impl World {
+    /// Adds the ground `t`: a half-space for [`Terrain::Flat`], else a heightfield sampled
+    /// from [`Terrain::height`] every 5 cm over [`terrain::REGION`] (its triangles linear
+    /// between the samples).
+    ///
+    /// [`Terrain::Flat`]: crate::sim::terrain::Terrain::Flat
+    /// [`Terrain::height`]: crate::sim::terrain::Terrain::height
+    /// [`terrain::REGION`]: crate::sim::terrain::REGION
+    pub fn add_terrain(&mut self, t: &crate::sim::terrain::Terrain) -> Result<rapier::prelude::ColliderHandle, crate::sim::SimError> {
+        use rapier::prelude::*;
+        t.validate()?;
+        if *t == crate::sim::terrain::Terrain::Flat {
+            return Ok(self.add_ground(crate::sim::GroundKind::HalfSpace));
+        }
+        const CELL: f64 = 0.05;
+        let (x0, x1, y0, y1) = crate::sim::terrain::REGION;
+        let (nx, ny) = (((x1 - x0) / CELL).round() as usize + 1, ((y1 - y0) / CELL).round() as usize + 1);
+        // Rows run along the heightfield's local z, which the rotation below turns onto
+        // world −y; columns along x. Heights are local y, turned onto world z.
+        let mut heights = parry::utils::Array2::zeros(ny, nx);
+        for i in 0..ny {
+            for j in 0..nx {
+                let (x, y) = (x0 + j as f64 * CELL, y1 - i as f64 * CELL);
+                heights[(i, j)] = t.height(x, y) as f32;
+            }
+        }
+        let (sx, sy) = ((x1 - x0) as f32, (y1 - y0) as f32);
+        let centre = Vector::new(((x0 + x1) / 2.0) as f32, ((y0 + y1) / 2.0) as f32, 0.0);
+        let collider = ColliderBuilder::heightfield(heights, Vector::new(sx, 1.0, sy))
+            .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
+            .translation(centre)
+            .friction(0.6)
+            .build();
+        let c = self.physics.colliders.insert(collider);
+        self.ground.push(c);
+        Ok(c)
+    }
+
+    /// The height of the highest ground under (x, y) (m), by a ray cast down from 100 m:
+    /// what a walker sees of the ground. `None` off every ground.
+    pub fn ground_height(&self, x: f64, y: f64) -> Option<f64> {
+        // A ray straight down a heightfield's cell edge can miss it (parry 0.31): look again
+        // 0.1 mm aside.
+        const ASIDE: f64 = 1e-4;
+        [(0.0, 0.0), (ASIDE, ASIDE), (-ASIDE, ASIDE)].iter().find_map(|(dx, dy)| self.ground_height_exactly(x + dx, y + dy))
+    }
+
+    fn ground_height_exactly(&self, x: f64, y: f64) -> Option<f64> {
+        use parry::query::Ray;
+        const TOP: f64 = 100.0;
+        let ray = Ray::new(lift::to_point(&nalgebra::Point3::new(x, y, TOP)), -lift::UP);
+        self.ground
+            .iter()
+            .filter_map(|&g| {
+                let c = &self.physics.colliders[g];
+                c.shape().cast_ray(c.position(), &ray, 2.0 * TOP as f32, true).map(|toi| TOP - toi as f64)
+            })
+            .fold(None, |best: Option<f64>, h| Some(best.map_or(h, |b| b.max(h))))
+    }
+}

@@ -11,6 +11,7 @@
 
 pub mod dim2;
 pub mod dim3;
+pub mod terrain;
 
 use std::fmt;
 use std::str::FromStr;

@@ -75,16 +75,17 @@ impl Legs {
     }
 
     /// The swing reference of `foot` `clock.elapsed` seconds into a swing of `clock.period`
-    /// from the hindfoot origin `start`, so that its pad centroid lands on `target` (ground
-    /// x, y) turned by `yaw` (rad, about z) from its standing orientation.
-    pub fn path(&self, foot: usize, start: &Point3<f64>, target: [f64; 2], yaw: f64, clock: SwingClock, p: &StepParams) -> FootReference {
+    /// from the hindfoot origin `start`, so that its pad centroid lands on `target` (x, y
+    /// and the ground's height there) turned by `yaw` (rad, about z) from its standing
+    /// orientation.
+    pub fn path(&self, foot: usize, start: &Point3<f64>, target: [f64; 3], yaw: f64, clock: SwingClock, p: &StepParams) -> FootReference {
         let SwingClock { elapsed, period } = clock;
         let s = (elapsed / period).clamp(0.0, 1.0);
         let (sm, dsm, ddsm) = min_jerk(s);
         let (dsm, ddsm) = (dsm / period, ddsm / (period * period));
         let rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * self.foot_rotation[foot];
         let off = rotation * self.foot_center[foot];
-        let goal = Vector3::new(target[0] - off.x, target[1] - off.y, self.foot_height - p.touchdown_depth);
+        let goal = Vector3::new(target[0] - off.x, target[1] - off.y, target[2] + self.foot_height - p.touchdown_depth);
         let late = ((elapsed - period) / period).max(0.0);
         let pi = std::f64::consts::PI;
         let swinging = f64::from(s < 1.0);

@@ -96,6 +96,8 @@ pub struct StanceController {
     pub torso_target: UnitQuaternion<f64>,
     /// The torso's yaw rate target (rad/s), a turning walk's.
     pub yaw_rate_target: f64,
+    /// Height of the ground the feet stand on (m): the COP lies on it.
+    pub ground_height: f64,
 }
 
 /// What one control step computed.
@@ -176,6 +178,7 @@ impl StanceController {
             com_target: Point3::new(mid[0], mid[1], c.z),
             torso_target: yaw(&poses[h.torso].rotation),
             yaw_rate_target: 0.0,
+            ground_height: 0.0,
         })
     }
 
@@ -217,7 +220,7 @@ impl StanceController {
             let spin = body.inertia_com[(2, 2)] * self.yaw_rate_target;
             moment.z -= g.yaw_momentum_damping * (body.angular_momentum_com.z - spin);
         }
-        let height = c.z.max(0.05);
+        let height = (c.z - self.ground_height).max(0.05);
         let wanted = cop.unwrap_or([c.x - (moment.y + height * f.x) / f.z, c.y + (moment.x - height * f.y) / f.z]);
 
         let mut tau = k.bias_forces()?;
@@ -255,13 +258,13 @@ impl StanceController {
             // Yaw moment about the COM left after the forces at the foot COPs.
             let mut mz = moment.z;
             for (_, w, p) in &shares {
-                let r = Vector3::new(p[0] - c.x, p[1] - c.y, -c.z);
+                let r = Vector3::new(p[0] - c.x, p[1] - c.y, self.ground_height - c.z);
                 mz -= r.cross(&(f * *w)).z;
             }
             for (i, w, p) in shares {
                 let fi = f * w;
                 let spin = (mz * w).clamp(-g.spin_radius * fi.z, g.spin_radius * fi.z);
-                let point = Point3::new(p[0], p[1], 0.0);
+                let point = Point3::new(p[0], p[1], self.ground_height);
                 let local = poses[h.feet[i].body].inverse() * point;
                 let jac = k.frame_jacobian(h.feet[i].body, &local)?;
                 let wrench = DVector::from_column_slice(&[fi.x, fi.y, fi.z, 0.0, 0.0, spin]);
@@ -284,8 +287,8 @@ impl StanceController {
         Ok(StanceCommand {
             torques,
             force: f,
-            cop_wanted: Point3::new(wanted[0], wanted[1], 0.0),
-            cop: Point3::new(cop[0], cop[1], 0.0),
+            cop_wanted: Point3::new(wanted[0], wanted[1], self.ground_height),
+            cop: Point3::new(cop[0], cop[1], self.ground_height),
             foot_cops,
         })
     }

@@ -370,7 +370,7 @@ impl Stepper {
         let mut contact = [true, true];
         contact[foot] = false;
         let mut cmd = single.command(h, k, contact)?;
-        let r = self.legs.path(foot, start, target, 0.0, SwingClock { elapsed, period: p.swing_time }, p);
+        let r = self.legs.path(foot, start, [target[0], target[1], 0.0], 0.0, SwingClock { elapsed, period: p.swing_time }, p);
         self.legs.track(h, k, foot, &r, p, &mut cmd.torques)?;
         Ok(cmd)
     }

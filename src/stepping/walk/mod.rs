@@ -355,22 +355,26 @@ impl Walker3d {
             return Err(SteppingError::Invalid(format!("the walk diverged at t = {t:.3} s (COM {c:?})")));
         }
         let tilt = k.poses()[h.torso].rotation.angle_to(&self.stance.torso_target);
-        if c.z < self.params.fall_height * self.standing_height || (self.phase != WalkPhase::Stand && tilt > 1.0) {
+        // Heights are over the ground the stance stands on (a slope's, a bump's).
+        let ground = self.ground_under(t);
+        if c.z - ground < self.params.fall_height * self.standing_height || (self.phase != WalkPhase::Stand && tilt > 1.0) {
             self.phase = WalkPhase::Fallen;
         }
-        let timing = self.timing(c.z);
+        let timing = self.timing(c.z - ground);
         let xi = xy(&c) + Vector2::new(cv.x, cv.y) / timing.omega;
         if !matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) {
             self.heading += self.command.turn_rate * world.dt();
         }
         self.stance.torso_target = UnitQuaternion::from_euler_angles(0.0, 0.0, self.heading);
         self.stance.yaw_rate_target = if matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) { 0.0 } else { self.command.turn_rate };
-        let feet = Feet { h, k: &k, margin: self.params.cop_margin };
+        let feet = Feet { h, k: &k, world, margin: self.params.cop_margin };
         self.transition(world, &feet, t, xi, &timing)?;
 
-        let walking_height = self.standing_height - self.params.lower;
+        let ground = self.ground_under(t);
+        let walking_height = ground + self.standing_height - self.params.lower;
         let mut stance = self.stance.clone();
         stance.gains = self.params.stance;
+        stance.ground_height = ground;
         let v2 = |p: [f64; 2]| Vector2::new(p[0], p[1]);
         // Each walking phase: the feet in contact, the COP planned, the capture point's
         // reference on it.
@@ -379,7 +383,7 @@ impl Walker3d {
             WalkPhase::Shift { t0, cop, xi0, .. } => {
                 // Lower to the walking height over the shift.
                 let r = ((t - t0) / self.params.shift_time).clamp(0.0, 1.0);
-                stance.com_target.z = self.standing_height - self.params.lower * r;
+                stance.com_target.z = ground + self.standing_height - self.params.lower * r;
                 Some(([true, true], v2(cop), timing.after_single(v2(xi0), v2(cop), t - t0)))
             }
             WalkPhase::Swing { foot, t0, xi0, .. } => {
@@ -408,7 +412,8 @@ impl Walker3d {
         if let WalkPhase::Swing { foot, target, yaw, progress, rate, .. } = self.phase {
             let period = 1.0 / rate.max(1e-6);
             let clock = SwingClock { elapsed: progress * period, period };
-            let r = self.legs.path(foot, &self.swing_start, target, yaw - self.heading0, clock, &self.params.swing);
+            let landing = [target[0], target[1], self.ground_at(world, target, foot)];
+            let r = self.legs.path(foot, &self.swing_start, landing, yaw - self.heading0, clock, &self.params.swing);
             self.legs.track(h, &k, foot, &r, &self.params.swing, &mut cmd.torques)?;
         }
         StanceController::apply(world, h, &cmd)?;
@@ -442,6 +447,28 @@ impl Walker3d {
         planned + rotate(self.heading, along + across)
     }
 
+    /// The height of the ground the body stands on at `t`: the stance foot's in single
+    /// stance, going from the old foot's to the new one's over a double stance, both feet's
+    /// mean otherwise (0 until the first footfall on a terrain).
+    fn ground_under(&self, t: f64) -> f64 {
+        let [a, b] = [self.planted[0].height, self.planted[1].height];
+        match self.phase {
+            WalkPhase::Swing { foot, .. } => self.planted[1 - foot].height,
+            WalkPhase::Transfer { foot, t0, .. } => {
+                let double = (self.timing(self.standing_height).double).max(1e-9);
+                let s = ((t - t0) / double).clamp(0.0, 1.0);
+                self.planted[1 - foot].height * (1.0 - s) + self.planted[foot].height * s
+            }
+            _ => (a + b) / 2.0,
+        }
+    }
+
+    /// The ground's height under a swing target, as the world shows it (the stance foot's
+    /// where there is no ground to see).
+    fn ground_at(&self, world: &World, target: [f64; 2], foot: usize) -> f64 {
+        world.ground_height(target[0], target[1]).unwrap_or(self.planted[1 - foot].height)
+    }
+
     /// The capture point at which a single stance on `stance` should begin: the steady
     /// gait's offset for the command, in the heading frame.
     fn planned_start(&self, stance: Vector2<f64>, foot: usize, timing: &LipStep) -> Vector2<f64> {
@@ -472,7 +499,7 @@ impl Walker3d {
             WalkPhase::Swing { foot, t0, target, yaw, xi0, last, progress, rate, end } => {
                 let land = self.legs.landing_fraction(&self.params.swing);
                 let s = progress / land;
-                let low = telemetry::lowest_pad(feet.h, feet.k, foot);
+                let low = telemetry::lowest_pad(feet.h, feet.k, foot) - self.ground_at(world, target, foot);
                 let (target, end) = if s < 0.8 || low > self.params.swing.retarget_height {
                     self.place(foot, xi, t, end, t0, xi0, last, timing)
                 } else {
@@ -501,7 +528,8 @@ impl Walker3d {
                     if last {
                         // Stand over the middle of the feet.
                         let m = (feet.centroid(0) + feet.centroid(1)) / 2.0;
-                        self.stance.com_target = Point3::new(m.x, m.y, self.standing_height - self.params.lower);
+                        let g = (self.planted[0].height + self.planted[1].height) / 2.0;
+                        self.stance.com_target = Point3::new(m.x, m.y, g + self.standing_height - self.params.lower);
                         self.phase = WalkPhase::Settle { t0: t };
                     } else {
                         self.lift_off(feet, 1 - foot, t, timing);
@@ -621,12 +649,15 @@ pub const MIN_SWING_LEFT: f64 = 0.12;
 struct Planted {
     centroid: Vector2<f64>,
     polygon: Vec<[f64; 2]>,
+    /// The ground's height under the centroid (m).
+    height: f64,
 }
 
 /// The feet in one kinematic state: pad centroids and COP polygons.
 struct Feet<'a> {
     h: &'a Humanoid,
     k: &'a Kinematics<'a>,
+    world: &'a World,
     /// Each foot's pad polygon is shrunk to this fraction for the COP.
     margin: f64,
 }
@@ -637,7 +668,9 @@ impl Feet<'_> {
     }
 
     fn planted(&self, foot: usize) -> Planted {
-        Planted { centroid: self.centroid(foot), polygon: self.h.foot_polygon(self.k, foot, self.margin) }
+        let centroid = self.centroid(foot);
+        let height = self.world.ground_height(centroid.x, centroid.y).unwrap_or(0.0);
+        Planted { centroid, polygon: self.h.foot_polygon(self.k, foot, self.margin), height }
     }
 
     /// The hull of the COP polygons of `feet`.

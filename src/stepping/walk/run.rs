@@ -9,7 +9,8 @@ use nalgebra::Vector2;
 
 use super::{Footstep, WalkCommand, WalkParams, Walker3d};
 use crate::sim::dim3::World;
-use crate::stepping::{Humanoid, Result, SteppingError, load_humanoid, standing_world};
+use crate::sim::terrain::Terrain;
+use crate::stepping::{Humanoid, Result, SteppingError, load_humanoid};
 
 /// A push while walking: `impulse_ns` spread over `duration_s` at the pelvis, from
 /// `direction_deg` off the walking direction (counter-clockwise seen from above: 0° pushes
@@ -66,6 +67,8 @@ pub struct Walk3dOptions {
     pub params: WalkParams,
     /// Pushes while walking.
     pub pushes: Vec<WalkPush>,
+    /// The ground walked on.
+    pub ground: Terrain,
 }
 
 impl Default for Walk3dOptions {
@@ -78,6 +81,7 @@ impl Default for Walk3dOptions {
             settle_s: 0.3,
             params: WalkParams::default(),
             pushes: Vec::new(),
+            ground: Terrain::Flat,
         }
     }
 }
@@ -99,7 +103,8 @@ pub struct Walk3dSummary {
     /// between the torso's yaw and the commanded heading while walking.
     pub heading_change_deg: f64,
     pub max_heading_error_deg: f64,
-    /// Standing COM height minus the lowest COM height of the walk (m).
+    /// Standing COM height minus the lowest COM height of the walk, over the ground under
+    /// the COM (m).
     pub max_com_height_drop_m: f64,
     /// Largest |commanded torque| / effort limit, and the largest |commanded torque| of
     /// each actuated joint (N m) beside its limit.
@@ -121,6 +126,7 @@ impl Walk3dOptions {
         for p in &self.pushes {
             p.validate()?;
         }
+        self.ground.validate()?;
         crate::range::count("walk steps", self.steps, 1, 100_000)?;
         crate::range::within("settle time (s)", self.settle_s, 0.0, 60.0)?;
         Ok(())
@@ -163,7 +169,9 @@ pub fn run(opts: &Walk3dOptions) -> Result<Walk3dSummary> {
 pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid, &Walker3d)) -> Result<Walk3dSummary> {
     opts.validate()?;
     let model = load_humanoid(opts.model.as_deref())?;
-    let (mut world, h) = standing_world(&model)?;
+    let mut world = World::new(crate::sim::DEFAULT_DT)?;
+    world.add_terrain(&opts.ground)?;
+    let h = Humanoid::spawn(&mut world, &model, crate::stepping::standing_joints())?;
     let (q, _) = h.state(&world)?;
     let mut w = Walker3d::new(&h, &q)?;
     w.params = opts.params;
@@ -219,7 +227,8 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
             break;
         }
         let (q, _) = h.state(&world)?;
-        lowest = lowest.min(h.dynamics.kinematics(&q, None)?.center_of_mass()?.z);
+        let com = h.dynamics.kinematics(&q, None)?.center_of_mass()?;
+        lowest = lowest.min(com.z - world.ground_height(com.x, com.y).unwrap_or(0.0));
         for (a, t) in h.actuated.iter().zip(&w.last_torques) {
             let e = peaks.entry(a.name.clone()).or_insert(0.0);
             *e = e.max(t.abs());
