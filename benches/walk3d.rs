@@ -67,7 +67,8 @@ fn main() {
         g.bench_with_input(BenchmarkId::new("step", n), &n, |b, _| {
             b.iter(|| {
                 s.control();
-                black_box(s.world.step().unwrap())
+                s.world.step().unwrap();
+                black_box(s.world.time())
             })
         });
         let mut s = Walkers::new(n);
@@ -77,8 +78,9 @@ fn main() {
                 for _ in 0..iters {
                     s.control();
                     let start = Instant::now();
-                    black_box(s.world.step().unwrap());
+                    s.world.step().unwrap();
                     t += start.elapsed();
+                    black_box(s.world.time());
                 }
                 t
             })

@@ -16,7 +16,7 @@
 //! alternating; its capture point starts each single stance at the offset `b` from the
 //! stance foot, forward `b_x = γ L/(E e^{ω Ts} − 1)` and across
 //! `b_y = γ d_y/(E e^{ω Ts} + 1)` (`d_y` the coming step's lateral part, so the capture
-//! point lies inboard). [`place_foot`] puts the next foot where the capture point, carried
+//! point lies inboard). [`LipStep::place_foot`] puts the next foot where the capture point, carried
 //! through the touchdown's double stance, lands at the next step's offset: in the pendulum
 //! model the gait is restored in one step whatever the speed before (deadbeat), which is
 //! how a speed command, a turn or a push is taken up.
