@@ -94,3 +94,12 @@ fn a_backward_push_of_the_issues_size_is_walked_through() {
     assert!(p.time_s.is_some() && p.recovered && !s.fell, "{p:?}, {} steps", s.steps_completed);
     assert!((p.world_direction_deg.expect("pushed") - 180.0).abs() < 1e-9);
 }
+
+#[test]
+fn at_1_2_m_s_it_walks_thirty_steps_and_the_knee_stays_within_the_issues_bound() {
+    let s = walk(1.2, 0.0, 30, false);
+    assert!(!s.fell && s.steps_completed == 30, "{} steps, {}", s.steps_completed, s.stop_reason);
+    // Issue 20: knee 95th percentile ≤ 1.5 N m/kg at 1.2 m/s (commanded, both legs).
+    let knee = s.joint_torques["knee"].p95_nm_per_kg;
+    assert!(knee <= 1.5, "knee p95 {knee} N m/kg");
+}

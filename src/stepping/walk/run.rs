@@ -111,6 +111,10 @@ pub struct Walk3dSummary {
     pub max_torque_ratio: f64,
     pub peak_joint_torque_nm: BTreeMap<String, f64>,
     pub effort_limit_nm: BTreeMap<String, f64>,
+    /// Commanded sagittal torques by joint kind (`hip`, `knee`, `ankle`: the pitch joints of
+    /// both legs, every control step while walking): quantiles, per kg, beside human
+    /// walking's peaks (the sagittal walker's statistics).
+    pub joint_torques: BTreeMap<String, crate::control::torques::TorqueStats>,
     /// Standing on both feet at the end.
     pub standing_at_end: bool,
     pub seconds: f64,
@@ -188,6 +192,9 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     let mut lowest = standing;
     let mut peaks: BTreeMap<String, f64> = BTreeMap::new();
     let mut max_ratio = 0.0f64;
+    let mut tallies: [crate::control::torques::TorqueTally; 3] = Default::default();
+    let kinds: Vec<Option<usize>> =
+        h.actuated.iter().map(|a| ["hip_pitch", "knee", "ankle_pitch"].iter().position(|k| a.name.starts_with(k))).collect();
     let mut commanded = false;
     let mut reason = "time";
     let mut heading_error = 0.0f64;
@@ -229,10 +236,13 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
         let (q, _) = h.state(&world)?;
         let com = h.dynamics.kinematics(&q, None)?.center_of_mass()?;
         lowest = lowest.min(com.z - world.ground_height(com.x, com.y).unwrap_or(0.0));
-        for (a, t) in h.actuated.iter().zip(&w.last_torques) {
+        for ((a, t), kind) in h.actuated.iter().zip(&w.last_torques).zip(&kinds) {
             let e = peaks.entry(a.name.clone()).or_insert(0.0);
             *e = e.max(t.abs());
             max_ratio = max_ratio.max(t.abs() / a.effort);
+            if let (Some(k), false) = (kind, w.standing()) {
+                tallies[*k].add(*t, t.abs().min(a.effort));
+            }
         }
         if !w.standing() {
             let e = w.measured_heading() - w.heading();
@@ -258,6 +268,10 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
         max_torque_ratio: max_ratio,
         peak_joint_torque_nm: peaks,
         effort_limit_nm: h.actuated.iter().map(|a| (a.name.clone(), a.effort)).collect(),
+        joint_torques: {
+            use crate::control::torques::{HUMAN_WALKING_PEAK_NM_PER_KG, JOINT_KINDS};
+            (0..3).map(|j| (JOINT_KINDS[j].to_string(), tallies[j].stats(h.mass(), HUMAN_WALKING_PEAK_NM_PER_KG[j]))).collect()
+        },
         standing_at_end: w.standing(),
         seconds,
         realtime_factor: seconds / clock.elapsed().as_secs_f64().max(1e-9),
