@@ -12,29 +12,43 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// An X server of our own, stopped when dropped.
+/// An X server of our own, stopped when dropped: asked to terminate, so that it removes its
+/// lock and socket (a killed one leaves them, and a later server on that display fails).
 struct Xvfb(Child);
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
+        let asked = Command::new("kill").arg(self.0.id().to_string()).status().is_ok_and(|s| s.success());
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while asked && Instant::now() < deadline && matches!(self.0.try_wait(), Ok(None)) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
         self.0.kill().ok();
         self.0.wait().ok();
     }
 }
 
+/// A display number with no server's lock or socket left on it, from `start` on.
+fn free_display(start: u32) -> Option<u32> {
+    (0..100)
+        .map(|i| 90 + (start + i) % 100)
+        .find(|d| !PathBuf::from(format!("/tmp/.X{d}-lock")).exists() && !PathBuf::from(format!("/tmp/.X11-unix/X{d}")).exists())
+}
+
 fn start_xvfb() -> Option<(Xvfb, String)> {
-    let display = 90 + std::process::id() % 100;
+    let display = free_display(std::process::id() % 100)?;
     let child = Command::new("Xvfb")
         .args([format!(":{display}").as_str(), "-screen", "0", "1280x720x24", "-extension", "Composite", "-nolisten", "tcp"])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .ok()?;
-    let server = Xvfb(child);
+    let mut server = Xvfb(child);
     let socket = PathBuf::from(format!("/tmp/.X11-unix/X{display}"));
     let start = Instant::now();
     while !socket.exists() {
         assert!(start.elapsed() < Duration::from_secs(20), "Xvfb :{display} did not start");
+        assert!(matches!(server.0.try_wait(), Ok(None)), "Xvfb :{display} exited before it served");
         std::thread::sleep(Duration::from_millis(50));
     }
     Some((server, format!(":{display}")))
