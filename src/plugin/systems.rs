@@ -461,15 +461,8 @@ pub(super) fn write_back(
                 }
             }
             CharacterEngine::Humanoid { humanoid, stepper, .. } => {
-                let w = &gait.world;
-                let forces = w.pad_forces();
-                tel.time = w.time();
-                tel.pads = humanoid
-                    .feet
-                    .iter()
-                    .flat_map(|f| &f.pads)
-                    .filter_map(|p| forces.get(p.world_pad).map(|f| pad_reading(&w.pads[p.world_pad].name, f, &Isometry3::identity())))
-                    .collect();
+                tel.time = gait.world.time();
+                tel.pads = humanoid_pads(&gait.world, humanoid);
                 tel.phase = match stepper.swinging().map(|f| humanoid.feet[f].side) {
                     Some(side) => format!("swing {side:?}").to_lowercase(),
                     None => "standing".into(),
@@ -494,15 +487,8 @@ pub(super) fn write_back(
                 }
             }
             CharacterEngine::Walking { humanoid, walker, .. } => {
-                let w = &gait.world;
-                let forces = w.pad_forces();
-                tel.time = w.time();
-                tel.pads = humanoid
-                    .feet
-                    .iter()
-                    .flat_map(|f| &f.pads)
-                    .filter_map(|p| forces.get(p.world_pad).map(|f| pad_reading(&w.pads[p.world_pad].name, f, &Isometry3::identity())))
-                    .collect();
+                tel.time = gait.world.time();
+                tel.pads = humanoid_pads(&gait.world, humanoid);
                 let phase = walker.phase();
                 tel.phase = match phase {
                     WalkPhase::Swing { foot, .. } => format!("swing {:?}", humanoid.feet[foot].side).to_lowercase(),
@@ -544,6 +530,17 @@ pub(super) fn write_back(
         }
         tel.ground_force = tel.pads.iter().map(|p| p.force).sum();
     }
+}
+
+/// The readings of a humanoid's foot pads after the world's last step.
+fn humanoid_pads(w: &dim3::World, humanoid: &Humanoid) -> Vec<PadReading> {
+    let forces = w.pad_forces();
+    humanoid
+        .feet
+        .iter()
+        .flat_map(|f| &f.pads)
+        .filter_map(|p| forces.get(p.world_pad).map(|f| pad_reading(&w.pads[p.world_pad].name, f, &Isometry3::identity())))
+        .collect()
 }
 
 /// Rendered transforms between the last two engine steps: the character follows its root
