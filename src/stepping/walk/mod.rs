@@ -34,6 +34,7 @@ use nalgebra::{DVector, Point3, UnitQuaternion, Vector2, Vector3};
 
 use super::legs::{Legs, SwingClock, centroid};
 use super::stance::{StanceCommand, StanceController, clamp_to_polygon, hull};
+use super::swing::StepParams;
 use super::telemetry::{self, FOOT_CONTACT_FORCE};
 use super::{Humanoid, Result, SteppingError};
 use crate::balance::capture_gait::LipStep;
@@ -125,6 +126,9 @@ pub struct Walker3d {
     pub last_torques: Vec<f64>,
     /// What the last control step estimated and asked.
     pub telemetry: WalkTelemetry,
+    /// `Legs::landing_fraction` of the swing parameters it was found for (a scan of the
+    /// path, found again only when `params.swing` changes).
+    landing: Option<(StepParams, f64)>,
 }
 
 /// What a control step estimated and asked (ground x, y).
@@ -180,6 +184,7 @@ impl Walker3d {
             footsteps: Vec::new(),
             last_torques: Vec::new(),
             telemetry: WalkTelemetry::default(),
+            landing: None,
         })
     }
 
@@ -253,6 +258,9 @@ impl Walker3d {
     /// One control step without the world step: reads the state, applies torques for the
     /// coming step. Several walkers in one world each call this, then the world steps once.
     pub fn control(&mut self, world: &mut World, h: &Humanoid) -> Result<StanceCommand> {
+        if self.landing.is_none_or(|(p, _)| p != self.params.swing) {
+            self.landing = Some((self.params.swing, self.legs.landing_fraction(&self.params.swing)));
+        }
         let (q, v) = h.state(world)?;
         let k = h.dynamics.kinematics(&q, Some(&v))?;
         let t = world.time();
@@ -379,6 +387,12 @@ impl Walker3d {
         world.ground_height(target[0], target[1]).unwrap_or(self.planted[1 - foot].height)
     }
 
+    /// The fraction of a swing's path at which its foot lands (`Legs::landing_fraction`,
+    /// found again at the start of a control step when `params.swing` has changed).
+    fn landing_fraction(&self) -> f64 {
+        self.landing.map_or_else(|| self.legs.landing_fraction(&self.params.swing), |(_, f)| f)
+    }
+
     /// The capture point at which a single stance on `stance` should begin: the steady
     /// gait's offset for the command, in the heading frame.
     fn planned_start(&self, stance: Vector2<f64>, foot: usize, timing: &LipStep) -> Vector2<f64> {
@@ -407,7 +421,7 @@ impl Walker3d {
                 }
             }
             WalkPhase::Swing { foot, t0, target, yaw, xi0, last, progress, rate, end } => {
-                let land = self.legs.landing_fraction(&self.params.swing);
+                let land = self.landing_fraction();
                 let s = progress / land;
                 let low = telemetry::lowest_pad(feet.h, feet.k, foot) - self.ground_at(world, target, foot);
                 let (target, end) = if s < 0.8 || low > self.params.swing.retarget_height {
@@ -465,7 +479,7 @@ impl Walker3d {
         let (target, end) = self.place(foot, xi0, t, t + timing.single, t, [xi0.x, xi0.y], last, timing);
         // The landing foot turns to the heading it will have at touchdown.
         let yaw = self.heading + self.command.turn_rate * (timing.single + timing.double);
-        let land = self.legs.landing_fraction(&self.params.swing);
+        let land = self.landing_fraction();
         self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y], last, progress: 0.0, rate: land / (end - t), end };
     }
 
