@@ -11,9 +11,9 @@ fn gaitlab() -> Command {
 fn walk_dim_3_walks_the_humanoid_and_reports_its_gait() {
     let dir = std::env::temp_dir().join(format!("gaitlab-walk3d-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let rrd = dir.join("walk3d.rrd");
+    let (rrd, csv) = (dir.join("walk3d.rrd"), dir.join("walk3d.csv"));
     let mut cmd = gaitlab();
-    cmd.args(["walk", "--dim", "3", "--speed", "0.8", "--steps", "8", "--stop", "--ground", "bumps:0.01", "--json"]);
+    cmd.args(["walk", "--dim", "3", "--speed", "0.8", "--steps", "8", "--stop", "--ground", "bumps:0.01", "--json", "--csv"]).arg(&csv);
     if cfg!(feature = "rerun") {
         cmd.arg("--rrd").arg(&rrd);
     }
@@ -34,14 +34,40 @@ fn walk_dim_3_walks_the_humanoid_and_reports_its_gait() {
         "max_com_height_drop_m",
         "realtime_factor",
         "peak_joint_torque_nm",
+        "contacts_per_stance",
+        "stance_grf",
         "footsteps",
     ] {
         assert!(!v[key].is_null(), "no {key}");
     }
+    check_csv(&std::fs::read_to_string(&csv).expect("the CSV"));
     if cfg!(feature = "rerun") {
         assert!(std::fs::metadata(&rrd).expect("the recording").len() > 1000);
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The CSV of a walk from standing to standing: a header naming each foot's force and
+/// every joint of the model, rows as long as it, and the feet's vertical forces averaging
+/// the body's weight (its vertical momentum is the same at both ends).
+fn check_csv(text: &str) {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    for col in ["time_s", "left_fz_n", "right_cop_x_m", "knee_l_rad", "knee_l_nm", "hip_yaw_r_nm", "heading_rad"] {
+        assert!(header.contains(&col), "no column {col} in {header:?}");
+    }
+    let (fl, fr) = (header.iter().position(|c| *c == "left_fz_n").unwrap(), header.iter().position(|c| *c == "right_fz_n").unwrap());
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.len() > 3000, "{} rows", rows.len());
+    let mut vertical = 0.0;
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), header.len(), "row {i}");
+        vertical += r[fl].parse::<f64>().unwrap() + r[fr].parse::<f64>().unwrap();
+    }
+    let urdf = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d.urdf")).expect("the model");
+    let mass: f64 = urdf.split("<mass value=\"").skip(1).map(|s| s.split('"').next().unwrap().parse::<f64>().unwrap()).sum();
+    let mean = vertical / rows.len() as f64;
+    assert!((mean / (mass * 9.81) - 1.0).abs() < 0.02, "mean vertical force {mean} N, weight {} N", mass * 9.81);
 }
 
 #[test]

@@ -130,7 +130,8 @@ pub struct WalkArgs {
     pub grf_csv: Option<PathBuf>,
     /// Write, at every step, time, each foot's vertical and horizontal force and centre of
     /// pressure, and each leg's hip, knee and ankle angles (rad) and torques (N m) to this
-    /// CSV file, with a header row.
+    /// CSV file, with a header row (`--dim 3`: each foot's force x, y, z and COP x, y, every
+    /// actuated joint's angle and torque, the COM and the heading).
     #[arg(long, value_name = "FILE", help_heading = "Outputs")]
     pub csv: Option<PathBuf>,
     #[command(flatten)]

@@ -4,6 +4,10 @@
 
 use gaitlab::stepping::walk::WalkCommand;
 use gaitlab::stepping::walk::run::{Walk3dOptions, WalkPush, run_with};
+use gaitlab::stepping::walk::sample::WalkSample3d;
+use std::io::Write;
+
+use anyhow::Context;
 
 use super::walk::WalkArgs;
 
@@ -65,15 +69,13 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         ("--start-speed", a.start_speed.is_some()),
         ("--contact", a.contact.is_some()),
         ("--seconds", a.seconds.is_some()),
-        ("--reference-grf", a.reference_grf.is_some()),
         ("--grf-csv", a.grf_csv.is_some()),
-        ("--csv", a.csv.is_some()),
         ("--config", a.scenario.config.is_some()),
         ("--set", !a.scenario.set.is_empty()),
     ];
     if let Some((flag, _)) = planar_only.iter().find(|(_, given)| *given) {
         anyhow::bail!(
-            "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --model"
+            "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --push, --ground, --model, --csv, --reference-grf"
         );
     }
     if let Some(dt) = a.dt
@@ -94,9 +96,13 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         stop: a.stop,
         pushes: pushes.clone(),
         ground: a.ground.unwrap_or(gaitlab::sim::terrain::Terrain::Flat),
+        reference_grf: a.reference_grf.clone(),
         ..Walk3dOptions::default()
     };
     opts.validate()?;
+    if let Some(path) = &opts.reference_grf {
+        gaitlab::experiments::reference_grf::read_sto(path)?;
+    }
     let echo = Echo {
         command: "walk",
         dim: 3,
@@ -109,6 +115,16 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         pushes,
         ground: opts.ground.to_string(),
     };
+    // The file is created now (an unwritable path fails before the run); its header, which
+    // names the model's joints, comes with the first row.
+    let table_file = super::staged::stage(a.csv.as_ref())?;
+    let mut table = table_file
+        .as_ref()
+        .map(|f| -> anyhow::Result<_> {
+            let file = std::fs::File::create(f.path()).with_context(|| format!("creating {}", f.target().display()))?;
+            Ok((f.target(), std::io::BufWriter::new(file)))
+        })
+        .transpose()?;
     let rec = a.output.recorder("gaitlab walk")?;
     // A progress bar over the walk's expected time (a human step at the speed).
     let expected = opts.steps as f64 * 60.0 / gaitlab::reduced::human_gait::human_cadence(command.speed.max(0.5)) + 1.0;
@@ -117,6 +133,13 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
     let mut k = 0usize;
     let summary = run_with(&opts, |world, h, w| {
         bar.inc(1);
+        if let Some((path, file)) = &mut table {
+            let header = if k == 0 { format!("{}\n", WalkSample3d::csv_header(h)) } else { String::new() };
+            let row = WalkSample3d::read(world, h, w).map(|s| header + &s.csv_row());
+            if let Err(e) = row.map_err(|e| e.to_string()).and_then(|r| writeln!(file, "{r}").map_err(|e| e.to_string())) {
+                error.get_or_insert(format!("writing {}: {e}", path.display()));
+            }
+        }
         #[cfg(feature = "rerun")]
         if let Some(rec) = &rec {
             use gaitlab::record::stepping::{log_skeleton, log_walk};
@@ -137,13 +160,22 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         k += 1;
     })?;
     bar.finish_and_clear();
+    if let Some((path, mut file)) = table {
+        file.flush().with_context(|| format!("writing {}", path.display()))?;
+    }
     if let Some(e) = error {
         anyhow::bail!(e);
+    }
+    if let Some(e) = &summary.grf_comparison_error {
+        eprintln!("gaitlab walk: no GRF comparison: {e}");
     }
     if let Some(r) = rec {
         r.finish()?;
     }
     super::output::check_finite(&summary)?;
+    if let Some(f) = table_file {
+        f.commit()?;
+    }
     let report = super::output::with_scenario(&echo, &summary)?;
     if a.output.json {
         super::output::emit(&format!("{}\n", serde_json::to_string_pretty(&report)?))

@@ -27,6 +27,7 @@
 
 mod options;
 pub mod run;
+pub mod sample;
 
 pub use options::{WalkCommand, WalkParams};
 

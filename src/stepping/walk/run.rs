@@ -7,7 +7,9 @@ use std::path::PathBuf;
 
 use nalgebra::Vector2;
 
+use super::sample::GaitLab;
 use super::{Footstep, WalkCommand, WalkParams, Walker3d};
+use crate::experiments::reference_grf::{GrfComparison, StanceShape, read_sto};
 use crate::sim::dim3::World;
 use crate::sim::terrain::Terrain;
 use crate::stepping::{Humanoid, Result, SteppingError, load_humanoid};
@@ -69,6 +71,8 @@ pub struct Walk3dOptions {
     pub pushes: Vec<WalkPush>,
     /// The ground walked on.
     pub ground: Terrain,
+    /// A measured human stance (OpenSim `.sto`) to set the walk's stances against.
+    pub reference_grf: Option<PathBuf>,
 }
 
 impl Default for Walk3dOptions {
@@ -82,6 +86,7 @@ impl Default for Walk3dOptions {
             params: WalkParams::default(),
             pushes: Vec::new(),
             ground: Terrain::Flat,
+            reference_grf: None,
         }
     }
 }
@@ -120,6 +125,15 @@ pub struct Walk3dSummary {
     pub seconds: f64,
     /// Simulated over wall-clock time.
     pub realtime_factor: f64,
+    /// Most separate ground contacts of one foot in one stance (1: no touch-and-go).
+    pub contacts_per_stance: usize,
+    /// The humps and valley of the mean vertical force of the stances over the last (up
+    /// to) 20 steps, in body weights.
+    pub stance_grf: Option<StanceShape>,
+    /// Those stances against the measured human stance (`reference_grf` of the options).
+    pub grf_comparison: Option<GrfComparison>,
+    /// Why there is no comparison though a reference was given (no complete stance).
+    pub grf_comparison_error: Option<String>,
     pub footsteps: Vec<Footstep>,
     pub pushes: Vec<PushOutcome>,
 }
@@ -172,6 +186,12 @@ pub fn run(opts: &Walk3dOptions) -> Result<Walk3dSummary> {
 /// [`run`], calling `observe(world, humanoid, walker)` after every step.
 pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid, &Walker3d)) -> Result<Walk3dSummary> {
     opts.validate()?;
+    let reference = opts
+        .reference_grf
+        .as_deref()
+        .map(read_sto)
+        .transpose()
+        .map_err(|e| SteppingError::Invalid(format!("reference ground forces: {e}")))?;
     let model = load_humanoid(opts.model.as_deref())?;
     let mut world = World::new(crate::sim::DEFAULT_DT)?;
     world.add_terrain(&opts.ground)?;
@@ -200,6 +220,7 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     let mut heading_error = 0.0f64;
     // Per push: world time it began, its world direction, footsteps by then.
     let mut outcomes: Vec<Option<(f64, f64, usize)>> = vec![None; opts.pushes.len()];
+    let mut lab = GaitLab::default();
     while world.time() < limit {
         if !commanded && world.time() >= opts.settle_s {
             w.command(opts.command)?;
@@ -244,6 +265,7 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
                 tallies[*k].add(*t, t.abs().min(a.effort));
             }
         }
+        lab.add(world.time(), [h.foot_load(&world, 0), h.foot_load(&world, 1)]);
         if !w.standing() {
             let e = w.measured_heading() - w.heading();
             heading_error = heading_error.max(e.sin().atan2(e.cos()).abs());
@@ -255,6 +277,14 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     }
     let (speed, length, cadence) = gait_numbers(&w.footsteps, 20);
     let seconds = world.time();
+    // The stances of the steps the gait numbers are over.
+    let steady_from = w.footsteps.len().checked_sub(21).map_or(opts.settle_s, |i| w.footsteps[i].time);
+    let weight = h.mass() * crate::sim::GRAVITY;
+    let (grf_comparison, grf_comparison_error) = match reference.map(|r| lab.compare(&r, steady_from, weight)) {
+        Some(Ok(c)) => (Some(c), None),
+        Some(Err(e)) => (None, Some(e.to_string())),
+        None => (None, None),
+    };
     Ok(Walk3dSummary {
         steps_completed: w.footsteps.len(),
         fell: w.fallen(),
@@ -290,6 +320,10 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
                 }
             })
             .collect(),
+        contacts_per_stance: lab.contacts_per_stance(),
+        stance_grf: lab.stance_shape(steady_from, weight),
+        grf_comparison,
+        grf_comparison_error,
         footsteps: w.footsteps.clone(),
     })
 }
