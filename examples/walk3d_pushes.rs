@@ -11,7 +11,8 @@ use gaitlab::stepping::walk::run::{Walk3dOptions, WalkPush, run};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let arg = |i: usize, d: f64| std::env::args().nth(i).and_then(|s| s.parse().ok()).unwrap_or(d);
     let (speed, dv) = (arg(1, 1.0), arg(2, 0.3));
-    let base = Walk3dOptions { command: WalkCommand { speed, ..WalkCommand::default() }, steps: 14, ..Walk3dOptions::default() };
+    let dt = std::env::var("DT").ok().and_then(|s| s.parse().ok()).unwrap_or(gaitlab::sim::DEFAULT_DT);
+    let base = Walk3dOptions { command: WalkCommand { speed, ..WalkCommand::default() }, steps: 14, dt, ..Walk3dOptions::default() };
     let plain = run(&base)?;
     if plain.fell {
         return Err(format!("the unpushed walk at {speed} m/s falls").into());

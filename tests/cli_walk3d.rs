@@ -73,7 +73,7 @@ fn check_csv(text: &str) {
 #[test]
 fn walk_dim_3_refuses_the_sagittal_walkers_flags_by_name() {
     for (args, flag) in
-        [(vec!["--gait", "fast"], "--gait"), (vec!["--slip-stiffness", "20000"], "--slip-stiffness"), (vec!["--dt", "0.002"], "--dt")]
+        [(vec!["--gait", "fast"], "--gait"), (vec!["--slip-stiffness", "20000"], "--slip-stiffness"), (vec!["--dt", "0.01"], "time step")]
     {
         let out = gaitlab().args(["walk", "--dim", "3"]).args(&args).output().expect("gaitlab runs");
         assert!(!out.status.success());

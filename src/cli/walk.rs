@@ -114,7 +114,8 @@ pub struct WalkArgs {
     /// the pad spheres (`hunt-crossley`), or Rapier's rigid contact (`rigid`).
     #[arg(long, value_name = "volumetric|hunt-crossley|rigid", value_parser = parse_name::<Contact>, help_heading = "Simulation")]
     pub contact: Option<Contact>,
-    /// Control and physics step (s), 1e-4 to 5e-3 [default: 0.001].
+    /// Control and physics step (s), 1e-4 to 5e-3 [default: 0.001] (`--dim 3`: 5e-4 to
+    /// 5e-3; the 3D walker holds at 1 ms, its pads throw the feet off at 2 ms).
     #[arg(long, help_heading = "Simulation")]
     pub dt: Option<f64>,
     /// Simulated time (s) [default: what the mode needs].

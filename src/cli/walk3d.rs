@@ -29,6 +29,7 @@ struct Echo {
     stop: bool,
     pushes: Vec<WalkPush>,
     ground: String,
+    dt: f64,
 }
 
 /// `NS@DEG@S` → a 0.1 s push.
@@ -78,11 +79,6 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
             "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --push, --ground, --model, --csv, --reference-grf"
         );
     }
-    if let Some(dt) = a.dt
-        && (dt - gaitlab::sim::DEFAULT_DT).abs() > 1e-12
-    {
-        anyhow::bail!("--dt {dt}: the 3D walker runs at {} s only", gaitlab::sim::DEFAULT_DT);
-    }
     let command = WalkCommand {
         speed: a.speed.unwrap_or(DEFAULT_SPEED),
         turn_rate: a.turn_rate.unwrap_or(0.0).to_radians(),
@@ -97,6 +93,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         pushes: pushes.clone(),
         ground: a.ground.unwrap_or(gaitlab::sim::terrain::Terrain::Flat),
         reference_grf: a.reference_grf.clone(),
+        dt: a.dt.unwrap_or(gaitlab::sim::DEFAULT_DT),
         ..Walk3dOptions::default()
     };
     opts.validate()?;
@@ -114,6 +111,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         stop: opts.stop,
         pushes,
         ground: opts.ground.to_string(),
+        dt: opts.dt,
     };
     // The file is created now (an unwritable path fails before the run); its header, which
     // names the model's joints, comes with the first row.
@@ -128,7 +126,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
     let rec = a.output.recorder("gaitlab walk")?;
     // A progress bar over the walk's expected time (a human step at the speed).
     let expected = opts.steps as f64 * 60.0 / gaitlab::reduced::human_gait::human_cadence(command.speed.max(0.5)) + 1.0;
-    let bar = super::output::progress(expected, gaitlab::sim::DEFAULT_DT, a.output.json);
+    let bar = super::output::progress(expected, opts.dt, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;
     let summary = run_with(&opts, |world, h, w| {

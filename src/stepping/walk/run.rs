@@ -73,6 +73,8 @@ pub struct Walk3dOptions {
     pub ground: Terrain,
     /// A measured human stance (OpenSim `.sto`) to set the walk's stances against.
     pub reference_grf: Option<PathBuf>,
+    /// The world's time step (s), 0.5–5 ms; the controller runs every step.
+    pub dt: f64,
 }
 
 impl Default for Walk3dOptions {
@@ -87,6 +89,7 @@ impl Default for Walk3dOptions {
             pushes: Vec::new(),
             ground: Terrain::Flat,
             reference_grf: None,
+            dt: crate::sim::DEFAULT_DT,
         }
     }
 }
@@ -147,6 +150,7 @@ impl Walk3dOptions {
         self.ground.validate()?;
         crate::range::count("walk steps", self.steps, 1, 100_000)?;
         crate::range::within("settle time (s)", self.settle_s, 0.0, 60.0)?;
+        crate::range::within("time step (s)", self.dt, 5e-4, 5e-3)?;
         Ok(())
     }
 }
@@ -193,7 +197,7 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
         .transpose()
         .map_err(|e| SteppingError::Invalid(format!("reference ground forces: {e}")))?;
     let model = load_humanoid(opts.model.as_deref())?;
-    let mut world = World::new(crate::sim::DEFAULT_DT)?;
+    let mut world = World::new(opts.dt)?;
     world.add_terrain(&opts.ground)?;
     let h = Humanoid::spawn(&mut world, &model, crate::stepping::standing_joints())?;
     let (q, _) = h.state(&world)?;
