@@ -63,6 +63,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         w.stance.trunk_kp = x;
         w.stance.trunk_kd = x / 5.0;
     }
+    if let Some(x) = env("ACC") {
+        w.acceleration = x;
+    }
     if let Some(x) = env("DT") {
         opts.dt = x;
     }

@@ -84,6 +84,11 @@ fn walk_dim_3_refuses_the_sagittal_walkers_flags_by_name() {
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("expected flat, slope:DEG or bumps:M"));
     let out = gaitlab().args(["walk", "--turn-rate", "10"]).output().expect("gaitlab runs");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dim 3"));
+    for (then, what) in [("x:1.0", "step count 'x'"), ("5:3", "walk speed"), ("5", "STEPS:SPEED"), ("5:1.0:y", "turning rate 'y'")] {
+        let out = gaitlab().args(["walk", "--dim", "3", &format!("--then={then}")]).output().expect("gaitlab runs");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && e.contains(then) && e.contains(what), "{e}");
+    }
     for (push, what) in [("24@x@5", "direction 'x'"), ("24@5", "NS@DEG@S"), ("-3@0@5", "push impulse")] {
         let out = gaitlab().args(["walk", "--dim", "3", &format!("--push={push}")]).output().expect("gaitlab runs");
         let e = String::from_utf8_lossy(&out.stderr);

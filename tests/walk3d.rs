@@ -103,3 +103,23 @@ fn at_1_2_m_s_it_walks_thirty_steps_and_the_knee_stays_within_the_issues_bound()
     let knee = s.joint_torques["knee"].p95_nm_per_kg;
     assert!(knee <= 1.5, "knee p95 {knee} N m/kg");
 }
+
+#[test]
+fn a_sudden_change_of_speed_changes_the_gait_and_it_walks_on() {
+    use gaitlab::stepping::walk::run::{CommandChange, gait_numbers};
+    // Issue 20: a command may change at any time and the gait changes smoothly. From 0.6
+    // to 1.0 m/s at once, then going back: the gait follows within a few steps.
+    let at = |after_steps: usize, speed: f64| CommandChange { after_steps, command: WalkCommand { speed, ..WalkCommand::default() } };
+    let opts = Walk3dOptions {
+        command: WalkCommand { speed: 0.6, ..WalkCommand::default() },
+        steps: 34,
+        changes: vec![at(8, 1.0), at(22, 0.6)],
+        ..Walk3dOptions::default()
+    };
+    let s = run(&opts).expect("the walk runs");
+    assert!(!s.fell && s.steps_completed == 34, "{} steps, {}", s.steps_completed, s.stop_reason);
+    for (steps, v) in [(&s.footsteps[..22], 1.0), (&s.footsteps[..], 0.6)] {
+        let speed = gait_numbers(steps, 8).0.expect("a speed");
+        assert!((speed / v - 1.0).abs() < 0.05, "{speed} m/s over the 8 steps before step {}, asked {v}", steps.len());
+    }
+}

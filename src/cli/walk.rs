@@ -34,6 +34,10 @@ pub struct WalkArgs {
     /// after the walk begins; repeatable.
     #[arg(long, value_name = "NS@DEG@S", help_heading = "Mode")]
     pub push: Vec<String>,
+    /// --dim 3: a new command once this many steps are taken, `STEPS:SPEED[:DEG_S[:M_S]]`
+    /// (speed, turning rate, sideways speed; e.g. `10:1.2`, `20:1.0:15`); repeatable.
+    #[arg(long, value_name = "STEPS:SPEED[:DEG_S[:M_S]]", help_heading = "Mode")]
+    pub then: Vec<String>,
     /// --dim 3: the ground, `flat`, `slope:DEG` (rising along +x beyond the first 0.6 m)
     /// or `bumps:M` (random heights within ±M on a 0.1 m grid) [default: flat].
     #[arg(long, value_name = "flat|slope:DEG|bumps:M", value_parser = |s: &str| s.parse::<gaitlab::sim::terrain::Terrain>(), help_heading = "Simulation")]
@@ -152,6 +156,7 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         ("--turn-rate", a.turn_rate.is_some()),
         ("--sideways", a.sideways.is_some()),
         ("--push", !a.push.is_empty()),
+        ("--then", !a.then.is_empty()),
         ("--ground", a.ground.is_some()),
     ]
     .iter()

@@ -3,7 +3,7 @@
 //! and are refused by name.
 
 use gaitlab::stepping::walk::WalkCommand;
-use gaitlab::stepping::walk::run::{Walk3dOptions, WalkPush, run_with};
+use gaitlab::stepping::walk::run::{CommandChange, Walk3dOptions, WalkPush, run_with};
 use gaitlab::stepping::walk::sample::WalkSample3d;
 use std::io::Write;
 
@@ -28,6 +28,7 @@ struct Echo {
     steps: usize,
     stop: bool,
     pushes: Vec<WalkPush>,
+    changes: Vec<CommandChange>,
     ground: String,
     dt: f64,
 }
@@ -50,6 +51,30 @@ fn parse_push(text: &str) -> anyhow::Result<WalkPush> {
     };
     push.validate().map_err(|e| anyhow::anyhow!("--push {text}: {e}"))?;
     Ok(push)
+}
+
+/// `STEPS:SPEED[:DEG_S[:M_S]]` → a command change.
+fn parse_change(text: &str) -> anyhow::Result<CommandChange> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if !(2..=4).contains(&parts.len()) {
+        anyhow::bail!("--then {text}: expected STEPS:SPEED[:DEG_S[:M_S]], e.g. 10:1.2 or 20:1.0:15");
+    }
+    let number = |i: usize, what: &str| -> anyhow::Result<f64> {
+        parts
+            .get(i)
+            .map_or(Ok(0.0), |s| s.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--then {text}: the {what} '{s}' is not a number")))
+    };
+    let after_steps = parts[0]
+        .trim()
+        .parse::<usize>()
+        .map_err(|_| anyhow::anyhow!("--then {text}: the step count '{}' is not a whole number", parts[0]))?;
+    let command = WalkCommand {
+        speed: number(1, "speed")?,
+        turn_rate: number(2, "turning rate")?.to_radians(),
+        sideways: number(3, "sideways speed")?,
+    };
+    command.validate().map_err(|e| anyhow::anyhow!("--then {text}: {e}"))?;
+    Ok(CommandChange { after_steps, command })
 }
 
 pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
@@ -76,7 +101,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
     ];
     if let Some((flag, _)) = planar_only.iter().find(|(_, given)| *given) {
         anyhow::bail!(
-            "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --push, --ground, --model, --csv, --reference-grf"
+            "{flag} is a flag of the sagittal walker (--dim 2); --dim 3 takes --speed, --turn-rate, --sideways, --steps, --stop, --push, --then, --ground, --model, --dt, --csv, --reference-grf"
         );
     }
     let command = WalkCommand {
@@ -85,12 +110,14 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         sideways: a.sideways.unwrap_or(0.0),
     };
     let pushes = a.push.iter().map(|p| parse_push(p)).collect::<anyhow::Result<Vec<_>>>()?;
+    let changes = a.then.iter().map(|c| parse_change(c)).collect::<anyhow::Result<Vec<_>>>()?;
     let opts = Walk3dOptions {
         model: a.model.clone(),
         command,
         steps: a.steps.unwrap_or(DEFAULT_STEPS),
         stop: a.stop,
         pushes: pushes.clone(),
+        changes: changes.clone(),
         ground: a.ground.unwrap_or(gaitlab::sim::terrain::Terrain::Flat),
         reference_grf: a.reference_grf.clone(),
         dt: a.dt.unwrap_or(gaitlab::sim::DEFAULT_DT),
@@ -110,6 +137,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         steps: opts.steps,
         stop: opts.stop,
         pushes,
+        changes,
         ground: opts.ground.to_string(),
         dt: opts.dt,
     };

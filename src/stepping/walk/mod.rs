@@ -110,6 +110,10 @@ pub struct Walker3d {
     stance: StanceController,
     legs: Legs,
     command: WalkCommand,
+    /// The command the gait follows: `command`'s speeds reached at
+    /// [`WalkParams::acceleration`], so that a sudden command changes the gait over a few
+    /// steps.
+    walking: WalkCommand,
     stopping: bool,
     phase: WalkPhase,
     heading: f64,
@@ -176,6 +180,7 @@ impl Walker3d {
             stance,
             legs,
             command: WalkCommand::default(),
+            walking: WalkCommand::default(),
             stopping: false,
             phase: WalkPhase::Stand,
             heading,
@@ -210,9 +215,34 @@ impl Walker3d {
         self.stopping = true;
     }
 
-    /// The command being walked.
+    /// The command asked.
     pub fn commanded(&self) -> WalkCommand {
         self.command
+    }
+
+    /// The command the gait follows now, on its way to the one asked.
+    pub fn walking_command(&self) -> WalkCommand {
+        self.walking
+    }
+
+    /// Moves the gait's command toward the one asked by one step's allowed change; standing
+    /// without a command to walk, it is zero.
+    fn ramp_command(&mut self, dt: f64) {
+        if self.phase == WalkPhase::Fallen || (self.phase == WalkPhase::Stand && !self.command.moving()) {
+            self.walking = WalkCommand::default();
+            return;
+        }
+        let toward = |from: f64, to: f64| from + (to - from).clamp(-self.params.acceleration * dt, self.params.acceleration * dt);
+        // The start from standing has its own weight shift to the first step's gait.
+        if self.phase == WalkPhase::Stand {
+            self.walking = self.command;
+            return;
+        }
+        self.walking = WalkCommand {
+            speed: toward(self.walking.speed, self.command.speed),
+            turn_rate: self.command.turn_rate,
+            sideways: toward(self.walking.sideways, self.command.sideways),
+        };
     }
 
     /// The torso's yaw in the last control step (rad): the heading walked.
@@ -239,7 +269,7 @@ impl Walker3d {
 
     /// The step timing at the commanded speed on a pendulum of height `height`.
     pub fn timing(&self, height: f64) -> LipStep {
-        let v = self.command.speed.max(self.params.slowest_timing);
+        let v = self.walking.speed.max(self.params.slowest_timing);
         let step = 60.0 / human_cadence(v);
         LipStep {
             omega: (GRAVITY / height.max(0.1)).sqrt(),
@@ -251,9 +281,9 @@ impl Walker3d {
     /// The coming step of a stance on `stance`, in the heading frame (x forward, y left).
     fn step_of(&self, stance: usize, t: &LipStep) -> Vector2<f64> {
         let period = t.single + t.double;
-        let v = self.command.speed.max(0.0);
+        let v = self.walking.speed.max(0.0);
         let length = if v > 0.0 { (v * period).min(human_step_length(WalkCommand::SPEED.1)) } else { 0.0 };
-        Vector2::new(length, -side(stance) * self.params.width + self.command.sideways * period)
+        Vector2::new(length, -side(stance) * self.params.width + self.walking.sideways * period)
     }
 
     /// One control step without the world step: reads the state, applies torques for the
@@ -279,13 +309,14 @@ impl Walker3d {
         if c.z - ground < self.params.fall_height * self.standing_height || (self.phase != WalkPhase::Stand && tilt > 1.0) {
             self.phase = WalkPhase::Fallen;
         }
+        self.ramp_command(world.dt());
         let timing = self.timing(c.z - ground);
         let xi = xy(&c) + Vector2::new(cv.x, cv.y) / timing.omega;
         if !matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) {
-            self.heading += self.command.turn_rate * world.dt();
+            self.heading += self.walking.turn_rate * world.dt();
         }
         self.stance.torso_target = UnitQuaternion::from_euler_angles(0.0, 0.0, self.heading);
-        self.stance.yaw_rate_target = if matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) { 0.0 } else { self.command.turn_rate };
+        self.stance.yaw_rate_target = if matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) { 0.0 } else { self.walking.turn_rate };
         let feet = Feet { h, k: &k, world, margin: self.params.cop_margin };
         self.transition(world, &feet, t, xi, &timing)?;
 
@@ -479,7 +510,7 @@ impl Walker3d {
         let last = self.stopping;
         let (target, end) = self.place(foot, xi0, t, t + timing.single, t, [xi0.x, xi0.y], last, timing);
         // The landing foot turns to the heading it will have at touchdown.
-        let yaw = self.heading + self.command.turn_rate * (timing.single + timing.double);
+        let yaw = self.heading + self.walking.turn_rate * (timing.single + timing.double);
         let land = self.landing_fraction();
         self.phase = WalkPhase::Swing { foot, t0: t, target, yaw, xi0: [xi0.x, xi0.y], last, progress: 0.0, rate: land / (end - t), end };
     }

@@ -70,6 +70,10 @@ pub struct WalkParams {
     /// A step that would land beyond this fraction of the swing's `max_reach` is taken
     /// sooner (step timing: a forward push or a speed-up).
     pub early_step: f64,
+    /// The gait's speed (forward and sideways) follows the command at most this fast
+    /// (m/s²); the turning rate follows at once (a ramp of 0.2 or 0.5 rad/s² turned no
+    /// better: docs/experiments/2026-12-25-walk3d-commands.md).
+    pub acceleration: f64,
 }
 
 impl Default for WalkParams {
@@ -96,6 +100,9 @@ impl Default for WalkParams {
             cop_gain_forward: 0.5,
             cop_margin: 0.6,
             early_step: 1.1,
+            // Eleven sudden changes between 0.5 and 1.2 m/s: 2 walk on when the gait takes
+            // the new speed at once, 8 at 0.5 m/s², 10 at 0.8 (docs/experiments).
+            acceleration: 0.8,
         }
     }
 }

@@ -51,6 +51,14 @@ pub struct PushOutcome {
     pub recovered: bool,
 }
 
+/// A new command once the walk has taken `after_steps` steps (the command may change at any
+/// time; a zero one stops the walk).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct CommandChange {
+    pub after_steps: usize,
+    pub command: WalkCommand,
+}
+
 /// Steps after a push that count it recovered.
 pub const RECOVERY_STEPS: usize = 3;
 
@@ -69,6 +77,8 @@ pub struct Walk3dOptions {
     pub params: WalkParams,
     /// Pushes while walking.
     pub pushes: Vec<WalkPush>,
+    /// Commands that replace `command` as the walk goes on.
+    pub changes: Vec<CommandChange>,
     /// The ground walked on.
     pub ground: Terrain,
     /// A measured human stance (OpenSim `.sto`) to set the walk's stances against.
@@ -87,6 +97,7 @@ impl Default for Walk3dOptions {
             settle_s: 0.3,
             params: WalkParams::default(),
             pushes: Vec::new(),
+            changes: Vec::new(),
             ground: Terrain::Flat,
             reference_grf: None,
             dt: crate::sim::DEFAULT_DT,
@@ -147,6 +158,10 @@ impl Walk3dOptions {
         for p in &self.pushes {
             p.validate()?;
         }
+        for c in &self.changes {
+            c.command.validate()?;
+            crate::range::count("steps before a command change", c.after_steps, 0, self.steps)?;
+        }
         self.ground.validate()?;
         crate::range::count("walk steps", self.steps, 1, 100_000)?;
         crate::range::within("settle time (s)", self.settle_s, 0.0, 60.0)?;
@@ -206,12 +221,11 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     let standing = h.dynamics.kinematics(&q, None)?.center_of_mass()?.z;
     let heading0 = w.heading();
     let clock = std::time::Instant::now();
-    let step_time = {
-        let mut probe = w.clone();
-        probe.command(opts.command)?;
-        let t = probe.timing(standing);
-        t.single + t.double
-    };
+    // The longest step of the commands walked (a slow one takes longer).
+    let step_time = std::iter::once(opts.command)
+        .chain(opts.changes.iter().map(|c| c.command))
+        .map(|c| 60.0 / crate::reduced::human_gait::human_cadence(c.speed.max(w.params.slowest_timing)))
+        .fold(0.0, f64::max);
     let limit = opts.settle_s + w.params.shift_time + step_time * (opts.steps as f64 * 1.5 + 4.0) + 3.0;
     let mut lowest = standing;
     let mut peaks: BTreeMap<String, f64> = BTreeMap::new();
@@ -225,10 +239,17 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
     // Per push: world time it began, its world direction, footsteps by then.
     let mut outcomes: Vec<Option<(f64, f64, usize)>> = vec![None; opts.pushes.len()];
     let mut lab = GaitLab::default();
+    let mut changed = vec![false; opts.changes.len()];
     while world.time() < limit {
         if !commanded && world.time() >= opts.settle_s {
             w.command(opts.command)?;
             commanded = true;
+        }
+        for (c, done) in opts.changes.iter().zip(&mut changed) {
+            if commanded && !*done && w.footsteps.len() >= c.after_steps {
+                w.command(c.command)?;
+                *done = true;
+            }
         }
         if w.footsteps.len() >= opts.steps {
             if !opts.stop {
