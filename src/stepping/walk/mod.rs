@@ -17,7 +17,8 @@
 //!   controller throughout (`StanceController::command_at`: the COP given), on the ground
 //!   under the stance foot; the swing lands on the ground seen under its target.
 //! * Heading turns at the commanded rate; each step frame is the heading's, the torso's yaw
-//!   target follows it and each landing foot is turned to it.
+//!   target follows it and each landing foot is turned to it. A new command's speeds are
+//!   reached at [`WalkParams::acceleration`] (a sudden one would be taken in one step).
 //! * Start: a double stance of [`WalkParams::shift_time`] whose COP moves the capture point
 //!   to the first step's offset over the first stance foot, then the steps. Stop
 //!   ([`Walker3d::stop`]): the next foot goes where the capture point then lies midway
@@ -25,21 +26,22 @@
 //! * A fall (COM below [`WalkParams::fall_height`] of its standing height, or the torso
 //!   tilted by more than 1 rad) ends the walk: [`Walker3d::fallen`].
 
+mod feet;
 mod options;
 pub mod run;
 pub mod sample;
 
+use feet::{Feet, Planted};
 pub use options::{WalkCommand, WalkParams};
 
 use nalgebra::{DVector, Point3, UnitQuaternion, Vector2, Vector3};
 
-use super::legs::{Legs, SwingClock, centroid};
-use super::stance::{StanceCommand, StanceController, clamp_to_polygon, hull};
+use super::legs::{Legs, SwingClock};
+use super::stance::{StanceCommand, StanceController, clamp_to_polygon};
 use super::swing::StepParams;
 use super::telemetry::{self, FOOT_CONTACT_FORCE};
 use super::{Humanoid, Result, SteppingError};
 use crate::balance::capture_gait::LipStep;
-use crate::dynamics::Kinematics;
 use crate::reduced::human_gait::{human_cadence, human_step_length};
 use crate::sim::GRAVITY;
 use crate::sim::dim3::World;
@@ -599,39 +601,3 @@ impl Walker3d {
 /// The shortest single stance left when a step is taken sooner (s): the swing leg's time
 /// to reach the ground.
 pub const MIN_SWING_LEFT: f64 = 0.12;
-
-/// A foot's pads where it was planted: centroid and COP polygon (ground x, y).
-#[derive(Clone, Debug, Default)]
-struct Planted {
-    centroid: Vector2<f64>,
-    polygon: Vec<[f64; 2]>,
-    /// The ground's height under the centroid (m).
-    height: f64,
-}
-
-/// The feet in one kinematic state: pad centroids and COP polygons.
-struct Feet<'a> {
-    h: &'a Humanoid,
-    k: &'a Kinematics<'a>,
-    world: &'a World,
-    /// Each foot's pad polygon is shrunk to this fraction for the COP.
-    margin: f64,
-}
-
-impl Feet<'_> {
-    fn centroid(&self, foot: usize) -> Vector2<f64> {
-        xy(&centroid(&self.h.pad_centers(self.k, foot)))
-    }
-
-    fn planted(&self, foot: usize) -> Planted {
-        let centroid = self.centroid(foot);
-        let height = self.world.ground_height(centroid.x, centroid.y).unwrap_or(0.0);
-        Planted { centroid, polygon: self.h.foot_polygon(self.k, foot, self.margin), height }
-    }
-
-    /// The hull of the COP polygons of `feet`.
-    fn support(&self, feet: &[usize]) -> Vec<[f64; 2]> {
-        let pts: Vec<[f64; 2]> = feet.iter().flat_map(|&f| self.h.foot_polygon(self.k, f, self.margin)).collect();
-        hull(&pts)
-    }
-}
