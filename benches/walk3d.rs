@@ -10,6 +10,11 @@
 //! after 3 s, untimed). The summary, timed interleaved (control and world step of the same
 //! steps), prints the controller's cost over Rapier's own step (issue 20's target: at most
 //! a third) and the 16 walkers' real-time factor on this core (target ≥ 1).
+//!
+//! With `GAITLAB_WALK3D_SERVE=1` the binary instead reads `walk<N> <steps>` lines (N = 1 or
+//! 16 walkers) from stdin and answers each with the seconds those steps took (control and
+//! world step), so that `scripts/bench_humanoid_vs_mujoco.py --walk` can alternate it with
+//! MuJoCo in one run.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -59,7 +64,40 @@ impl Walkers {
     }
 }
 
+/// Serve mode: `walk<N> <steps>` → seconds, one walking world per N kept between requests.
+fn serve() {
+    use std::io::{BufRead, Write};
+    let mut worlds: Vec<(usize, Walkers)> = Vec::new();
+    let mut out = std::io::stdout();
+    for line in std::io::stdin().lock().lines() {
+        let line = line.unwrap();
+        let mut it = line.split_whitespace();
+        let parsed =
+            (it.next().and_then(|w| w.strip_prefix("walk")?.parse::<usize>().ok()), it.next().and_then(|s| s.parse::<usize>().ok()));
+        let (Some(n), Some(steps)) = parsed else {
+            writeln!(out, "error: expected 'walk<N> <steps>', got '{line}'").unwrap();
+            out.flush().unwrap();
+            continue;
+        };
+        if !worlds.iter().any(|(k, _)| *k == n) {
+            worlds.push((n, Walkers::new(n)));
+        }
+        let s = &mut worlds.iter_mut().find(|(k, _)| *k == n).unwrap().1;
+        let start = Instant::now();
+        for _ in 0..steps {
+            s.control();
+            s.world.step().unwrap();
+        }
+        writeln!(out, "{:.9}", start.elapsed().as_secs_f64()).unwrap();
+        out.flush().unwrap();
+    }
+}
+
 fn main() {
+    if std::env::var_os("GAITLAB_WALK3D_SERVE").is_some() {
+        serve();
+        return;
+    }
     let mut c = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(4)).configure_from_args();
     let mut g = c.benchmark_group("walk3d");
     for n in [1, 16] {

@@ -12,8 +12,12 @@ humanoid.xml (23 dof) at the same 1 ms step.
    benchmarks), MuJoCo again, and the criterion figures against the mean of the two.
 
     pip install mujoco gymnasium
-    python3 scripts/bench_humanoid_vs_mujoco.py [--rounds 8] [--no-criterion]
+    python3 scripts/bench_humanoid_vs_mujoco.py [--rounds 8] [--no-criterion] [--walk]
         [--steps 10000] [--filter REGEX] [--warm-up-time 1] [--measurement-time 3]
+
+`--walk` adds humanoid3d walking at 1.0 m/s (benches/walk3d.rs in its serve mode,
+`GAITLAB_WALK3D_SERVE=1`: capture-point placement, stance and swing control, pads, Rapier),
+one walker and 16 in one world, to the interleaved rounds.
 
 MuJoCo is timed with humanoid.xml as shipped (RK4, PGS, 50 iterations) with only the
 timestep set to 1 ms, and also with the Euler integrator (gaitlab's Rapier step is one
@@ -44,15 +48,15 @@ def load() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
-def build() -> str:
-    """Builds the bench with cargo (bench profile = release) and returns its executable."""
-    cmd = ["cargo", "bench", "--bench", "stepping", "--no-run", "--message-format=json-render-diagnostics"]
+def build(bench: str = "stepping") -> str:
+    """Builds a bench with cargo (bench profile = release) and returns its executable."""
+    cmd = ["cargo", "bench", "--bench", bench, "--no-run", "--message-format=json-render-diagnostics"]
     out = subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.PIPE, text=True).stdout
     for line in out.splitlines():
         msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "stepping" and msg.get("executable"):
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == bench and msg.get("executable"):
             return msg["executable"]
-    sys.exit("cargo built no 'stepping' bench executable")
+    sys.exit(f"cargo built no '{bench}' bench executable")
 
 
 class MuJoCo:
@@ -78,8 +82,8 @@ class MuJoCo:
 class Gaitlab:
     """The bench binary in serve mode."""
 
-    def __init__(self, exe: str):
-        env = dict(os.environ, GAITLAB_STEPPING_SERVE="1")
+    def __init__(self, exe: str, serve: str = "GAITLAB_STEPPING_SERVE"):
+        env = dict(os.environ, **{serve: "1"})
         self.log = tempfile.TemporaryFile(mode="w+")
         self.p = subprocess.Popen([exe], cwd=ROOT, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True)
 
@@ -97,13 +101,17 @@ class Gaitlab:
         self.p.wait()
 
 
-def interleaved(exe: str, xml: str, rounds: int) -> None:
+def interleaved(exe: str, xml: str, rounds: int, walk_exe=None) -> None:
     # (name, humanoids per step, steps per chunk): chunks of roughly 0.2 s.
     ours = [("crowd1", "standing", 1, 600), ("swing", "during a swing", 1, 600), ("crowd16", "16 in one world", 16, 40)]
     theirs = {name: (MuJoCo(xml, integ), steps) for (name, integ), steps in zip(INTEGRATORS.items(), (1000, 3000))}
     g = Gaitlab(exe)
-    for what, _, _, _ in ours:  # set up (settle, first push) untimed
-        g.chunk(what, 1)
+    walk = Gaitlab(walk_exe, "GAITLAB_WALK3D_SERVE") if walk_exe else None
+    if walk:
+        ours += [("walk1", "walking at 1.0 m/s", 1, 1500), ("walk16", "16 walking in one world", 16, 100)]
+    server = {o[0]: (walk if o[0].startswith("walk") else g) for o in ours}
+    for what, _, _, _ in ours:  # set up (settle, first push, 3 s of walking) untimed
+        server[what].chunk(what, 1)
     rates = {k: [] for k in list(theirs) + [o[0] for o in ours]}
     for r in range(rounds):
         jobs = [("mj", k) for k in theirs] + [("gl", o) for o in ours]
@@ -114,8 +122,10 @@ def interleaved(exe: str, xml: str, rounds: int) -> None:
                 rates[job].append(steps / sim.chunk(steps))
             else:
                 what, _, n, steps = job
-                rates[what].append(n * steps / g.chunk(what, steps))
+                rates[what].append(n * steps / server[what].chunk(what, steps))
     g.close()
+    if walk:
+        walk.close()
     med = statistics.median
     print(f"\ninterleaved, {rounds} rounds (load average now {load()}); steps/s per humanoid, median over rounds")
     for k in theirs:
@@ -166,6 +176,7 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--rounds", type=int, default=8, help="interleaved rounds")
     p.add_argument("--no-criterion", action="store_true", help="skip the criterion run")
+    p.add_argument("--walk", action="store_true", help="add humanoid3d walking (benches/walk3d.rs) to the interleaved rounds")
     p.add_argument("--steps", type=int, default=10000, help="MuJoCo steps per timed repeat around the criterion run")
     p.add_argument("--filter", default="", help="criterion filter (regex) for the stepping bench")
     p.add_argument("--warm-up-time", type=float, default=1.0)
@@ -174,7 +185,8 @@ def main() -> None:
     xml = os.path.join(os.path.dirname(gymnasium.__file__), "envs", "mujoco", "assets", "humanoid.xml")
     print(f"load average {load()}; building the bench (untimed)", flush=True)
     exe = build()
-    interleaved(exe, xml, a.rounds)
+    walk_exe = build("walk3d") if a.walk else None
+    interleaved(exe, xml, a.rounds, walk_exe)
     if not a.no_criterion:
         criterion_run(a, xml)
 

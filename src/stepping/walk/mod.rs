@@ -234,12 +234,12 @@ impl Walker3d {
             self.walking = WalkCommand::default();
             return;
         }
-        let toward = |from: f64, to: f64| from + (to - from).clamp(-self.params.acceleration * dt, self.params.acceleration * dt);
         // The start from standing has its own weight shift to the first step's gait.
         if self.phase == WalkPhase::Stand {
             self.walking = self.command;
             return;
         }
+        let toward = |from: f64, to: f64| from + (to - from).clamp(-self.params.acceleration * dt, self.params.acceleration * dt);
         self.walking = WalkCommand {
             speed: toward(self.walking.speed, self.command.speed),
             turn_rate: self.command.turn_rate,
@@ -269,7 +269,8 @@ impl Walker3d {
         self.phase == WalkPhase::Stand
     }
 
-    /// The step timing at the commanded speed on a pendulum of height `height`.
+    /// The step timing at the gait's speed ([`Walker3d::walking_command`]) on a pendulum of
+    /// height `height`.
     pub fn timing(&self, height: f64) -> LipStep {
         let v = self.walking.speed.max(self.params.slowest_timing);
         let step = 60.0 / human_cadence(v);
