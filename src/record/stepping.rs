@@ -130,6 +130,8 @@ pub fn log_walk(rec: &Recorder, world: &World, w: &crate::stepping::walk::Walker
     let (sn, cs) = w.heading().sin_cos();
     rec.scalar("walk/speed_mps", t.com_velocity[0] * cs + t.com_velocity[1] * sn)?;
     rec.scalar("walk/commanded_speed_mps", w.commanded().speed)?;
+    // The speed the gait follows on its way to the command (`WalkParams::acceleration`).
+    rec.scalar("walk/gait_speed_mps", w.walking_command().speed)?;
     rec.scalar("walk/heading_deg", w.measured_heading().to_degrees())?;
     rec.scalar("walk/commanded_heading_deg", w.heading().to_degrees())?;
     Ok(())
