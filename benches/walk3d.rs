@@ -67,7 +67,7 @@ impl Walkers {
 /// Serve mode: `walk<N> <steps>` → seconds, one walking world per N kept between requests.
 fn serve() {
     use std::io::{BufRead, Write};
-    let mut worlds: Vec<(usize, Walkers)> = Vec::new();
+    let mut worlds: std::collections::BTreeMap<usize, Walkers> = Default::default();
     let mut out = std::io::stdout();
     for line in std::io::stdin().lock().lines() {
         let line = line.unwrap();
@@ -79,10 +79,7 @@ fn serve() {
             out.flush().unwrap();
             continue;
         };
-        if !worlds.iter().any(|(k, _)| *k == n) {
-            worlds.push((n, Walkers::new(n)));
-        }
-        let s = &mut worlds.iter_mut().find(|(k, _)| *k == n).unwrap().1;
+        let s = worlds.entry(n).or_insert_with(|| Walkers::new(n));
         let start = Instant::now();
         for _ in 0..steps {
             s.control();

@@ -124,9 +124,6 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         ..Walk3dOptions::default()
     };
     opts.validate()?;
-    if let Some(path) = &opts.reference_grf {
-        gaitlab::experiments::reference_grf::read_sto(path)?;
-    }
     let echo = Echo {
         command: "walk",
         dim: 3,

@@ -114,6 +114,11 @@ impl GaitLab {
         }
     }
 
+    /// The index of the first sample at or after `from` (s).
+    fn first_at(&self, from: f64) -> usize {
+        self.time.partition_point(|&t| t < from)
+    }
+
     /// Most separate contacts of one foot in one stance (1: every landing clean).
     pub fn contacts_per_stance(&self) -> usize {
         self.contacts.max_per_stance()
@@ -122,7 +127,7 @@ impl GaitLab {
     /// The humps and valley of the mean vertical force of the complete stances that begin
     /// after `from` (s), in body weights of `weight_n`; `None` without a complete stance.
     pub fn stance_shape(&self, from: f64, weight_n: f64) -> Option<StanceShape> {
-        let k = self.time.partition_point(|&t| t < from);
+        let k = self.first_at(from);
         let profiles: Vec<_> =
             self.loads.iter().flat_map(|l| reference_grf::stances(&self.time[k..], &l[k..], weight_n, MIN_STANCE_S)).collect();
         reference_grf::mean_profile(&profiles).map(|p| reference_grf::shape(&p))
@@ -130,7 +135,7 @@ impl GaitLab {
 
     /// The walk's stances after `from` against the measured human stance in `reference`.
     pub fn compare(&self, reference: &MeasuredGrf, from: f64, weight_n: f64) -> Result<reference_grf::GrfComparison> {
-        let k = self.time.partition_point(|&t| t < from);
+        let k = self.first_at(from);
         reference_grf::compare(reference, &self.time[k..], [&self.loads[0][k..], &self.loads[1][k..]], weight_n, 0.0)
             .map_err(|e| SteppingError::Invalid(format!("comparing the walk's ground forces: {e}")))
     }
