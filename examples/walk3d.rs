@@ -1,5 +1,9 @@
 //! A 3D walk from the command line of this example, printed step by step:
 //! `cargo run --release --example walk3d -- SPEED [STEPS [TURN_DEG_S [SIDEWAYS [STOP]]]]`.
+//! Gains and options from the environment (see below); `TURN_AT=N` walks straight and
+//! turns from the N-th step for `TURN_LEN` steps; `MODEL=FILE` another URDF; `TRACE=1`
+//! prints the state every `EVERY` control steps (20), with each pad's load and the legs'
+//! and trunk's angular momentum about the vertical.
 
 use gaitlab::stepping::walk::WalkCommand;
 use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
@@ -63,8 +67,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         w.stance.trunk_kp = x;
         w.stance.trunk_kd = x / 5.0;
     }
+    if let Some(x) = env("COMKPZ") {
+        w.stance.com_kp.z = x;
+    }
+    if let Some(x) = env("COMKDZ") {
+        w.stance.com_kd.z = x;
+    }
+    if let Some(x) = env("JD") {
+        w.stance.joint_damping = x;
+    }
+    if let Ok(m) = std::env::var("MODEL") {
+        opts.model = Some(m.into());
+    }
     if let Some(x) = env("ACC") {
         w.acceleration = x;
+    }
+    // TURN_AT=N: walk straight, turn at the command's rate from step N for TURN_LEN steps (10).
+    if let Some(at) = env("TURN_AT") {
+        let straight = WalkCommand { turn_rate: 0.0, ..opts.command };
+        let turning = opts.command;
+        opts.command = straight;
+        opts.changes = vec![
+            gaitlab::stepping::walk::run::CommandChange { after_steps: at as usize, command: turning },
+            gaitlab::stepping::walk::run::CommandChange {
+                after_steps: at as usize + env("TURN_LEN").unwrap_or(10.0) as usize,
+                command: straight,
+            },
+        ];
     }
     if let Some(x) = env("DT") {
         opts.dt = x;
@@ -76,7 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut n = 0usize;
     let s = run_with(&opts, |world, h, w| {
         n += 1;
-        if trace && n.is_multiple_of(20) {
+        if trace && n.is_multiple_of(std::env::var("EVERY").ok().and_then(|s| s.parse().ok()).unwrap_or(20)) {
             let (q, _) = h.state(world).unwrap();
             let k = h.dynamics.kinematics(&q, None).unwrap();
             let c = |i: usize| {
@@ -99,6 +128,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (mz, cap, fh)
             };
             let (ml, mr) = (moment(0), moment(1));
+            let loads = |i: usize| -> Vec<String> {
+                h.feet[i].pads.iter().filter_map(|p| forces.get(p.world_pad)).map(|f| format!("{:4.0}", f.normal_force.z)).collect()
+            };
+            println!("   pads L {} R {}", loads(0).join(" "), loads(1).join(" "));
+            let lz = yaw_momentum(world, h);
+            println!("   Lz legL {:6.2} legR {:6.2} trunk {:6.2}", lz[0], lz[1], lz[2]);
             println!(
                 "   yaw moment L {:6.1} (cap {:5.1}, friction {:5.0} N) R {:6.1} (cap {:5.1}, friction {:5.0} N)",
                 ml.0, ml.1, ml.2, mr.0, mr.1, mr.2
@@ -167,4 +202,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     v.as_object_mut().map(|o| o.remove("footsteps"));
     println!("{}", serde_json::to_string_pretty(&v)?);
     Ok(())
+}
+
+/// Angular momentum about the vertical through the whole-body COM (kg m²/s) of the left
+/// leg, the right leg and the rest of the body (pelvis, trunk, head and arms).
+fn yaw_momentum(world: &gaitlab::sim::dim3::World, h: &gaitlab::stepping::Humanoid) -> [f64; 3] {
+    let (q, v) = h.state(world).unwrap();
+    let k = h.dynamics.kinematics(&q, Some(&v)).unwrap();
+    let c = k.center_of_mass().unwrap();
+    let mut lz = [0.0; 3];
+    for (s, body) in k.segment_states().iter().zip(&h.model.bodies) {
+        let l = (s.inertia * s.angular_velocity + (s.com - c).cross(&(s.velocity * s.mass))).z;
+        let leg = ["thigh", "shank", "talus", "hindfoot", "forefoot", "hip_"].iter().any(|k| body.name.contains(k));
+        lz[if !leg {
+            2
+        } else if body.name.ends_with("_l") {
+            0
+        } else {
+            1
+        }] += l;
+    }
+    lz
 }
