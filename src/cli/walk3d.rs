@@ -167,7 +167,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         if let Some(rec) = &rec {
             use gaitlab::record::stepping::{log_skeleton, log_walk};
             let go = || -> Result<(), gaitlab::record::RecordError> {
-                log_walk(rec, world, w)?;
+                log_walk(rec, world, h, w)?;
                 if k.is_multiple_of(super::walk::SNAPSHOT_EVERY) {
                     rec.log_snapshot(&world.snapshot())?;
                     log_skeleton(rec, world, h)?;

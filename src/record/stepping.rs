@@ -9,6 +9,8 @@
 //!   points on the ground (the FPE is cleared while no single step stops the body);
 //! - `world/balance/support`: the support polygon as a closed line strip;
 //! - `world/steps/targets`, `world/steps/placed`: every chosen step target and placed foot;
+//!   a walk ([`log_walk`]) adds `world/steps/next`, the swing's target as it is re-placed,
+//!   `world/balance/cop`, and the `walk/…` speed and heading series;
 //! - `balance/<quantity>`: scalar series (projection error, instability, distances of the
 //!   FPE and capture point outside the polygon, COM speed, `step_needed` and `balanced` as
 //!   0/1); non-finite values (no polygon in flight) are skipped;
@@ -22,6 +24,7 @@ const FPE_COLOUR: [u8; 3] = [230, 60, 40];
 const CAPTURE_COLOUR: [u8; 3] = [40, 120, 230];
 const TARGET_COLOUR: [u8; 3] = [240, 200, 0];
 const PLACED_COLOUR: [u8; 3] = [30, 190, 90];
+const COP_COLOUR: [u8; 3] = [200, 60, 200];
 
 fn ground(p: [f64; 2]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, 0.0]
@@ -107,23 +110,40 @@ pub fn log_skeleton(rec: &Recorder, world: &World, h: &Humanoid) -> Result<(), R
     super::log_skeleton_lines(rec, world.time(), &h.model, |i| Some(poses[i]))
 }
 
-/// Logs one step of a 3D walk at the world's time: its capture point, the COP commanded,
-/// the COM on the ground, every footstep's target and placed pads (`world/steps/…`), and the
-/// series `walk/speed_mps` (COM speed along the heading), `walk/commanded_speed_mps`,
-/// `walk/heading_deg` and `walk/commanded_heading_deg` (the heading the walker steers to).
-pub fn log_walk(rec: &Recorder, world: &World, w: &crate::stepping::walk::Walker3d) -> Result<(), RecordError> {
+/// Logs one step of a 3D walk at the world's time, every point on the ground under it: the
+/// capture point, the 3DFPE (`world/balance/fpe`, cleared while no single step stops the
+/// body), the COP commanded, the COM, the swing's target as it is re-placed
+/// (`world/steps/next`, cleared outside a swing), every footstep's target and placed pads
+/// (`world/steps/…`), and the series `walk/speed_mps` (COM speed along the heading),
+/// `walk/commanded_speed_mps`, `walk/gait_speed_mps`, `walk/heading_deg` and
+/// `walk/commanded_heading_deg` (the heading the walker steers to).
+pub fn log_walk(rec: &Recorder, world: &World, h: &Humanoid, w: &crate::stepping::walk::Walker3d) -> Result<(), RecordError> {
     let s = &rec.stream;
     rec.set_time(world.time());
     let t = &w.telemetry;
-    s.log(
-        "world/balance/capture_point",
-        &rerun::Points3D::new([ground(t.capture_point)]).with_radii([0.02]).with_colors([CAPTURE_COLOUR]),
-    )?;
-    s.log("world/balance/cop", &rerun::Points3D::new([ground(t.cop)]).with_radii([0.015]).with_colors([FPE_COLOUR]))?;
-    s.log("world/balance/com_ground", &rerun::Points3D::new([ground([t.com[0], t.com[1]])]).with_radii([0.01]))?;
+    let on = |p: [f64; 2]| [p[0] as f32, p[1] as f32, world.ground_height(p[0], p[1]).unwrap_or(0.0) as f32];
+    s.log("world/balance/capture_point", &rerun::Points3D::new([on(t.capture_point)]).with_radii([0.02]).with_colors([CAPTURE_COLOUR]))?;
+    // The 3DFPE of the whole body as it moves now (Sec. 7.4); recording only, the walker
+    // places its feet by the capture point.
+    let fpe = h.state(world).ok().and_then(|(q, v)| {
+        let k = h.dynamics.kinematics(&q, Some(&v)).ok()?;
+        crate::stepping::telemetry::measure(world, h, &k).ok()?.fpe
+    });
+    match fpe {
+        Some(f) => s.log("world/balance/fpe", &rerun::Points3D::new([on([f.x, f.y])]).with_radii([0.02]).with_colors([FPE_COLOUR]))?,
+        None => s.log("world/balance/fpe", &rerun::Clear::flat())?,
+    }
+    s.log("world/balance/cop", &rerun::Points3D::new([on(t.cop)]).with_radii([0.015]).with_colors([COP_COLOUR]))?;
+    s.log("world/balance/com_ground", &rerun::Points3D::new([on([t.com[0], t.com[1]])]).with_radii([0.01]))?;
+    match w.next_footstep() {
+        Some((_, target)) => {
+            s.log("world/steps/next", &rerun::Points3D::new([on(target)]).with_radii([0.03]).with_colors([TARGET_COLOUR]))?
+        }
+        None => s.log("world/steps/next", &rerun::Clear::flat())?,
+    }
     if !w.footsteps.is_empty() {
-        let targets: Vec<[f32; 3]> = w.footsteps.iter().map(|e| ground(e.target)).collect();
-        let placed: Vec<[f32; 3]> = w.footsteps.iter().map(|e| ground(e.placed)).collect();
+        let targets: Vec<[f32; 3]> = w.footsteps.iter().map(|e| on(e.target)).collect();
+        let placed: Vec<[f32; 3]> = w.footsteps.iter().map(|e| on(e.placed)).collect();
         s.log("world/steps/targets", &rerun::Points3D::new(targets).with_radii([0.025]).with_colors([TARGET_COLOUR]))?;
         s.log("world/steps/placed", &rerun::Points3D::new(placed).with_radii([0.015]).with_colors([PLACED_COLOUR]))?;
     }

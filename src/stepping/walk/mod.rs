@@ -247,6 +247,15 @@ impl Walker3d {
         };
     }
 
+    /// The foot swinging now and the ground point it is steered to (re-placed every
+    /// control step until it lands); `None` outside a swing.
+    pub fn next_footstep(&self) -> Option<(usize, [f64; 2])> {
+        match self.phase {
+            WalkPhase::Swing { foot, target, .. } => Some((foot, target)),
+            _ => None,
+        }
+    }
+
     /// The torso's yaw in the last control step (rad): the heading walked.
     pub fn measured_heading(&self) -> f64 {
         self.telemetry.torso_yaw
