@@ -148,7 +148,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
             Ok((f.target(), std::io::BufWriter::new(file)))
         })
         .transpose()?;
-    let rec = a.output.recorder("gaitlab walk")?;
+    let rec = a.output.recorder("gaitlab walk3d")?;
     // A progress bar over the walk's expected time (a human step at the speed).
     let expected = opts.steps as f64 * 60.0 / gaitlab::reduced::human_gait::human_cadence(command.speed.max(0.5)) + 1.0;
     let bar = super::output::progress(expected, opts.dt, a.output.json);

@@ -41,6 +41,8 @@ pub struct Eye {
 const WALK_EYE: Eye = Eye { position: [1.0, -4.8, 1.2], look_target: [1.0, 0.0, 0.8] };
 /// In front of the standing humanoid and to its right, a little above its hips.
 const STAND_EYE: Eye = Eye { position: [3.0, -2.6, 1.5], look_target: [0.0, 0.0, 0.85] };
+/// Behind the 3D walker and to its right, looking along its first metres (x forward).
+const WALK3D_EYE: Eye = Eye { position: [-2.5, -3.5, 2.0], look_target: [2.5, 0.0, 0.6] };
 
 /// The layout of `app`'s recording (`"gaitlab walk"`, …); `None` for one that has none.
 pub fn layout(app: &str) -> Option<Layout> {
@@ -60,6 +62,22 @@ pub fn layout(app: &str) -> Option<Layout> {
                 vec![],
             ),
             WALK_EYE,
+        ),
+        "walk3d" => with_eye(
+            l(
+                body,
+                vec![
+                    (
+                        "speed along the heading: walked, commanded, the gait's (m/s)",
+                        vec!["/walk/speed_mps", "/walk/commanded_speed_mps", "/walk/gait_speed_mps"],
+                    ),
+                    ("heading: walked and commanded (°)", vec!["/walk/heading_deg", "/walk/commanded_heading_deg"]),
+                    ("vertical ground force per foot (N)", vec!["/walk/grf"]),
+                    ("hip, knee and ankle torques (N m)", vec!["/walk/torque"]),
+                ],
+                vec![],
+            ),
+            WALK3D_EYE,
         ),
         command @ ("push" | "stand") => with_eye(
             l(
@@ -164,7 +182,7 @@ fn view_of_class(messages: &[LogMsg], class: &str) -> Option<String> {
 mod tests {
     #[test]
     fn every_recording_command_has_a_layout() {
-        for c in ["walk", "push", "stand", "slip", "heel-drop", "drop", "euler-pendulum", "inspect"] {
+        for c in ["walk", "walk3d", "push", "stand", "slip", "heel-drop", "drop", "euler-pendulum", "inspect"] {
             assert!(super::blueprint(&format!("gaitlab {c}")).is_some(), "{c}");
         }
         assert!(super::blueprint("gaitlab nothing").is_none());

@@ -114,7 +114,9 @@ pub fn log_skeleton(rec: &Recorder, world: &World, h: &Humanoid) -> Result<(), R
 /// capture point, the 3DFPE (`world/balance/fpe`, cleared while no single step stops the
 /// body), the COP commanded, the COM, the swing's target as it is re-placed
 /// (`world/steps/next`, cleared outside a swing), every footstep's target and placed pads
-/// (`world/steps/…`), and the series `walk/speed_mps` (COM speed along the heading),
+/// (`world/steps/…`), and the series `walk/grf/{left,right}_n` (each foot's vertical
+/// force), `walk/torque/<joint>` (the legs' hip, knee and ankle pitch torques commanded),
+/// `walk/speed_mps` (COM speed along the heading),
 /// `walk/commanded_speed_mps`, `walk/gait_speed_mps`, `walk/heading_deg` and
 /// `walk/commanded_heading_deg` (the heading the walker steers to).
 pub fn log_walk(rec: &Recorder, world: &World, h: &Humanoid, w: &crate::stepping::walk::Walker3d) -> Result<(), RecordError> {
@@ -146,6 +148,15 @@ pub fn log_walk(rec: &Recorder, world: &World, h: &Humanoid, w: &crate::stepping
         let placed: Vec<[f32; 3]> = w.footsteps.iter().map(|e| on(e.placed)).collect();
         s.log("world/steps/targets", &rerun::Points3D::new(targets).with_radii([0.025]).with_colors([TARGET_COLOUR]))?;
         s.log("world/steps/placed", &rerun::Points3D::new(placed).with_radii([0.015]).with_colors([PLACED_COLOUR]))?;
+    }
+    for foot in 0..2 {
+        rec.scalar(["walk/grf/left_n", "walk/grf/right_n"][foot], h.foot_load(world, foot))?;
+    }
+    // The sagittal joints of the legs: what carries the body forward.
+    for (a, tau) in h.actuated.iter().zip(&w.last_torques) {
+        if ["hip_pitch", "knee", "ankle_pitch"].iter().any(|j| a.name.starts_with(j)) {
+            rec.scalar(&format!("walk/torque/{}", a.name), *tau)?;
+        }
     }
     let (sn, cs) = w.heading().sin_cos();
     rec.scalar("walk/speed_mps", t.com_velocity[0] * cs + t.com_velocity[1] * sn)?;
