@@ -66,6 +66,12 @@ impl OutputArgs {
     /// The recording the flags ask for, if any; a file is created now (under a temporary
     /// name), so an unwritable path fails before the run.
     pub fn recorder(&self, app: &'static str) -> anyhow::Result<Option<Recording>> {
+        self.recorder_framing(app, None)
+    }
+
+    /// [`Output::recorder`] for a run whose bodies will cover the box `path` (lowest and
+    /// highest corner, m): the recording's 3D view opens framing it.
+    pub fn recorder_framing(&self, app: &'static str, path: Option<([f64; 3], [f64; 3])>) -> anyhow::Result<Option<Recording>> {
         #[cfg(feature = "rerun")]
         {
             use gaitlab::record::Sink;
@@ -76,13 +82,13 @@ impl OutputArgs {
                 (None, Some(addr)) => Sink::Viewer(Some(addr.clone())),
                 (None, None) => return Ok(None),
             };
-            let recorder = gaitlab::record::Recorder::new(app, &sink)?;
+            let recorder = gaitlab::record::Recorder::framing(app, &sink, path)?;
             let watched = super::interrupt::watch(&recorder, file.as_ref().map(|f| (f.path().to_path_buf(), f.target().to_path_buf())));
             Ok(Some(Recording { recorder, file, watched }))
         }
         #[cfg(not(feature = "rerun"))]
         {
-            let _ = app;
+            let _ = (app, path);
             if self.rrd.is_some() || self.connect.is_some() {
                 anyhow::bail!("this gaitlab was built without the `rerun` feature: --rrd and --connect are unavailable");
             }

@@ -193,7 +193,17 @@ pub fn walk(a: &WalkArgs) -> anyhow::Result<()> {
         .as_ref()
         .map(|f| csv_writer(f, "time_s,left_vertical_n,left_horizontal_n,right_vertical_n,right_horizontal_n"))
         .transpose()?;
-    let rec = a.output.recorder("gaitlab walk")?;
+    // The recording's view frames the walk: x from the start to the fastest gait's speed
+    // over the walk's time (the planar walker walks along x, its body a 1.8 m box).
+    let path = match opts.scenario {
+        walk::Scenario::Walk(spec) => {
+            let fastest =
+                opts.planned_changes.iter().map(|c| c.to.speed).chain(opts.gait_change.map(|c| c.from.speed)).fold(spec.speed, f64::max);
+            Some(([0.0, 0.0, 0.0], [fastest * opts.duration_s, 0.0, 1.8]))
+        }
+        _ => None,
+    };
+    let rec = a.output.recorder_framing("gaitlab walk", path)?;
     let bar = super::output::progress(opts.duration_s, opts.dt, a.output.json);
     let mut error: Option<String> = None;
     let mut k = 0usize;

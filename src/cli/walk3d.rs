@@ -148,7 +148,7 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
             Ok((f.target(), std::io::BufWriter::new(file)))
         })
         .transpose()?;
-    let rec = a.output.recorder("gaitlab walk3d")?;
+    let rec = a.output.recorder_framing("gaitlab walk3d", Some(expected_path(&opts)))?;
     // A progress bar over the walk's expected time (a human step at the speed).
     let expected = opts.steps as f64 * 60.0 / gaitlab::reduced::human_gait::human_cadence(command.speed.max(0.5)) + 1.0;
     let bar = super::output::progress(expected, opts.dt, a.output.json);
@@ -209,4 +209,24 @@ pub fn walk3d(a: &WalkArgs) -> anyhow::Result<()> {
         }
         super::output::emit(&super::text::render(&brief, &["scenario"]))
     }
+}
+
+/// The box (lowest and highest corner, m) a walk's body is expected to cover: its command
+/// and changes walked at human step times from the origin, a body's height tall; the
+/// recording's 3D view frames it.
+fn expected_path(opts: &Walk3dOptions) -> ([f64; 3], [f64; 3]) {
+    let (mut p, mut heading) = ([0.0f64, 0.0], 0.0f64);
+    let (mut low, mut high) = ([0.0, 0.0, 0.0], [0.0, 0.0, 1.8]);
+    for step in 0..opts.steps {
+        let c = opts.changes.iter().rev().find(|c| c.after_steps <= step).map_or(opts.command, |c| c.command);
+        let dt = 60.0 / gaitlab::reduced::human_gait::human_cadence(c.speed.max(0.5));
+        heading += c.turn_rate * dt;
+        let (sn, cs) = heading.sin_cos();
+        p = [p[0] + (c.speed * cs - c.sideways * sn) * dt, p[1] + (c.speed * sn + c.sideways * cs) * dt];
+        for i in 0..2 {
+            low[i] = f64::min(low[i], p[i]);
+            high[i] = f64::max(high[i], p[i]);
+        }
+    }
+    (low, high)
 }

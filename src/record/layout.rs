@@ -137,7 +137,40 @@ pub fn blueprint(app: &str) -> Option<Blueprint> {
 /// view property only its Python API writes), so the blueprint's messages are taken from
 /// an in-memory stream and get one more chunk, at the view's property path.
 pub fn send_blueprint(stream: &RecordingStream, app: &'static str) -> Result<(), super::RecordError> {
-    let (Some(layout), Some(blueprint)) = (layout(app), blueprint(app)) else { return Ok(()) };
+    send_blueprint_with(stream, app, None)
+}
+
+/// Half the field of view framed (rad): Rerun's 3D eye sees 55° vertically, less across a
+/// view narrower than tall, as the layouts' body view is.
+const HALF_VIEW: f32 = 0.35;
+
+/// The eye that frames bodies which covered the box `low`–`high` (m, engine axes), for a
+/// layout with an eye whose first view they left: from the side of the box's long
+/// horizontal axis (the right of a walk along x), far enough that the whole box is within
+/// the view, a little above it. `None` while the box still fits the layout's own eye, or
+/// for a layout without one.
+pub fn framing_eye(app: &str, low: [f64; 3], high: [f64; 3]) -> Option<Eye> {
+    let eye = layout(app)?.eye?;
+    let [dx, dy] = [(high[0] - low[0]) as f32, (high[1] - low[1]) as f32];
+    if dx.hypot(dy) < 2.0 {
+        return None;
+    }
+    let centre = [(low[0] + high[0]) as f32 / 2.0, (low[1] + high[1]) as f32 / 2.0, eye.look_target[2]];
+    // Far enough that the box's long side fits the view, with a body's height about it.
+    let distance = (dx.max(dy) / 2.0 + 1.5) / HALF_VIEW.tan();
+    let side = if dx >= dy { [0.0, -1.0] } else { [1.0, 0.0] };
+    Some(Eye {
+        position: [centre[0] + side[0] * distance, centre[1] + side[1] * distance, centre[2] + 0.25 * distance],
+        look_target: centre,
+    })
+}
+
+/// [`send_blueprint`] with the eye given in place of the layout's.
+pub fn send_blueprint_with(stream: &RecordingStream, app: &'static str, eye: Option<Eye>) -> Result<(), super::RecordError> {
+    let (Some(mut layout), Some(blueprint)) = (layout(app), blueprint(app)) else { return Ok(()) };
+    if eye.is_some() {
+        layout.eye = eye;
+    }
     let (memory, storage) = RecordingStreamBuilder::new(app).memory()?;
     blueprint.send(&memory, rerun::blueprint::BlueprintActivation { make_active: false, make_default: true })?;
     let failed = |e: &dyn std::fmt::Display| super::RecordError::Blueprint(e.to_string());
@@ -186,5 +219,24 @@ mod tests {
             assert!(super::blueprint(&format!("gaitlab {c}")).is_some(), "{c}");
         }
         assert!(super::blueprint("gaitlab nothing").is_none());
+    }
+
+    /// A walk 10 m along x (and 0.3 m across) is framed from its right, every corner of
+    /// its box (and a body's height above it) within the eye's view cone.
+    #[test]
+    fn a_long_walk_is_framed_whole() {
+        let (low, high) = ([0.0, -0.15, 0.9], [10.0, 0.15, 0.9]);
+        let eye = super::framing_eye("gaitlab walk3d", low, high).expect("a walk out of the first view is framed");
+        assert!(eye.position[1] < -3.0, "from the walk's right: {:?}", eye.position);
+        let look: [f32; 3] = std::array::from_fn(|i| eye.look_target[i] - eye.position[i]);
+        let norm = |v: [f32; 3]| v.iter().map(|x| x * x).sum::<f32>().sqrt();
+        for corner in [[0.0, -0.15, 0.0], [10.0, 0.15, 0.0], [0.0, 0.15, 1.8], [10.0, -0.15, 1.8]] {
+            let to: [f32; 3] = std::array::from_fn(|i| corner[i] - eye.position[i]);
+            let cos = (0..3).map(|i| look[i] * to[i]).sum::<f32>() / (norm(look) * norm(to));
+            assert!(cos.acos() < super::HALF_VIEW, "corner {corner:?} at {:.2} rad from the view's axis", cos.acos());
+        }
+        // Standing in place, or a layout without an eye: the layout's own view.
+        assert!(super::framing_eye("gaitlab walk3d", [0.0, 0.0, 0.9], [0.3, 0.2, 0.9]).is_none());
+        assert!(super::framing_eye("gaitlab slip", low, high).is_none());
     }
 }

@@ -177,6 +177,13 @@ pub(crate) fn side_colour(body: &str) -> rerun::Color {
 
 impl Recorder {
     pub fn new(app: &'static str, sink: &Sink) -> Result<Recorder, RecordError> {
+        Recorder::framing(app, sink, None)
+    }
+
+    /// [`Recorder::new`] for a run whose bodies will cover the box `(low, high)` (m,
+    /// engine axes; a walk's expected path): the layout's eye is moved to frame it when
+    /// it would leave the first view ([`layout::framing_eye`]).
+    pub fn framing(app: &'static str, sink: &Sink, path: Option<([f64; 3], [f64; 3])>) -> Result<Recorder, RecordError> {
         let builder = RecordingStreamBuilder::new(app);
         let stream = match sink {
             Sink::File(path) => builder.save(path)?,
@@ -186,7 +193,7 @@ impl Recorder {
                 builder.connect_grpc_opts(url)?
             }
         };
-        layout::send_blueprint(&stream, app)?;
+        layout::send_blueprint_with(&stream, app, path.and_then(|(low, high)| layout::framing_eye(app, low, high)))?;
         stream.set_log_time_enabled(false);
         // The engine's axes: z up, x forward, y left.
         stream.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
