@@ -9,7 +9,8 @@ use std::time::Duration;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use gaitlab::plugin::{
-    Character, CharacterEngine, CharacterError, Controller, GaitPlugin, GaitSet, GaitStep, GaitWorld, Walk3dTelemetry, WalkVelocity,
+    Character, CharacterEngine, CharacterError, CharacterTelemetry, Controller, GaitPlugin, GaitSet, GaitStep, GaitWorld, Walk3dTelemetry,
+    WalkVelocity,
 };
 use gaitlab::stepping::walk::{Footstep, WalkCommand};
 
@@ -57,10 +58,21 @@ fn a_walk_velocity_component_walks_the_humanoid_and_zero_stops_it() {
     let standing =
         app.world_mut().spawn((Character::humanoid3d(Controller::Walk).expect("model"), Transform::from_xyz(0.0, 0.0, -1.0))).id();
     app.update();
+    let mut fpe_ahead = 0;
     while engine_time(&app) < 12.0 {
         app.update();
         assert!(app.world().get::<CharacterError>(walking).is_none(), "{:?}", app.world().get::<CharacterError>(walking));
+        // The 3DFPE of a body walking forward lies ahead of its COM (Bevy: y up).
+        let tel = app.world().get::<CharacterTelemetry>(walking).expect("telemetry");
+        if let Some(f) = tel.fpe
+            && engine_time(&app) > 2.0
+        {
+            let (d, v) = (f - tel.com, tel.com_velocity);
+            assert!(d.x * v.x + d.z * v.z > 0.0, "t = {:.2}: FPE {f} behind the COM {} moving {v}", engine_time(&app), tel.com);
+            fpe_ahead += 1;
+        }
     }
+    assert!(fpe_ahead > 50, "the FPE shown in {fpe_ahead} of the walk's frames");
     let seen = app.world().resource::<Seen>();
     assert!(seen.messages > 11_000, "{} telemetry messages in 12 s", seen.messages);
     let steps: Vec<Footstep> = seen.steps.iter().filter(|(e, _)| *e == walking).map(|(_, f)| *f).collect();

@@ -216,6 +216,7 @@ pub struct CharacterTelemetry {
     pub ground_force: Vec3,
     pub pads: Vec<PadReading>,
     /// 3DFPE (Eq. 7.49) and capture point (Eq. 7.50) on the ground; the support polygon.
+    /// A walking character's FPE is refreshed every 10 ms (it costs a tenth of its step).
     pub fpe: Option<Vec3>,
     pub capture_point: Option<Vec3>,
     pub support_polygon: Vec<Vec3>,

@@ -17,6 +17,9 @@ use crate::sim::{dim2, dim3};
 use crate::stepping::walk::{WalkPhase, Walker3d};
 use crate::stepping::{Humanoid, Stepper, standing_joints};
 
+/// A walking character's 3DFPE in its telemetry is computed every this many engine steps.
+const FPE_EVERY: u64 = 10;
+
 /// Builds every new [`Character`] in the engine, with its link entities.
 pub(super) fn spawn_characters(
     mut commands: Commands,
@@ -499,7 +502,11 @@ pub(super) fn write_back(
                 tel.com = vec_to_bevy(&Vector3::from(t.com));
                 tel.com_velocity = vec_to_bevy(&Vector3::from(t.com_velocity));
                 tel.capture_point = Some(ground(t.capture_point));
-                tel.fpe = None;
+                // The 3DFPE costs a tenth of a walking step (10 µs of 98): refreshed every
+                // FPE_EVERY engine steps, a frame's worth at 100 Hz.
+                if gait.world.steps().is_multiple_of(FPE_EVERY) {
+                    tel.fpe = crate::stepping::telemetry::fpe_now(&gait.world, humanoid).map(|f| ground([f.x, f.y]));
+                }
                 if matches!(produced, Produced::Walking) {
                     let from = pending.reported.min(walker.footsteps.len());
                     pending.reported = walker.footsteps.len();

@@ -125,13 +125,7 @@ pub fn log_walk(rec: &Recorder, world: &World, h: &Humanoid, w: &crate::stepping
     let t = &w.telemetry;
     let on = |p: [f64; 2]| [p[0] as f32, p[1] as f32, world.ground_height(p[0], p[1]).unwrap_or(0.0) as f32];
     s.log("world/balance/capture_point", &rerun::Points3D::new([on(t.capture_point)]).with_radii([0.02]).with_colors([CAPTURE_COLOUR]))?;
-    // The 3DFPE of the whole body as it moves now (Sec. 7.4); recording only, the walker
-    // places its feet by the capture point.
-    let fpe = h.state(world).ok().and_then(|(q, v)| {
-        let k = h.dynamics.kinematics(&q, Some(&v)).ok()?;
-        crate::stepping::telemetry::measure(world, h, &k).ok()?.fpe
-    });
-    match fpe {
+    match crate::stepping::telemetry::fpe_now(world, h) {
         Some(f) => s.log("world/balance/fpe", &rerun::Points3D::new([on([f.x, f.y])]).with_radii([0.02]).with_colors([FPE_COLOUR]))?,
         None => s.log("world/balance/fpe", &rerun::Clear::flat())?,
     }

@@ -64,6 +64,16 @@ pub fn equivalent_pendulum(k: &Kinematics) -> Result<balance::EquivalentPendulum
     Ok(balance::equivalent_pendulum(&segs)?)
 }
 
+/// The 3DFPE (Eq. 7.49) of `h` as it moves now, on the ground; `None` while no single step
+/// stops the body, or when the state cannot be read. A walk places its feet by the capture
+/// point; this is for its telemetry and recording.
+pub fn fpe_now(world: &World, h: &Humanoid) -> Option<Vector3<f64>> {
+    let (q, v) = h.state(world).ok()?;
+    let k = h.dynamics.kinematics(&q, Some(&v)).ok()?;
+    let body = equivalent_pendulum(&k).ok()?;
+    balance::fpe_3d(&body.body_state(), &GroundPlane::z_up(), GRAVITY, &FpeOptions::default()).ok()?.fpe
+}
+
 /// Telemetry in the state `k` (of `h.dynamics`, with velocities) with the pad forces of
 /// the world's last step.
 pub fn measure(world: &World, h: &Humanoid, k: &Kinematics) -> Result<BalanceTelemetry> {
