@@ -38,7 +38,8 @@ pub struct Legs {
     pub foot_height: f64,
     /// Pad centroid minus hindfoot origin, in the hindfoot frame.
     foot_center: [Vector3<f64>; 2],
-    /// Each leg's joints (indices into `Humanoid::actuated`, lumbar joints excluded).
+    /// Each leg's joints (indices into `Humanoid::actuated`): the actuated joints on the
+    /// chain from its hindfoot to the root, the lumbar excluded as it is not on it.
     pub joints: [Vec<usize>; 2],
 }
 
@@ -62,12 +63,15 @@ impl Legs {
             foot_center[i] = x.rotation.inverse() * (c - Point3::from(x.translation.vector));
             height += x.translation.vector.z / 2.0;
         }
-        let tags = ["_l", "_r"];
+        // A leg's joints: the actuated ones between its hindfoot and the root (so that arms,
+        // a neck or a midfoot are not taken for leg joints, whatever their names).
+        let slots = &h.dynamics.layout().slots;
         let joints = [0, 1].map(|i| {
+            let chain: Vec<usize> = std::iter::successors(Some(h.feet[i].body), |&b| h.model.bodies[b].parent).collect();
             h.actuated
                 .iter()
                 .enumerate()
-                .filter(|(_, a)| a.name.ends_with(tags[i]) && !a.name.starts_with("lumbar"))
+                .filter(|(_, a)| chain.iter().any(|&b| slots[b].nv > 0 && slots[b].v_offset == a.v_index))
                 .map(|(k, _)| k)
                 .collect()
         });
