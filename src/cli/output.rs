@@ -69,7 +69,7 @@ impl OutputArgs {
         self.recorder_framing(app, None)
     }
 
-    /// [`Output::recorder`] for a run whose bodies will cover the box `path` (lowest and
+    /// [`OutputArgs::recorder`] for a run whose bodies will cover the box `path` (lowest and
     /// highest corner, m): the recording's 3D view opens framing it.
     pub fn recorder_framing(&self, app: &'static str, path: Option<([f64; 3], [f64; 3])>) -> anyhow::Result<Option<Recording>> {
         #[cfg(feature = "rerun")]

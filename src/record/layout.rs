@@ -140,8 +140,9 @@ pub fn send_blueprint(stream: &RecordingStream, app: &'static str) -> Result<(),
     send_blueprint_with(stream, app, None)
 }
 
-/// Half the field of view framed (rad): Rerun's 3D eye sees 55° vertically, less across a
-/// view narrower than tall, as the layouts' body view is.
+/// Half the angle (rad) a framed box spans from the eye: small enough that a walk's whole
+/// path, and the body at its end, showed in the layouts' body view (narrower than tall)
+/// when looked at in Rerun 0.36.3.
 const HALF_VIEW: f32 = 0.35;
 
 /// The eye that frames bodies which covered the box `low`–`high` (m, engine axes), for a

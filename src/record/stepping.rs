@@ -10,7 +10,8 @@
 //! - `world/balance/support`: the support polygon as a closed line strip;
 //! - `world/steps/targets`, `world/steps/placed`: every chosen step target and placed foot;
 //!   a walk ([`log_walk`]) adds `world/steps/next`, the swing's target as it is re-placed,
-//!   `world/balance/cop`, and the `walk/…` speed and heading series;
+//!   `world/balance/cop`, and the `walk/…` series (speed, heading, each foot's force, the
+//!   legs' pitch torques);
 //! - `balance/<quantity>`: scalar series (projection error, instability, distances of the
 //!   FPE and capture point outside the polygon, COM speed, `step_needed` and `balanced` as
 //!   0/1); non-finite values (no polygon in flight) are skipped;
