@@ -19,24 +19,18 @@ fn record_foot_drop(path: &std::path::Path) -> Vec<(f64, f64)> {
     heel
 }
 
+mod common {
+    pub mod rrd;
+}
+
 /// (time, value) samples of one scalar entity, read back with Rerun's chunk store.
 fn read_series(path: &std::path::Path, entity: &str) -> Vec<(f64, f64)> {
-    let mut file = std::fs::File::open(path).unwrap();
-    let stores = rerun::ChunkStore::from_rrd_reader(&rerun::ChunkStoreConfig::COMPACTION_DISABLED, &mut file).unwrap();
     let component = rerun::Scalars::descriptor_scalars().component;
     let mut out = Vec::new();
-    for store in stores.values() {
-        for chunk in store.iter_physical_chunks() {
-            if chunk.entity_path().to_string() != entity {
-                continue;
-            }
-            let times = chunk.timelines().get(&rerun::TimelineName::from(gaitlab::record::TIMELINE)).unwrap();
-            let values = chunk.iter_component::<rerun::components::Scalar>(component);
-            for (t, v) in times.times_raw().iter().zip(values) {
-                out.push((*t as f64 * 1e-9, v[0].0.0));
-            }
-        }
-    }
+    common::rrd::for_each_chunk(path, entity, |chunk, times| {
+        let values = chunk.iter_component::<rerun::components::Scalar>(component);
+        out.extend(times.into_iter().zip(values).map(|(t, v)| (t, v[0].0.0)));
+    });
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     out
 }

@@ -8,27 +8,23 @@ use gaitlab::record::stepping::log_walk;
 use gaitlab::stepping::walk::WalkCommand;
 use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
 
+mod common {
+    pub mod rrd;
+}
+
 /// (time, position) of one points entity; `None` where it was cleared.
 fn read_points(path: &std::path::Path, entity: &str) -> Vec<(f64, Option<[f32; 3]>)> {
-    let mut file = std::fs::File::open(path).unwrap();
-    let stores = rerun::ChunkStore::from_rrd_reader(&rerun::ChunkStoreConfig::COMPACTION_DISABLED, &mut file).unwrap();
     let component = rerun::Points3D::descriptor_positions().component;
     let mut out = Vec::new();
-    for store in stores.values() {
-        for chunk in store.iter_physical_chunks() {
-            if chunk.entity_path().to_string() != entity {
-                continue;
-            }
-            let Some(times) = chunk.timelines().get(&rerun::TimelineName::from(gaitlab::record::TIMELINE)) else { continue };
-            let values: Vec<Vec<[f32; 3]>> =
-                chunk.iter_component::<rerun::components::Position3D>(component).map(|v| v.iter().map(|p| p.0.0).collect()).collect();
-            let cleared = values.is_empty();
-            for (i, t) in times.times_raw().iter().enumerate() {
-                let p = if cleared { None } else { values.get(i).and_then(|v| v.first().copied()) };
-                out.push((*t as f64 * 1e-9, p));
-            }
+    common::rrd::for_each_chunk(path, entity, |chunk, times| {
+        let values: Vec<Vec<[f32; 3]>> =
+            chunk.iter_component::<rerun::components::Position3D>(component).map(|v| v.iter().map(|p| p.0.0).collect()).collect();
+        let cleared = values.is_empty();
+        for (i, t) in times.into_iter().enumerate() {
+            let p = if cleared { None } else { values.get(i).and_then(|v| v.first().copied()) };
+            out.push((t, p));
         }
-    }
+    });
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     out
 }

@@ -70,16 +70,21 @@ pub fn equivalent_pendulum(k: &Kinematics) -> Result<balance::EquivalentPendulum
 pub fn fpe_now(world: &World, h: &Humanoid) -> Option<Vector3<f64>> {
     let (q, v) = h.state(world).ok()?;
     let k = h.dynamics.kinematics(&q, Some(&v)).ok()?;
-    let body = equivalent_pendulum(&k).ok()?;
-    balance::fpe_3d(&body.body_state(), &GroundPlane::z_up(), GRAVITY, &FpeOptions::default()).ok()?.fpe
+    estimate(&k).ok()?.1.fpe
+}
+
+/// The equivalent pendulum of the state `k` and its 3DFPE and capture point over flat ground.
+fn estimate(k: &Kinematics) -> Result<(balance::EquivalentPendulum, balance::Fpe3d)> {
+    let body = equivalent_pendulum(k)?;
+    let est = balance::fpe_3d(&body.body_state(), &GroundPlane::z_up(), GRAVITY, &FpeOptions::default())?;
+    Ok((body, est))
 }
 
 /// Telemetry in the state `k` (of `h.dynamics`, with velocities) with the pad forces of
 /// the world's last step.
 pub fn measure(world: &World, h: &Humanoid, k: &Kinematics) -> Result<BalanceTelemetry> {
     let ground = GroundPlane::z_up();
-    let body = equivalent_pendulum(k)?;
-    let est = balance::fpe_3d(&body.body_state(), &ground, GRAVITY, &FpeOptions::default())?;
+    let (body, est) = estimate(k)?;
     let feet_in_contact = feet_in_contact(world, h);
     let on_ground = feet_on_ground(world, h, k);
     let mut contacts = Vec::new();
