@@ -3,7 +3,8 @@
 //! Gains and options from the environment (see below); `TURN_AT=N` walks straight and
 //! turns from the N-th step for `TURN_LEN` steps; `MODEL=FILE` another URDF; `TRACE=1`
 //! prints the state every `EVERY` control steps (20), with each pad's load and the legs'
-//! and trunk's angular momentum about the vertical.
+//! and trunk's angular momentum about the vertical; `ARMS` the arm swing, `ARMKP` the arms'
+//! stiffness (critically damped for a 0.36 kg m² arm).
 
 use gaitlab::stepping::walk::WalkCommand;
 use gaitlab::stepping::walk::run::{Walk3dOptions, run_with};
@@ -72,6 +73,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(x) = env("COMKDZ") {
         w.stance.com_kd.z = x;
+    }
+    if let Some(x) = env("ARMS") {
+        w.arm_swing = x;
+    }
+    if let Some(x) = env("ARMKP") {
+        w.stance.arm_kp = x;
+        w.stance.arm_kd = 2.0 * (0.36 * x).sqrt();
     }
     if let Some(x) = env("JD") {
         w.stance.joint_damping = x;

@@ -2,8 +2,9 @@
 //! directions at four phases of the stride, and the largest push recovered per direction.
 //!
 //! `cargo run --release --example walk3d_pushes -- [SPEED [DV]]` (defaults 1.0 m/s and
-//! the Δv = 0.3 m/s). Each push begins after eight steps, at a phase of the stride
-//! read from an unpushed walk; "recovered" is three more steps without falling.
+//! the Δv = 0.3 m/s; `MODEL=FILE` another URDF). Each push begins after eight
+//! steps, at a phase of the stride read from an unpushed walk; "recovered" is three more
+//! steps without falling.
 
 use gaitlab::stepping::walk::WalkCommand;
 use gaitlab::stepping::walk::run::{Walk3dOptions, WalkPush, run};
@@ -12,7 +13,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let arg = |i: usize, d: f64| std::env::args().nth(i).and_then(|s| s.parse().ok()).unwrap_or(d);
     let (speed, dv) = (arg(1, 1.0), arg(2, 0.3));
     let dt = std::env::var("DT").ok().and_then(|s| s.parse().ok()).unwrap_or(gaitlab::sim::DEFAULT_DT);
-    let base = Walk3dOptions { command: WalkCommand { speed, ..WalkCommand::default() }, steps: 14, dt, ..Walk3dOptions::default() };
+    let model = std::env::var("MODEL").ok().map(Into::into);
+    let base = Walk3dOptions { model, command: WalkCommand { speed, ..WalkCommand::default() }, steps: 14, dt, ..Walk3dOptions::default() };
     let plain = run(&base)?;
     if plain.fell {
         return Err(format!("the unpushed walk at {speed} m/s falls").into());

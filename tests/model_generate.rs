@@ -2,7 +2,7 @@
 //! the segment fractions of their tables (Winter via Table A.1, LifeMod Table A.1,
 //! de Leva 1996) and every Table B.1 foot parameter; the checked-in files are current.
 
-use gaitlab::model::anthropometry::{de_leva, winter};
+use gaitlab::model::anthropometry::{de_leva, strength, winter};
 use gaitlab::model::*;
 use nalgebra::Point3;
 
@@ -21,7 +21,7 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 
 #[test]
 fn checked_in_files_are_current() {
-    for kind in [ModelKind::Peasgood7, ModelKind::Sagittal11, ModelKind::Humanoid3d] {
+    for kind in [ModelKind::Peasgood7, ModelKind::Sagittal11, ModelKind::Humanoid3d, ModelKind::Humanoid3dArms] {
         let (h, m) = kind.default_size();
         let path = format!("{}/urdf/{}.urdf", env!("CARGO_MANIFEST_DIR"), kind.name());
         let on_disk = std::fs::read_to_string(&path).unwrap();
@@ -31,7 +31,9 @@ fn checked_in_files_are_current() {
 
 #[test]
 fn total_mass_and_dofs_for_any_person() {
-    for (kind, dofs) in [(ModelKind::Peasgood7, 9), (ModelKind::Sagittal11, 11), (ModelKind::Humanoid3d, 23)] {
+    for (kind, dofs) in
+        [(ModelKind::Peasgood7, 9), (ModelKind::Sagittal11, 11), (ModelKind::Humanoid3d, 23), (ModelKind::Humanoid3dArms, 25)]
+    {
         for (h, m) in [kind.default_size(), (1.62, 58.5), (1.93, 101.0)] {
             let model = model(kind, h, m);
             assert!(close(model.total_mass(), m, 1e-9), "{kind:?} {h} {m}: {}", model.total_mass());
@@ -200,6 +202,16 @@ fn humanoid3d_follows_de_leva() {
     let arms = 2.0 * (0.0271 + 0.0162 + 0.0061);
     assert!(close(torso.inertia.mass, (0.1633 + 0.1596 + 0.0694 + arms) * mass, 1e-9));
     assert_eq!(torso.merged_frames.len(), 7);
+    // humanoid3d-arms: each arm swings at the shoulder, forearm and hand welded to it.
+    let m = load_str(&generate(ModelKind::Humanoid3dArms, h, mass).unwrap(), &LoadOptions::default()).unwrap();
+    let torso = body(&m, "torso");
+    assert!(close(torso.inertia.mass, (0.1633 + 0.1596 + 0.0694) * mass, 1e-9));
+    assert_eq!(torso.merged_frames.len(), 1);
+    let arm = body(&m, "upper_arm_l");
+    assert!(close(arm.inertia.mass, (0.0271 + 0.0162 + 0.0061) * mass, 1e-9));
+    assert_eq!(arm.merged_frames.len(), 2);
+    assert!(matches!(arm.joint.kind, JointKind::Revolute { .. }));
+    assert_eq!(arm.joint.effort, Some(strength::SHOULDER_PITCH * mass));
     // Thigh: HJC–KJC 422.2 mm at 1.741 m, COM 40.95 % from the hip, transverse radius 0.329.
     let thigh = body(&m, "thigh_l");
     let tl = 0.4222 * h / 1.741;

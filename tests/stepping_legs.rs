@@ -1,30 +1,28 @@
 //! A leg's joints are the actuated joints between its foot and the root, whatever else
-//! the model actuates: a humanoid whose shoulders swing (`shoulder_l`, `shoulder_r`, named
-//! like leg joints) still swings each foot with its hip, knee and ankle alone.
+//! the model actuates: humanoid3d-arms' shoulders swing (`shoulder_l`, `shoulder_r`, named
+//! like leg joints), yet each foot swings with its hip, knee and ankle alone, and the
+//! shoulders are the arms, on their own sides, turning forward about their pitch axes, as
+//! each hip's pitch does.
 
 use gaitlab::sim::dim3::World;
 use gaitlab::sim::{DEFAULT_DT, GroundKind};
 use gaitlab::stepping::legs::Legs;
-use gaitlab::stepping::{Humanoid, standing_joints};
+use gaitlab::stepping::{Humanoid, Side, standing_joints};
+
+fn humanoid3d(world: &mut World) -> Humanoid {
+    let model = gaitlab::model::load_file(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d-arms.urdf"),
+        &gaitlab::model::LoadOptions::default(),
+    )
+    .unwrap();
+    world.add_ground(GroundKind::HalfSpace);
+    Humanoid::spawn_at(world, &model, standing_joints(), nalgebra::Vector2::zeros()).unwrap()
+}
 
 #[test]
 fn actuated_shoulders_are_not_taken_for_leg_joints() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d.urdf")).unwrap();
-    let mut arms = text.clone();
-    for side in ["l", "r"] {
-        let fixed = format!(
-            "<joint name=\"shoulder_{side}\" type=\"fixed\">\n    <parent link=\"torso\"/>\n    <child link=\"upper_arm_{side}\"/>"
-        );
-        assert!(arms.contains(&fixed), "the model's shoulder_{side}");
-        arms = arms.replace(
-            &fixed,
-            &format!("<joint name=\"shoulder_{side}\" type=\"revolute\">\n    <parent link=\"torso\"/>\n    <child link=\"upper_arm_{side}\"/>\n    <axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-1\" upper=\"1.5\" effort=\"80\" velocity=\"20\"/>"),
-        );
-    }
-    let model = gaitlab::model::load_str(&arms, &gaitlab::model::LoadOptions::default()).unwrap();
     let mut world = World::new(DEFAULT_DT).unwrap();
-    world.add_ground(GroundKind::HalfSpace);
-    let h = Humanoid::spawn_at(&mut world, &model, standing_joints(), nalgebra::Vector2::zeros()).unwrap();
+    let h = humanoid3d(&mut world);
     assert!(h.actuated.iter().any(|a| a.name == "shoulder_l"), "the shoulders are actuated");
     let (q, _) = h.state(&world).unwrap();
     let legs = Legs::standing(&h, &q).unwrap();
@@ -33,5 +31,26 @@ fn actuated_shoulders_are_not_taken_for_leg_joints() {
         let want: Vec<String> =
             ["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"].iter().map(|j| format!("{j}_{side}")).collect();
         assert_eq!(names, want, "leg {side}");
+    }
+}
+
+#[test]
+fn the_shoulders_are_the_arms_on_their_sides_swinging_forward() {
+    let mut world = World::new(DEFAULT_DT).unwrap();
+    let h = humanoid3d(&mut world);
+    let arms: Vec<(&str, Side, f64)> =
+        h.arms.iter().map(|a| (h.actuated[a.pitch.actuated].name.as_str(), a.side, a.pitch.forward)).collect();
+    assert_eq!(arms.len(), 2, "{arms:?}");
+    for (name, side, forward) in arms {
+        let want = if name == "shoulder_l" { Side::Left } else { Side::Right };
+        assert_eq!(side, want, "{name}");
+        // URDF axis (0, −1, 0): a positive angle turns the hanging arm (−z) towards +x.
+        assert!((forward - 1.0).abs() < 1e-9, "{name}: forward {forward}");
+    }
+    // Each leg's hip pitch: the hip's lateral axis, flexion forward (axis (0, −1, 0) too).
+    for (foot, side) in [(0, "l"), (1, "r")] {
+        let p = h.hip_pitch[foot].expect("a hip pitch");
+        assert_eq!(h.actuated[p.actuated].name, format!("hip_pitch_{side}"));
+        assert!((p.forward - 1.0).abs() < 1e-9);
     }
 }

@@ -11,7 +11,7 @@ use super::output::{OutputArgs, Staged};
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct ModelArgs {
-    /// sagittal11, peasgood7 or humanoid3d.
+    /// sagittal11, peasgood7, humanoid3d or humanoid3d-arms (its arms swing at the shoulders).
     #[arg(long, default_value = "sagittal11")]
     pub kind: ModelKind,
     /// Standing height (m) [default: the model's reference person].

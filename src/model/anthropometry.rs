@@ -154,6 +154,9 @@ pub mod strength {
     pub const LUMBAR_PITCH: f64 = 3.0;
     pub const LUMBAR_ROLL: f64 = 2.0;
     pub const LUMBAR_YAW: f64 = 1.0;
+    /// Shoulder flexion–extension: about 1 N m/kg (e.g. 60–90 N m in young men); walking's
+    /// arm swing asks a tenth of it.
+    pub const SHOULDER_PITCH: f64 = 1.0;
     /// Joint speed limit (rad/s), informational.
     pub const VELOCITY: f64 = 20.0;
 }

@@ -8,7 +8,8 @@
 //!   (Table A.1 formulas), two-segment feet with a flexible midfoot and the heel and
 //!   forefoot pads of Table B.1.
 //! * `humanoid3d`: 23 dof: floating pelvis, 3-dof lumbar, 3-dof hips, knees, 2-dof
-//!   ankles, midfoot; de Leva's male tables; arms and head welded to the torso; Table B.1
+//!   ankles, midfoot; de Leva's male tables; arms and head welded to the torso
+//!   (`humanoid3d-arms`: 25 dof, each arm on a shoulder pitch joint); Table B.1
 //!   feet with one heel and two forefoot pads each.
 //!
 //! Planar models are 3D URDFs whose moving joints all rotate about y: the floating base
@@ -33,6 +34,9 @@ pub enum ModelKind {
     Peasgood7TwoSegmentFoot,
     Sagittal11,
     Humanoid3d,
+    /// humanoid3d with each upper arm on a shoulder pitch joint (forearm and hand welded to
+    /// it): arms a walker swings against the legs.
+    Humanoid3dArms,
 }
 
 impl ModelKind {
@@ -49,6 +53,7 @@ impl ModelKind {
             ModelKind::Peasgood7TwoSegmentFoot => "peasgood7-two-segment-foot",
             ModelKind::Sagittal11 => "sagittal11",
             ModelKind::Humanoid3d => "humanoid3d",
+            ModelKind::Humanoid3dArms => "humanoid3d-arms",
         }
     }
 }
@@ -61,10 +66,11 @@ impl FromStr for ModelKind {
             "peasgood7-two-segment-foot" => Ok(ModelKind::Peasgood7TwoSegmentFoot),
             "sagittal11" => Ok(ModelKind::Sagittal11),
             "humanoid3d" => Ok(ModelKind::Humanoid3d),
+            "humanoid3d-arms" => Ok(ModelKind::Humanoid3dArms),
             _ => Err(ModelError::BadParameter {
                 name: "kind".into(),
                 value: s.into(),
-                reason: "expected peasgood7, peasgood7-two-segment-foot, sagittal11 or humanoid3d".into(),
+                reason: "expected peasgood7, peasgood7-two-segment-foot, sagittal11, humanoid3d or humanoid3d-arms".into(),
             }),
         }
     }
@@ -78,7 +84,8 @@ pub fn generate(kind: ModelKind, height_m: f64, mass_kg: f64) -> Result<String, 
         ModelKind::Peasgood7 => peasgood7(height_m, mass_kg, false),
         ModelKind::Peasgood7TwoSegmentFoot => peasgood7(height_m, mass_kg, true),
         ModelKind::Sagittal11 => sagittal11(height_m, mass_kg),
-        ModelKind::Humanoid3d => humanoid3d(height_m, mass_kg),
+        ModelKind::Humanoid3d => humanoid3d(height_m, mass_kg, false),
+        ModelKind::Humanoid3dArms => humanoid3d(height_m, mass_kg, true),
     })
 }
 
@@ -508,7 +515,7 @@ fn sagittal11(h: f64, m: f64) -> String {
     u.finish()
 }
 
-fn humanoid3d(h: f64, m: f64) -> String {
+fn humanoid3d(h: f64, m: f64, swinging_arms: bool) -> String {
     use de_leva as dl;
     let ls = h / dl::REFERENCE_STATURE;
     let (lpt, mpt, upt, head) =
@@ -574,13 +581,28 @@ fn humanoid3d(h: f64, m: f64) -> String {
     joint(&mut u, "lumbar_pitch", "revolute", "lumbar_roll_link", "torso", [0.0; 3], NEG_Y, Some((-1.2, 0.5)), strength::LUMBAR_PITCH * m);
     joint(&mut u, "neck", "fixed", "torso", "head", [0.0, 0.0, mpt + upt], POS_Z, None, 0.0);
     for (side, sy) in sides() {
-        // Arms hang along -z, welded (arms optional: no arm joints).
+        // Arms hang along -z, welded, or swinging at the shoulder (pitch, forward positive
+        // like the hips'); forearm and hand welded to the upper arm.
         let sh = [0.0, sy * dl::SHOULDER_HALF_WIDTH * h, mpt + 0.8 * upt];
         let (uarm, farm, hand) = (format!("upper_arm_{side}"), format!("forearm_{side}"), format!("hand_{side}"));
         u.link(&uarm, Some(seg(&dl::UPPER_ARM, ua, false)), &rod_visual([0.0; 3], [0.0, 0.0, -ua], 0.04));
         u.link(&farm, Some(seg(&dl::FOREARM, fa, false)), &rod_visual([0.0; 3], [0.0, 0.0, -fa], 0.035));
         u.link(&hand, Some(seg(&dl::HAND, ha, false)), &rod_visual([0.0; 3], [0.0, 0.0, -ha], 0.03));
-        joint(&mut u, &format!("shoulder_{side}"), "fixed", "torso", &uarm, sh, POS_Z, None, 0.0);
+        if swinging_arms {
+            joint(
+                &mut u,
+                &format!("shoulder_{side}"),
+                "revolute",
+                "torso",
+                &uarm,
+                sh,
+                NEG_Y,
+                Some((-1.0, 1.5)),
+                strength::SHOULDER_PITCH * m,
+            );
+        } else {
+            joint(&mut u, &format!("shoulder_{side}"), "fixed", "torso", &uarm, sh, POS_Z, None, 0.0);
+        }
         joint(&mut u, &format!("elbow_{side}"), "fixed", &uarm, &farm, [0.0, 0.0, -ua], POS_Z, None, 0.0);
         joint(&mut u, &format!("wrist_{side}"), "fixed", &farm, &hand, [0.0, 0.0, -fa], POS_Z, None, 0.0);
         // Legs.

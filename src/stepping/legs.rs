@@ -63,18 +63,7 @@ impl Legs {
             foot_center[i] = x.rotation.inverse() * (c - Point3::from(x.translation.vector));
             height += x.translation.vector.z / 2.0;
         }
-        // A leg's joints: the actuated ones between its hindfoot and the root (so that arms,
-        // a neck or a midfoot are not taken for leg joints, whatever their names).
-        let slots = &h.dynamics.layout().slots;
-        let joints = [0, 1].map(|i| {
-            let chain: Vec<usize> = std::iter::successors(Some(h.feet[i].body), |&b| h.model.bodies[b].parent).collect();
-            h.actuated
-                .iter()
-                .enumerate()
-                .filter(|(_, a)| chain.iter().any(|&b| slots[b].nv > 0 && slots[b].v_offset == a.v_index))
-                .map(|(k, _)| k)
-                .collect()
-        });
+        let joints = [0, 1].map(|i| h.leg_joints(i));
         Ok(Legs { foot_rotation, foot_height: height, foot_center, joints })
     }
 

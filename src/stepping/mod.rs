@@ -15,7 +15,7 @@
 //!   `balance::fpe_3d`.
 //! * [`swing`] — the stepping state machine ([`Stepper`]): stepping condition, swing foot and
 //!   target on the FPE–capture-point segment, swing, touchdown, re-stand, further steps.
-//! * [`push`] — a push as a one-step force `impulse / dt` at the torso COM, and the runner
+//! * [`push`] — a push as a one-step force `impulse / dt` at the upper body's COM, and the runner
 //!   [`push::run`].
 //! * [`legs`] — the swing leg (path and computed-torque tracking) the stepper and the
 //!   walker share.
@@ -34,7 +34,10 @@
 //!   recovered with one to three steps, each foot within 4.3 cm of its target. Around
 //!   them, at sixteen directions 22.5° apart: 20 and 40 N s 31/32 (20 N s at 22.5° still
 //!   rocks after 5 s, nothing falls) and 30 N s 16/16; 35 N s 8/8 and 45 N s 6/8 at the
-//!   issue's directions (45 N s at 135° and 225° fall). The boundary is rough: with
+//!   issue's directions (45 N s at 135° and 225° fall). The 48 pushes of 20, 30 and 40 N s
+//!   at sixteen directions: 46 recovered, none fell, on humanoid3d and on humanoid3d-arms
+//!   (its shoulders held at 5000 N m/rad, up to five steps; `scripts/push_scan.sh`,
+//!   `docs/experiments/2026-12-25-walk3d-arms.md`). The boundary is rough: with
 //!   `retarget_height` 0.01, 0.015, 0.02 (default), 0.025, 0.03 m the pushes give
 //!   13, 13, 16, 16, 16 of 16; `lateral_margin` 0.02 or 0.04 m 13 or 15; `swing_time`
 //!   0.26 or 0.30 s 15 or 12.
@@ -174,6 +177,29 @@ pub struct Humanoid {
     pub actuated: Vec<Actuated>,
     /// Lumbar joints (drive the torso relative to the pelvis), indices into `actuated`.
     pub lumbar: Vec<usize>,
+    /// The actuated joints on neither a leg nor the lumbar (shoulders): held to targets.
+    pub arms: Vec<Arm>,
+    /// Each leg's hip pitch: its joint nearest the root that turns the leg forward.
+    pub hip_pitch: [Option<Pitch>; 2],
+}
+
+/// An actuated joint and how far a unit positive angle of it swings the segment hanging
+/// below it forward, in the upright pose: the forward component of `axis × (−z)`, ±1 for
+/// a pitch axis, 0 for a roll or yaw one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pitch {
+    /// Index into `Humanoid::actuated`.
+    pub actuated: usize,
+    pub forward: f64,
+}
+
+/// An actuated joint off the legs and the lumbar (a shoulder): the stance controller holds
+/// it to a target, which a walker swings against the legs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arm {
+    pub pitch: Pitch,
+    /// The side of the body it is on (its lateral position in the start pose).
+    pub side: Side,
 }
 
 /// Vertical gap (m) between the lowest pad and the ground in the start pose.
@@ -190,6 +216,18 @@ pub fn standing_joints() -> HashMap<String, f64> {
         j.insert(format!("ankle_pitch_{s}"), 0.106);
     }
     j
+}
+
+impl Pitch {
+    /// The joint of `body` (the `actuated`-th), read in the upright pose.
+    fn of(model: &Model, upright: &Kinematics, body: usize, actuated: usize) -> Pitch {
+        let (pose, root) = (upright.poses()[body], upright.poses()[0]);
+        let forward = match &model.bodies[body].joint.kind {
+            JointKind::Revolute { axis } => (root.rotation.inverse() * pose.rotation * axis.into_inner()).cross(&-Vector3::z()).x,
+            _ => 0.0,
+        };
+        Pitch { actuated, forward }
+    }
 }
 
 impl Humanoid {
@@ -281,6 +319,10 @@ impl Humanoid {
         let feet = [foot(Side::Left)?, foot(Side::Right)?];
         let mut actuated = Vec::new();
         let mut lumbar = Vec::new();
+        let mut arms = Vec::new();
+        let mut pitches = Vec::new();
+        let upright = dynamics.kinematics(&dynamics.neutral_configuration(), None)?;
+        let on_a_leg = |b: usize| feet.iter().any(|f| std::iter::successors(Some(f.body), |&a| model.bodies[a].parent).any(|a| a == b));
         for (slot, b) in dynamics.layout().slots.iter().zip(&model.bodies) {
             if slot.kind != JointType::Revolute {
                 continue;
@@ -292,23 +334,60 @@ impl Humanoid {
                     .ok_or_else(|| SteppingError::Invalid(format!("joint '{}' not in the world", slot.name)))?;
                 if slot.name.starts_with("lumbar") {
                     lumbar.push(actuated.len());
+                } else if !on_a_leg(slot.body) {
+                    let root = upright.poses()[0];
+                    let lateral = (root.inverse() * Point3::from(upright.poses()[slot.body].translation.vector)).y;
+                    let side = if lateral >= 0.0 { Side::Left } else { Side::Right };
+                    arms.push(Arm { pitch: Pitch::of(model, &upright, slot.body, actuated.len()), side });
                 }
+                pitches.push(Pitch::of(model, &upright, slot.body, actuated.len()));
                 actuated.push(Actuated { name: slot.name.clone(), world_joint, q_index: slot.q_offset, v_index: slot.v_offset, effort });
             }
         }
-        Ok(Humanoid { model: model.clone(), dynamics, robot, feet, torso, actuated, lumbar })
+        let mut h = Humanoid { model: model.clone(), dynamics, robot, feet, torso, actuated, lumbar, arms, hip_pitch: [None, None] };
+        // A leg's joints run from the root down: its hip pitch is the first about a lateral axis.
+        h.hip_pitch = [0, 1].map(|foot| h.leg_joints(foot).into_iter().map(|j| pitches[j]).find(|p| p.forward.abs() > 0.9));
+        Ok(h)
     }
 
-    /// An impulse (N s, world frame) at the torso COM, delivered as a force held over the
-    /// coming step (`impulse / dt`): a push. Call before the world steps.
+    /// The actuated joints on the chain from a foot's hindfoot to the root (indices into
+    /// `actuated`): that leg's joints, whatever their names.
+    pub fn leg_joints(&self, foot: usize) -> Vec<usize> {
+        let slots = &self.dynamics.layout().slots;
+        let chain: Vec<usize> = std::iter::successors(Some(self.feet[foot].body), |&b| self.model.bodies[b].parent).collect();
+        self.actuated
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| chain.iter().any(|&b| slots[b].nv > 0 && slots[b].v_offset == a.v_index))
+            .map(|(k, _)| k)
+            .collect()
+    }
+
+    /// An impulse (N s, world frame) at the COM of the upper body (the torso and what it
+    /// carries: head, arms), delivered to the torso as a force held over the coming step
+    /// (`impulse / dt`): a push. With the arms welded this is the torso's own COM; with
+    /// swinging arms the push stays where it was rather than moving up to the torso's.
+    /// Call before the world steps.
     pub fn apply_impulse(&self, world: &mut World, impulse: &Vector3<f64>) -> Result<()> {
         if !impulse.iter().all(|x| x.is_finite()) {
             return Err(SteppingError::Invalid(format!("push impulse {impulse:?} is not finite")));
         }
         let f = push::push_force(impulse, world.dt());
-        let handle = world.robots[self.robot].bodies[self.torso];
-        let rb = world.physics.bodies.get_mut(handle).ok_or_else(|| SteppingError::Invalid("torso body missing from the world".into()))?;
-        rb.add_force(crate::sim::dim3::lift::to_vector(&f), true);
+        let bodies = &world.robots[self.robot].bodies;
+        let missing = || SteppingError::Invalid("torso body missing from the world".into());
+        let (mut mass, mut moment) = (0.0, Vector3::<f64>::zeros());
+        for (i, handle) in bodies.iter().enumerate() {
+            let carried = std::iter::successors(Some(i), |&b| self.model.bodies[b].parent).any(|b| b == self.torso);
+            if let (true, Some(rb)) = (carried, world.physics.bodies.get(*handle)) {
+                let c = rb.center_of_mass();
+                let m = f64::from(rb.mass());
+                mass += m;
+                moment += Vector3::new(f64::from(c.x), f64::from(c.y), f64::from(c.z)) * m;
+            }
+        }
+        let point = Point3::from(moment / mass.max(1e-12));
+        let rb = world.physics.bodies.get_mut(bodies[self.torso]).ok_or_else(missing)?;
+        rb.add_force_at_point(crate::sim::dim3::lift::to_vector(&f), crate::sim::dim3::lift::to_point(&point), true);
         Ok(())
     }
 

@@ -19,7 +19,7 @@
 //!    feet, and the remainder of the offset is taken by each foot's own COP.
 //! 4. Joint torques `τ = h(q, v) − Σ J_iᵀ W_i` (RNEA bias forces, frame Jacobians of the
 //!    hindfoot at each foot's COP, `W_i = [f_i; m_i]`), restricted to the actuated joints,
-//!    plus the lumbar PD and a small joint damping. In static equilibrium the floating-base rows of `h − Σ Jᵀ W` vanish,
+//!    plus the lumbar PD, the arms' PD to their targets and a small joint damping. In static equilibrium the floating-base rows of `h − Σ Jᵀ W` vanish,
 //!    so the pads then carry exactly `W`.
 //!
 //! Everything is read from one [`Kinematics`] per control step (one forward pass).
@@ -48,6 +48,13 @@ pub struct StanceGains {
     /// towards zero lumbar angles).
     pub lumbar_kp: f64,
     pub lumbar_kd: f64,
+    /// Stiffness and damping holding each arm joint to its target (joint space, on top of
+    /// its gravity and Coriolis torques). Standing, the arms are held all but welded: at
+    /// 150–3000 N m/rad up to 3 of push recovery's 48 pushes fell or 2–4 of issue 7's 16
+    /// were not caught (docs/experiments/2026-12-25-walk3d-arms.md); a walker swings them
+    /// at its own gains.
+    pub arm_kp: f64,
+    pub arm_kd: f64,
     /// Viscous damping on every actuated joint (N m s/rad).
     pub joint_damping: f64,
     /// Each foot's pad polygon is shrunk about its centroid to this fraction for the COP.
@@ -76,6 +83,8 @@ impl Default for StanceGains {
             trunk_kd: 120.0,
             lumbar_kp: 800.0,
             lumbar_kd: 40.0,
+            arm_kp: 5000.0,
+            arm_kd: 100.0,
             joint_damping: 1.0,
             cop_margin: 0.8,
             friction: 0.5,
@@ -98,6 +107,8 @@ pub struct StanceController {
     pub yaw_rate_target: f64,
     /// Height of the ground the feet stand on (m): the COP lies on it.
     pub ground_height: f64,
+    /// Target angle of each of `Humanoid::arms` (rad; missing ones 0, hanging).
+    pub arm_targets: Vec<f64>,
 }
 
 /// What one control step computed.
@@ -179,6 +190,7 @@ impl StanceController {
             torso_target: yaw(&poses[h.torso].rotation),
             yaw_rate_target: 0.0,
             ground_height: 0.0,
+            arm_targets: Vec::new(),
         })
     }
 
@@ -280,6 +292,10 @@ impl StanceController {
                 let mut t = tau[a.v_index] - g.joint_damping * v[a.v_index];
                 if h.lumbar.contains(&j) {
                     t += -g.lumbar_kp * q[a.q_index] - g.lumbar_kd * v[a.v_index];
+                }
+                if let Some(i) = h.arms.iter().position(|arm| arm.pitch.actuated == j) {
+                    let target = self.arm_targets.get(i).copied().unwrap_or(0.0);
+                    t += -g.arm_kp * (q[a.q_index] - target) - g.arm_kd * v[a.v_index];
                 }
                 t
             })

@@ -79,7 +79,9 @@ pub struct StepParams {
     pub restand_scale: f64,
     /// Double stance after a touchdown before the step condition is looked at again (s).
     pub settle_time: f64,
-    /// At most this many steps.
+    /// At most this many steps. Issue 7 asks a push to be caught in three; a fourth and
+    /// fifth are there for pushes that a third leaves moving (with the arms on shoulder
+    /// joints, 40 N s at 112.5° fell after three steps, and stands after four).
     pub max_steps: usize,
     /// The step condition must hold for this many consecutive control steps.
     pub confirm_steps: usize,
@@ -107,7 +109,7 @@ impl Default for StepParams {
             ik_damping: 1e-2,
             restand_scale: 0.8,
             settle_time: 0.1,
-            max_steps: 3,
+            max_steps: 5,
             confirm_steps: 10,
             trigger_margin: 0.01,
         }

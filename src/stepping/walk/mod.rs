@@ -40,8 +40,9 @@ use super::legs::{Legs, SwingClock};
 use super::stance::{StanceCommand, StanceController, clamp_to_polygon};
 use super::swing::StepParams;
 use super::telemetry::{self, FOOT_CONTACT_FORCE};
-use super::{Humanoid, Result, SteppingError};
+use super::{Humanoid, Result, Side, SteppingError};
 use crate::balance::capture_gait::LipStep;
+use crate::dynamics::Kinematics;
 use crate::reduced::human_gait::{human_cadence, human_step_length};
 use crate::sim::GRAVITY;
 use crate::sim::dim3::World;
@@ -337,6 +338,7 @@ impl Walker3d {
         let mut stance = self.stance.clone();
         stance.gains = self.params.stance;
         stance.ground_height = ground;
+        stance.arm_targets = self.arm_swing(h, &k);
         let v2 = |p: [f64; 2]| Vector2::new(p[0], p[1]);
         // Each walking phase: the feet in contact, the COP planned, the capture point's
         // reference on it.
@@ -391,6 +393,20 @@ impl Walker3d {
             torso_yaw: k.poses()[h.torso].rotation.euler_angles().2,
         };
         Ok(cmd)
+    }
+
+    /// Each arm's target: forward by `arm_swing` times half the lead of the other leg's
+    /// hip pitch over its own side's, so that it swings against its own side's leg.
+    fn arm_swing(&self, h: &Humanoid, k: &Kinematics) -> Vec<f64> {
+        let q = k.q();
+        let flexion = |foot: usize| h.hip_pitch[foot].map_or(0.0, |p| p.forward * q[h.actuated[p.actuated].q_index]);
+        h.arms
+            .iter()
+            .map(|arm| {
+                let own = if arm.side == Side::Left { 0 } else { 1 };
+                arm.pitch.forward * self.params.arm_swing * 0.5 * (flexion(1 - own) - flexion(own))
+            })
+            .collect()
     }
 
     /// [`Walker3d::control`], then the world's step.

@@ -74,6 +74,12 @@ pub struct WalkParams {
     /// (m/s²); the turning rate follows at once (a ramp of 0.2 or 0.5 rad/s² turned no
     /// better: docs/experiments/2026-12-25-walk3d-commands.md).
     pub acceleration: f64,
+    /// Each arm swings forward by this multiple of half the angle between the legs in the
+    /// direction of travel (the other foot's lead over its own side's, over the leg
+    /// length): against the legs, so that the trunk does not take the swing leg's yaw
+    /// momentum. 1.0, 1.5 and 2.0 walked 35, 35 and 32 of the 36-walk grid, held arms 25
+    /// (docs/experiments/2026-12-25-walk3d-yaw.md).
+    pub arm_swing: f64,
 }
 
 impl Default for WalkParams {
@@ -89,7 +95,8 @@ impl Default for WalkParams {
                 foot_dr: 80.0,
                 ..StepParams::default()
             },
-            stance: StanceGains::default(),
+            // The arms swing loosely (a stiffer hold is the standing one).
+            stance: StanceGains { arm_kp: 150.0, arm_kd: 12.0, ..StanceGains::default() },
             double_fraction: 0.2,
             width: 0.18,
             lower: 0.07,
@@ -103,6 +110,7 @@ impl Default for WalkParams {
             // Eleven sudden changes between 0.5 and 1.2 m/s: 2 walk on when the gait takes
             // the new speed at once, 8 at 0.5 m/s², 10 at 0.8 (docs/experiments).
             acceleration: 0.8,
+            arm_swing: 1.5,
         }
     }
 }
