@@ -1,7 +1,8 @@
 //! Walking humanoids inside a Bevy app: an entity with `Controller::Walk` walks where its
 //! `WalkVelocity` component says, beside a standing one in the same world, sends a
 //! `Walk3dTelemetry` per engine step with its footsteps, and stops when the component
-//! goes back to zero.
+//! goes back to zero; a character of another humanoid (humanoid3d-arms) walks and swings
+//! its arms.
 #![cfg(feature = "bevy")]
 
 use std::time::Duration;
@@ -99,4 +100,37 @@ fn a_walk_velocity_component_walks_the_humanoid_and_zero_stops_it() {
     // The standing one has not moved.
     let now = com(&app, standing);
     assert!((now[0] - still[0]).hypot(now[1] - still[1]) < 0.02, "{still:?} → {now:?}");
+}
+
+#[test]
+fn a_humanoid_with_swinging_arms_walks_as_a_character() {
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins)
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(100)))
+        .add_plugins(GaitPlugin::default());
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d-arms.urdf");
+    let model = gaitlab::model::load_file(file, &gaitlab::model::LoadOptions::default()).expect("model");
+    let walking = app
+        .world_mut()
+        .spawn((
+            Character::new(model, Controller::Walk),
+            WalkVelocity(WalkCommand { speed: 1.0, ..WalkCommand::default() }),
+            Transform::from_xyz(0.0, 0.0, 0.0),
+        ))
+        .id();
+    app.update();
+    let (mut shoulder, mut swing) = (None, 0.0f64);
+    while engine_time(&app) < 6.0 {
+        app.update();
+        assert!(app.world().get::<CharacterError>(walking).is_none(), "{:?}", app.world().get::<CharacterError>(walking));
+        let world = &app.world().resource::<GaitWorld>().world;
+        if let CharacterEngine::Walking { humanoid, .. } = app.world().get::<CharacterEngine>(walking).expect("spawned") {
+            let a = humanoid.actuated.iter().find(|a| a.name == "shoulder_l").expect("an actuated shoulder");
+            let q = humanoid.state(world).expect("state").0[a.q_index];
+            swing = swing.max((q - *shoulder.get_or_insert(q)).abs());
+        }
+    }
+    // 1.0 m/s for about 5 s of walking after the start, and the arm swung on the way.
+    assert!(com(&app, walking)[0] > 3.0, "walked to {:?}", com(&app, walking));
+    assert!(swing > 0.1, "the left arm swung {swing} rad");
 }
