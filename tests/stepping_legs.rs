@@ -2,7 +2,7 @@
 //! the model actuates: humanoid3d-arms' shoulders swing (`shoulder_l`, `shoulder_r`, named
 //! like leg joints), yet each foot swings with its hip, knee and ankle alone, and the
 //! shoulders are the arms, on their own sides, turning forward about their pitch axes, as
-//! each hip's pitch does.
+//! each hip's pitch does; an actuated elbow below a shoulder is an arm joint held still.
 
 use gaitlab::sim::dim3::World;
 use gaitlab::sim::{DEFAULT_DT, GroundKind};
@@ -38,12 +38,13 @@ fn actuated_shoulders_are_not_taken_for_leg_joints() {
 fn the_shoulders_are_the_arms_on_their_sides_swinging_forward() {
     let mut world = World::new(DEFAULT_DT).unwrap();
     let h = humanoid3d(&mut world);
-    let arms: Vec<(&str, Side, f64)> =
-        h.arms.iter().map(|a| (h.actuated[a.pitch.actuated].name.as_str(), a.side, a.pitch.forward)).collect();
+    let arms: Vec<(&str, Side, f64, bool)> =
+        h.arms.iter().map(|a| (h.actuated[a.pitch.actuated].name.as_str(), a.side, a.pitch.forward, a.swings)).collect();
     assert_eq!(arms.len(), 2, "{arms:?}");
-    for (name, side, forward) in arms {
+    for (name, side, forward, swings) in arms {
         let want = if name == "shoulder_l" { Side::Left } else { Side::Right };
         assert_eq!(side, want, "{name}");
+        assert!(swings, "{name} swings");
         // URDF axis (0, −1, 0): a positive angle turns the hanging arm (−z) towards +x.
         assert!((forward - 1.0).abs() < 1e-9, "{name}: forward {forward}");
     }
@@ -53,4 +54,23 @@ fn the_shoulders_are_the_arms_on_their_sides_swinging_forward() {
         assert_eq!(h.actuated[p.actuated].name, format!("hip_pitch_{side}"));
         assert!((p.forward - 1.0).abs() < 1e-9);
     }
+}
+
+#[test]
+fn an_elbow_below_a_swinging_shoulder_is_held_not_swung() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d-arms.urdf")).unwrap();
+    let fixed = "<joint name=\"elbow_l\" type=\"fixed\">\n    <parent link=\"upper_arm_l\"/>\n    <child link=\"forearm_l\"/>";
+    assert!(text.contains(fixed), "the model's elbow_l");
+    let bent = text.replace(
+        fixed,
+        "<joint name=\"elbow_l\" type=\"revolute\">\n    <parent link=\"upper_arm_l\"/>\n    <child link=\"forearm_l\"/>\n    <axis xyz=\"0 -1 0\"/>\n    <limit lower=\"0\" upper=\"2.5\" effort=\"40\" velocity=\"20\"/>",
+    );
+    let model = gaitlab::model::load_str(&bent, &gaitlab::model::LoadOptions::default()).unwrap();
+    let mut world = World::new(DEFAULT_DT).unwrap();
+    world.add_ground(GroundKind::HalfSpace);
+    let h = Humanoid::spawn_at(&mut world, &model, standing_joints(), nalgebra::Vector2::zeros()).unwrap();
+    let arm = |name: &str| *h.arms.iter().find(|a| h.actuated[a.pitch.actuated].name == name).expect(name);
+    assert!(arm("shoulder_l").swings && arm("shoulder_r").swings);
+    let elbow = arm("elbow_l");
+    assert!(!elbow.swings && elbow.side == Side::Left && (elbow.pitch.forward - 1.0).abs() < 1e-9, "{elbow:?}");
 }

@@ -193,14 +193,20 @@ pub struct Pitch {
     pub forward: f64,
 }
 
-/// An actuated joint off the legs and the lumbar (a shoulder): the stance controller holds
-/// it to a target, which a walker swings against the legs.
+/// An actuated joint off the legs and the lumbar (a shoulder, an elbow, a neck): the
+/// stance controller holds it to a target, which a walker swings against the legs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arm {
     pub pitch: Pitch,
     /// The side of the body it is on (its lateral position in the start pose).
     pub side: Side,
+    /// Whether a walker swings it: the first pitch joint from the trunk out to one side
+    /// (a shoulder's; an elbow below it and a neck on the midline are held still).
+    pub swings: bool,
 }
+
+/// Lateral distance (m) from the root below which a joint is on the body's midline.
+const MIDLINE: f64 = 0.02;
 
 /// Vertical gap (m) between the lowest pad and the ground in the start pose.
 const START_CLEARANCE: f64 = 0.0005;
@@ -320,6 +326,8 @@ impl Humanoid {
         let mut actuated = Vec::new();
         let mut lumbar = Vec::new();
         let mut arms = Vec::new();
+        // Bodies of the arm joints that swing (a joint below one of them does not).
+        let mut swinging = Vec::new();
         let mut pitches = Vec::new();
         let upright = dynamics.kinematics(&dynamics.neutral_configuration(), None)?;
         let on_a_leg = |b: usize| feet.iter().any(|f| std::iter::successors(Some(f.body), |&a| model.bodies[a].parent).any(|a| a == b));
@@ -338,7 +346,14 @@ impl Humanoid {
                     let root = upright.poses()[0];
                     let lateral = (root.inverse() * Point3::from(upright.poses()[slot.body].translation.vector)).y;
                     let side = if lateral >= 0.0 { Side::Left } else { Side::Right };
-                    arms.push(Arm { pitch: Pitch::of(model, &upright, slot.body, actuated.len()), side });
+                    let pitch = Pitch::of(model, &upright, slot.body, actuated.len());
+                    let mut ancestors = std::iter::successors(model.bodies[slot.body].parent, |&b| model.bodies[b].parent);
+                    let below_a_swing = ancestors.any(|b| swinging.contains(&b));
+                    let swings = lateral.abs() > MIDLINE && pitch.forward.abs() > 0.9 && !below_a_swing;
+                    if swings {
+                        swinging.push(slot.body);
+                    }
+                    arms.push(Arm { pitch, side, swings });
                 }
                 pitches.push(Pitch::of(model, &upright, slot.body, actuated.len()));
                 actuated.push(Actuated { name: slot.name.clone(), world_joint, q_index: slot.q_offset, v_index: slot.v_offset, effort });

@@ -404,7 +404,8 @@ impl Walker3d {
             .iter()
             .map(|arm| {
                 let own = if arm.side == Side::Left { 0 } else { 1 };
-                arm.pitch.forward * self.params.arm_swing * 0.5 * (flexion(1 - own) - flexion(own))
+                let swing = if arm.swings { self.params.arm_swing } else { 0.0 };
+                arm.pitch.forward * swing * 0.5 * (flexion(1 - own) - flexion(own))
             })
             .collect()
     }
