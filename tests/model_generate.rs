@@ -203,11 +203,11 @@ fn humanoid3d_follows_de_leva() {
     assert!(close(torso.inertia.mass, (0.1633 + 0.1596 + 0.0694 + arms) * mass, 1e-9));
     assert_eq!(torso.merged_frames.len(), 7);
     // humanoid3d-arms: each arm swings at the shoulder, forearm and hand welded to it.
-    let m = load_str(&generate(ModelKind::Humanoid3dArms, h, mass).unwrap(), &LoadOptions::default()).unwrap();
-    let torso = body(&m, "torso");
+    let with_arms = load_str(&generate(ModelKind::Humanoid3dArms, h, mass).unwrap(), &LoadOptions::default()).unwrap();
+    let torso = body(&with_arms, "torso");
     assert!(close(torso.inertia.mass, (0.1633 + 0.1596 + 0.0694) * mass, 1e-9));
     assert_eq!(torso.merged_frames.len(), 1);
-    let arm = body(&m, "upper_arm_l");
+    let arm = body(&with_arms, "upper_arm_l");
     assert!(close(arm.inertia.mass, (0.0271 + 0.0162 + 0.0061) * mass, 1e-9));
     assert_eq!(arm.merged_frames.len(), 2);
     assert!(matches!(arm.joint.kind, JointKind::Revolute { .. }));
