@@ -340,13 +340,14 @@ impl Humanoid {
                 let world_joint = world.robots[robot].tree[slot.body]
                     .world_joint
                     .ok_or_else(|| SteppingError::Invalid(format!("joint '{}' not in the world", slot.name)))?;
+                let pitch = Pitch::of(model, &upright, slot.body, actuated.len());
+                pitches.push(pitch);
                 if slot.name.starts_with("lumbar") {
                     lumbar.push(actuated.len());
                 } else if !on_a_leg(slot.body) {
                     let root = upright.poses()[0];
                     let lateral = (root.inverse() * Point3::from(upright.poses()[slot.body].translation.vector)).y;
                     let side = if lateral >= 0.0 { Side::Left } else { Side::Right };
-                    let pitch = Pitch::of(model, &upright, slot.body, actuated.len());
                     let mut ancestors = std::iter::successors(model.bodies[slot.body].parent, |&b| model.bodies[b].parent);
                     let below_a_swing = ancestors.any(|b| swinging.contains(&b));
                     let swings = lateral.abs() > MIDLINE && pitch.forward.abs() > 0.9 && !below_a_swing;
@@ -355,7 +356,6 @@ impl Humanoid {
                     }
                     arms.push(Arm { pitch, side, swings });
                 }
-                pitches.push(Pitch::of(model, &upright, slot.body, actuated.len()));
                 actuated.push(Actuated { name: slot.name.clone(), world_joint, q_index: slot.q_offset, v_index: slot.v_offset, effort });
             }
         }
