@@ -219,6 +219,11 @@ impl Model {
     pub fn total_mass(&self) -> f64 {
         self.bodies.iter().map(|b| b.inertia.mass).sum()
     }
+
+    /// `body` and every body above it, up to the root.
+    pub fn chain_to_root(&self, body: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(Some(body), |&b| self.bodies[b].parent)
+    }
 }
 
 /// Which side of the body a link is on, by the usual URDF naming (`thigh_l`, `l_knee`,

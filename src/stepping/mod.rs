@@ -296,16 +296,7 @@ impl Humanoid {
             let mut pads = Vec::new();
             for (i, b) in model.bodies.iter().enumerate() {
                 // Pads of the hindfoot and of every body below it.
-                let mut a = Some(i);
-                let mut below = false;
-                while let Some(k) = a {
-                    if k == hind {
-                        below = true;
-                        break;
-                    }
-                    a = model.bodies[k].parent;
-                }
-                if !below {
+                if !model.chain_to_root(i).any(|k| k == hind) {
                     continue;
                 }
                 for p in &b.pads {
@@ -330,7 +321,7 @@ impl Humanoid {
         let mut swinging = Vec::new();
         let mut pitches = Vec::new();
         let upright = dynamics.kinematics(&dynamics.neutral_configuration(), None)?;
-        let on_a_leg = |b: usize| feet.iter().any(|f| std::iter::successors(Some(f.body), |&a| model.bodies[a].parent).any(|a| a == b));
+        let on_a_leg = |b: usize| feet.iter().any(|f| model.chain_to_root(f.body).any(|a| a == b));
         for (slot, b) in dynamics.layout().slots.iter().zip(&model.bodies) {
             if slot.kind != JointType::Revolute {
                 continue;
@@ -348,8 +339,7 @@ impl Humanoid {
                     let root = upright.poses()[0];
                     let lateral = (root.inverse() * Point3::from(upright.poses()[slot.body].translation.vector)).y;
                     let side = if lateral >= 0.0 { Side::Left } else { Side::Right };
-                    let mut ancestors = std::iter::successors(model.bodies[slot.body].parent, |&b| model.bodies[b].parent);
-                    let below_a_swing = ancestors.any(|b| swinging.contains(&b));
+                    let below_a_swing = model.chain_to_root(slot.body).skip(1).any(|b| swinging.contains(&b));
                     let swings = lateral.abs() > MIDLINE && pitch.forward.abs() > 0.9 && !below_a_swing;
                     if swings {
                         swinging.push(slot.body);
@@ -369,7 +359,7 @@ impl Humanoid {
     /// `actuated`): that leg's joints, whatever their names.
     pub fn leg_joints(&self, foot: usize) -> Vec<usize> {
         let slots = &self.dynamics.layout().slots;
-        let chain: Vec<usize> = std::iter::successors(Some(self.feet[foot].body), |&b| self.model.bodies[b].parent).collect();
+        let chain: Vec<usize> = self.model.chain_to_root(self.feet[foot].body).collect();
         self.actuated
             .iter()
             .enumerate()
@@ -392,7 +382,7 @@ impl Humanoid {
         let missing = || SteppingError::Invalid("torso body missing from the world".into());
         let (mut mass, mut moment) = (0.0, Vector3::<f64>::zeros());
         for (i, handle) in bodies.iter().enumerate() {
-            let carried = std::iter::successors(Some(i), |&b| self.model.bodies[b].parent).any(|b| b == self.torso);
+            let carried = self.model.chain_to_root(i).any(|b| b == self.torso);
             if let (true, Some(rb)) = (carried, world.physics.bodies.get(*handle)) {
                 let c = rb.center_of_mass();
                 let m = f64::from(rb.mass());
