@@ -18,6 +18,8 @@ pub(super) struct Planted {
     pub polygon: Vec<[f64; 2]>,
     /// The ground's height under the centroid (m).
     pub height: f64,
+    /// The yaw it was planted at, as commanded (rad): the heading of its landing.
+    pub yaw: f64,
 }
 
 /// The feet in one kinematic state: pad centroids and COP polygons.
@@ -34,10 +36,11 @@ impl Feet<'_> {
         xy(&centroid(&self.h.pad_centers(self.k, foot)))
     }
 
-    pub fn planted(&self, foot: usize) -> Planted {
+    /// `foot` where it stands, planted at the commanded `yaw`.
+    pub fn planted(&self, foot: usize, yaw: f64) -> Planted {
         let centroid = self.centroid(foot);
         let height = self.world.ground_height(centroid.x, centroid.y).unwrap_or(0.0);
-        Planted { centroid, polygon: self.h.foot_polygon(self.k, foot, self.margin), height }
+        Planted { centroid, polygon: self.h.foot_polygon(self.k, foot, self.margin), height, yaw }
     }
 
     /// The hull of the COP polygons of `feet`.

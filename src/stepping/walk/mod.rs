@@ -166,6 +166,12 @@ fn xy(p: &Point3<f64>) -> Vector2<f64> {
     Vector2::new(p.x, p.y)
 }
 
+/// An angle in (−π, π].
+fn wrap_angle(a: f64) -> f64 {
+    let (s, c) = a.sin_cos();
+    s.atan2(c)
+}
+
 fn rotate(yaw: f64, v: Vector2<f64>) -> Vector2<f64> {
     let (s, c) = yaw.sin_cos();
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
@@ -469,7 +475,7 @@ impl Walker3d {
                     // (the other steps away from it), else the left. The shift's COP takes
                     // the capture point to the first single stance's start over it.
                     let stance = if self.command.sideways > 0.0 { 1 } else { 0 };
-                    self.planted = [feet.planted(0), feet.planted(1)];
+                    self.planted = [feet.planted(0, self.heading), feet.planted(1, self.heading)];
                     let goal = self.planned_start(self.planted[stance].centroid, stance, timing);
                     let cop = timing.cop_toward(xi, goal, self.params.shift_time);
                     let cop = clamp_to_polygon(arr(cop), &feet.support(&[0, 1]));
@@ -495,7 +501,7 @@ impl Walker3d {
                 let rate = if progress < land && end - t > 1e-3 { (land - progress) / (end - t) } else { rate };
                 let progress = progress + rate * world.dt();
                 if s > 0.8 && (feet.h.foot_load(world, foot) > FOOT_CONTACT_FORCE || low < self.params.swing.touchdown_height) {
-                    self.planted[foot] = feet.planted(foot);
+                    self.planted[foot] = feet.planted(foot, yaw);
                     let placed = self.planted[foot].centroid;
                     let c = feet.k.center_of_mass()?;
                     self.footsteps.push(Footstep { foot, time: t, target, placed: arr(placed), com: [c.x, c.y], heading: self.heading });
@@ -565,7 +571,14 @@ impl Walker3d {
     ) -> ([f64; 2], f64) {
         let p = &self.params.swing;
         let stance = self.planted[1 - foot].centroid;
-        let step = |remaining: f64| rotate(-self.heading, self.wanted_step(foot, xi, remaining, t - t0, xi0, last, timing) - stance);
+        // The clamps' frame: midway between the stance foot's yaw and the landing's (the
+        // heading at touchdown). In a turn the heading frame of now is turned from the
+        // step's own direction, and across it a curve's inner step looks narrower than it
+        // is by about (step length)² × turn rate / (2 × speed): 7 cm at 1.0 m/s and 20°/s.
+        let landing_yaw = self.heading + self.walking.turn_rate * (end - t + timing.double);
+        let planted_yaw = self.planted[1 - foot].yaw;
+        let frame = planted_yaw + 0.5 * wrap_angle(landing_yaw - planted_yaw);
+        let step = |remaining: f64| rotate(-frame, self.wanted_step(foot, xi, remaining, t - t0, xi0, last, timing) - stance);
         let mut end = end;
         let mut d = step((end - t).max(0.0));
         let far = self.params.early_step * p.max_reach;
@@ -581,15 +594,15 @@ impl Walker3d {
             end = t + lo;
             d = step(lo);
         }
-        // Clamps in the heading frame: the swing foot stays on its own side of the stance
-        // foot (self-collision), within reach.
+        // The swing foot stays on its own side of the stance foot (self-collision), within
+        // reach.
         if side(foot) * d.y < p.min_width {
             d.y = side(foot) * p.min_width;
         }
         if d.norm() > p.max_reach {
             d *= p.max_reach / d.norm();
         }
-        let g = stance + rotate(self.heading, d);
+        let g = stance + rotate(frame, d);
         ([g.x, g.y], end)
     }
 
