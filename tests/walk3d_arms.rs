@@ -5,7 +5,7 @@
 
 use gaitlab::stepping::push::{self, PushOptions};
 use gaitlab::stepping::walk::WalkCommand;
-use gaitlab::stepping::walk::run::{Walk3dOptions, Walk3dSummary, run, run_with};
+use gaitlab::stepping::walk::run::{CommandChange, Walk3dOptions, Walk3dSummary, run, run_with};
 use std::path::PathBuf;
 
 fn arms_model() -> PathBuf {
@@ -52,6 +52,19 @@ fn at_one_point_four_metres_a_second_it_walks_thirty_steps() {
     // Issue 20: 30 steps from standing at 1.4 m/s (humanoid3d, arms welded, falls after 5).
     let s: Walk3dSummary = run(&opts(Some(arms_model()), 1.4, 30)).expect("the walk runs");
     assert!(!s.fell && s.steps_completed == 30, "{} steps, {}", s.steps_completed, s.stop_reason);
+}
+
+#[test]
+fn turning_at_twenty_degrees_a_second_inside_a_walk_it_walks_on_round_a_quarter_turn_and_more() {
+    // Issue 20: a 90° turn completes without falling. At 1.0 m/s, 20°/s from the 8th step
+    // to the 30th: the inner steps of the curve are judged across the step's own direction
+    // (at the heading of now they looked 7 cm narrower and were clamped wide; it fell).
+    let mut o = opts(Some(arms_model()), 1.0, 30);
+    let turning = WalkCommand { turn_rate: 20f64.to_radians(), ..o.command };
+    o.changes = vec![CommandChange { after_steps: 8, command: turning }];
+    let s = run(&o).expect("the walk runs");
+    assert!(!s.fell && s.steps_completed == 30, "{} steps, {}", s.steps_completed, s.stop_reason);
+    assert!(s.heading_change_deg >= 90.0, "turned {:.0}°", s.heading_change_deg);
 }
 
 #[test]
