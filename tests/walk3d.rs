@@ -67,6 +67,9 @@ fn turning_at_ten_degrees_a_second_its_path_follows_the_heading() {
     // the torso's own yaw sways more, `max_heading_error_deg`).
     let e = largest_travel_heading_error(&s);
     assert!(e < 10.0, "the path is {e:.1} deg off the commanded heading");
+    // The summary reports the same measure.
+    let reported = s.max_path_heading_error_deg.expect("enough steps");
+    assert!((reported - e).abs() < 1e-9, "summary {reported} vs {e}");
 }
 
 #[test]

@@ -16,10 +16,11 @@
 //!   from the old foot to the new one. Height and trunk are tracked by the stance
 //!   controller throughout (`StanceController::command_at`: the COP given), on the ground
 //!   under the stance foot; the swing lands on the ground seen under its target.
-//! * Heading turns at the commanded rate; each step frame is the heading's, the torso's yaw
-//!   target follows it and each landing foot is turned to it; the landing's self-collision
+//! * Heading turns at the commanded rate; the torso's yaw target follows it and each landing
+//!   foot is turned to it. On a curve each stance's steady offset is turned to the heading
+//!   that stance ends at (so the path keeps to the command), and a landing's self-collision
 //!   and reach clamps are taken across the step's own direction (midway between the two
-//!   feet's yaws), so that a curve's inner step is not clamped wide. A new command's speeds are
+//!   feet's yaws, so that the inner step is not clamped wide). A new command's speeds are
 //!   reached at [`WalkParams::acceleration`] (a sudden one would be taken in one step).
 //! * Start: a double stance of [`WalkParams::shift_time`] whose COP moves the capture point
 //!   to the first step's offset over the first stance foot, then the steps. Stop
@@ -464,10 +465,19 @@ impl Walker3d {
         self.landing.map_or_else(|| self.legs.landing_fraction(&self.params.swing), |(_, f)| f)
     }
 
-    /// The capture point at which a single stance on `stance` should begin: the steady
-    /// gait's offset for the command, in the heading frame.
-    fn planned_start(&self, stance: Vector2<f64>, foot: usize, timing: &LipStep) -> Vector2<f64> {
-        stance + rotate(self.heading, timing.steady_offset(self.step_of(foot, timing)))
+    /// The capture point at which a single stance on `stance`, beginning in `starts_in`,
+    /// should begin: the steady gait's offset for the command, in the frame of the heading
+    /// that stance ends at.
+    fn planned_start(&self, stance: Vector2<f64>, foot: usize, timing: &LipStep, starts_in: f64) -> Vector2<f64> {
+        stance + rotate(self.stance_heading(starts_in, timing), timing.steady_offset(self.step_of(foot, timing)))
+    }
+
+    /// The heading at the end of the single stance that begins in `starts_in`: that
+    /// stance's steady offset is turned to it, so that on a curve the body leaves each
+    /// stance along the commanded heading (turned to the heading of now, the path lagged
+    /// the command by 11° at 20°/s; docs/experiments/2026-12-25-walk3d-turns.md).
+    fn stance_heading(&self, starts_in: f64, timing: &LipStep) -> f64 {
+        self.heading + self.walking.turn_rate * (starts_in + timing.single)
     }
 
     fn transition(&mut self, world: &World, feet: &Feet, t: f64, xi: Vector2<f64>, timing: &LipStep) -> Result<()> {
@@ -480,7 +490,7 @@ impl Walker3d {
                     // the capture point to the first single stance's start over it.
                     let stance = if self.command.sideways > 0.0 { 1 } else { 0 };
                     self.planted = [feet.planted(0, self.heading), feet.planted(1, self.heading)];
-                    let goal = self.planned_start(self.planted[stance].centroid, stance, timing);
+                    let goal = self.planned_start(self.planted[stance].centroid, stance, timing, self.params.shift_time);
                     let cop = timing.cop_toward(xi, goal, self.params.shift_time);
                     let cop = clamp_to_polygon(arr(cop), &feet.support(&[0, 1]));
                     self.phase = WalkPhase::Shift { stance, t0: t, cop, xi0: arr(xi) };
@@ -512,7 +522,7 @@ impl Walker3d {
                     // The double stance's reference ends where the next single stance
                     // begins; the feedback takes the capture point onto it from where it is.
                     let from = self.planted[1 - foot].centroid;
-                    let xi0 = timing.before_double(self.planned_start(placed, foot, timing), from, placed);
+                    let xi0 = timing.before_double(self.planned_start(placed, foot, timing, timing.double), from, placed);
                     self.phase = WalkPhase::Transfer { foot, t0: t, from: arr(from), to: arr(placed), xi0: arr(xi0), last };
                 } else {
                     self.phase = WalkPhase::Swing { foot, t0, target, yaw, xi0, last, progress, rate, end };
@@ -544,7 +554,7 @@ impl Walker3d {
     fn lift_off(&mut self, feet: &Feet, foot: usize, t: f64, timing: &LipStep) {
         self.swing_start = Point3::from(feet.k.poses()[feet.h.feet[foot].body].translation.vector);
         let stance = self.planted[1 - foot].centroid;
-        let xi0 = self.planned_start(stance, 1 - foot, timing);
+        let xi0 = self.planned_start(stance, 1 - foot, timing, 0.0);
         // A stop asked during a swing takes effect from the next one.
         let last = self.stopping;
         let (target, end) = self.place(foot, xi0, t, t + timing.single, t, [xi0.x, xi0.y], last, timing);

@@ -122,6 +122,11 @@ pub struct Walk3dSummary {
     /// between the torso's yaw and the commanded heading while walking.
     pub heading_change_deg: f64,
     pub max_heading_error_deg: f64,
+    /// The largest difference between the direction the COM travelled over a stride (one
+    /// touchdown to the next but one, so that the sideways sway cancels) and the commanded
+    /// heading at its middle touchdown, after the first two steps (degrees): how well the
+    /// path follows the command.
+    pub max_path_heading_error_deg: Option<f64>,
     /// Standing COM height minus the lowest COM height of the walk, over the ground under
     /// the COM (m).
     pub max_com_height_drop_m: f64,
@@ -195,6 +200,20 @@ pub fn gait_numbers(steps: &[Footstep], last: usize) -> (Option<f64>, Option<f64
     let length: f64 =
         window.windows(2).map(|w| along(&w[1], [w[1].placed[0] - w[0].placed[0], w[1].placed[1] - w[0].placed[1]])).sum::<f64>() / n;
     (Some(travel / dt), Some(length), Some(60.0 * n / dt))
+}
+
+/// The largest difference between each stride's COM travel and the commanded heading at
+/// its middle touchdown, after the first two steps (degrees; `None` under five steps).
+pub fn path_heading_error(steps: &[Footstep]) -> Option<f64> {
+    steps
+        .windows(3)
+        .skip(2)
+        .map(|w| {
+            let travel = (w[2].com[1] - w[0].com[1]).atan2(w[2].com[0] - w[0].com[0]);
+            let e = travel - w[1].heading;
+            e.sin().atan2(e.cos()).abs().to_degrees()
+        })
+        .reduce(f64::max)
 }
 
 /// Stand for `settle_s`, walk on the command until `steps` touchdowns, stop if asked.
@@ -319,6 +338,7 @@ pub fn run_with(opts: &Walk3dOptions, mut observe: impl FnMut(&World, &Humanoid,
         cadence_steps_per_min: cadence,
         heading_change_deg: (w.heading() - heading0).to_degrees(),
         max_heading_error_deg: heading_error.to_degrees(),
+        max_path_heading_error_deg: path_heading_error(&w.footsteps),
         max_com_height_drop_m: standing - lowest,
         max_torque_ratio: max_ratio,
         peak_joint_torque_nm: peaks,
