@@ -55,20 +55,31 @@ fn at_one_point_four_metres_a_second_it_walks_thirty_steps() {
 }
 
 #[test]
-fn turning_at_twenty_degrees_a_second_inside_a_walk_it_walks_on_round_a_quarter_turn_and_more() {
-    // Issue 20: a 90° turn completes without falling. At 1.0 m/s, 20°/s from the 8th step
-    // to the 30th: the inner steps of the curve are judged across the step's own direction
-    // (at the heading of now they looked 7 cm narrower and were clamped wide; it fell), and
-    // each stance's offset is turned to the heading it ends at (else the path lagged 11°).
+fn turning_at_thirty_degrees_a_second_inside_a_walk_its_path_keeps_within_ten_degrees() {
+    // Issue 20: at 1.0 m/s with 30°/s the heading follows the command within 10°, and a
+    // 90° turn completes. Here 30°/s from the 8th step to the 30th (330° in all): the inner
+    // steps of the curve are judged across the step's own direction (across the heading of
+    // now they looked 7 cm narrower and were clamped wide: 20°/s fell), and each stance's
+    // capture-point reference is turned to the heading it ends at (else the path lagged 28°).
     let mut o = opts(Some(arms_model()), 1.0, 30);
-    let turning = WalkCommand { turn_rate: 20f64.to_radians(), ..o.command };
+    let turning = WalkCommand { turn_rate: 30f64.to_radians(), ..o.command };
     o.changes = vec![CommandChange { after_steps: 8, command: turning }];
     let s = run(&o).expect("the walk runs");
     assert!(!s.fell && s.steps_completed == 30, "{} steps, {}", s.steps_completed, s.stop_reason);
     assert!(s.heading_change_deg >= 90.0, "turned {:.0}°", s.heading_change_deg);
-    // Issue 20: the heading follows the command within 10° (the path over each stride).
     let e = s.max_path_heading_error_deg.expect("enough steps");
     assert!(e < 10.0, "the path is {e:.1}° off the commanded heading");
+}
+
+#[test]
+fn it_walks_round_a_circle_three_metres_across() {
+    // Issue 20: a walk around a 3 m circle completes: 0.8 m/s at 0.8 / 1.5 rad/s (30.6°/s),
+    // 40 steps from standing, more than once round.
+    let mut o = opts(Some(arms_model()), 0.8, 40);
+    o.command.turn_rate = 0.8 / 1.5;
+    let s = run(&o).expect("the walk runs");
+    assert!(!s.fell && s.steps_completed == 40, "{} steps, {}", s.steps_completed, s.stop_reason);
+    assert!(s.heading_change_deg >= 360.0, "turned {:.0}°", s.heading_change_deg);
 }
 
 #[test]

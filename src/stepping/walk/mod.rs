@@ -17,8 +17,8 @@
 //!   controller throughout (`StanceController::command_at`: the COP given), on the ground
 //!   under the stance foot; the swing lands on the ground seen under its target.
 //! * Heading turns at the commanded rate; the torso's yaw target follows it and each landing
-//!   foot is turned to it. On a curve each stance's steady offset is turned to the heading
-//!   that stance ends at (so the path keeps to the command), and a landing's self-collision
+//!   foot is turned to it. On a curve each stance's capture-point reference is turned to
+//!   the heading that stance ends at (so the path keeps to the command), and a landing's self-collision
 //!   and reach clamps are taken across the step's own direction (midway between the two
 //!   feet's yaws, so that the inner step is not clamped wide). A new command's speeds are
 //!   reached at [`WalkParams::acceleration`] (a sudden one would be taken in one step).
@@ -473,9 +473,12 @@ impl Walker3d {
     }
 
     /// The heading at the end of the single stance that begins in `starts_in`: that
-    /// stance's steady offset is turned to it, so that on a curve the body leaves each
-    /// stance along the commanded heading (turned to the heading of now, the path lagged
-    /// the command by 11° at 20°/s; docs/experiments/2026-12-25-walk3d-turns.md).
+    /// stance's capture-point reference starts at the steady offset turned to it, so that
+    /// on a curve the ankle leads the body into the turn (turned to the heading of now, the
+    /// path lagged the command by 11° at 20°/s). The next foot is still placed for the
+    /// offset at the heading of now: placed for the turned one too, the path kept to the
+    /// command but a walk with a 10°/s turn every 50 steps fell after 304
+    /// (docs/experiments/2026-12-25-walk3d-turns.md).
     fn stance_heading(&self, starts_in: f64, timing: &LipStep) -> f64 {
         self.heading + self.walking.turn_rate * (starts_in + timing.single)
     }

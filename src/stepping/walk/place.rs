@@ -93,8 +93,7 @@ impl Walker3d {
             // hold it still.
             stance + (xi_td - stance) * 2.0
         } else {
-            let heading = self.stance_heading(remaining + timing.double, timing);
-            let offset = rotate(heading, timing.steady_offset(self.step_of(foot, timing)));
+            let offset = rotate(self.heading, timing.steady_offset(self.step_of(foot, timing)));
             timing.place_foot(xi_td, stance, offset)
         }
     }
