@@ -18,10 +18,11 @@
 //!   under the stance foot; the swing lands on the ground seen under its target.
 //! * Heading turns at the commanded rate; the torso's yaw target follows it and each landing
 //!   foot is turned to it. On a curve each stance's capture-point reference is turned to
-//!   the heading that stance ends at (so the path keeps to the command), and a landing's self-collision
-//!   and reach clamps are taken across the step's own direction (midway between the two
-//!   feet's yaws, so that the inner step is not clamped wide). A new command's speeds are
-//!   reached at [`WalkParams::acceleration`] (a sudden one would be taken in one step).
+//!   the heading that stance ends at (so that the path keeps to the command), and a
+//!   landing's self-collision and reach clamps are taken across the step's own direction
+//!   (midway between the two feet's yaws, so that the inner step is not clamped wide). A new
+//!   command's speeds are reached at [`WalkParams::acceleration`] (a sudden one would be
+//!   taken in one step).
 //! * Start: a double stance of [`WalkParams::shift_time`] whose COP moves the capture point
 //!   to the first step's offset over the first stance foot, then the steps. Stop
 //!   ([`Walker3d::stop`]): the next foot goes where the capture point then lies midway
