@@ -23,17 +23,7 @@ mod common {
     pub mod rrd;
 }
 
-/// (time, value) samples of one scalar entity, read back with Rerun's chunk store.
-fn read_series(path: &std::path::Path, entity: &str) -> Vec<(f64, f64)> {
-    let component = rerun::Scalars::descriptor_scalars().component;
-    let mut out = Vec::new();
-    common::rrd::for_each_chunk(path, entity, |chunk, times| {
-        let values = chunk.iter_component::<rerun::components::Scalar>(component);
-        out.extend(times.into_iter().zip(values).map(|(t, v)| (t, v[0].0.0)));
-    });
-    out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    out
-}
+use common::rrd::read_series;
 
 #[test]
 fn logged_series_equals_the_simulation() {

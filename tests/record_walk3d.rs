@@ -1,6 +1,6 @@
 //! A 3D walk's recording (`record::stepping::log_walk`) read back with Rerun's chunk store:
-//! the swing's target as it is re-placed ends where the footstep lands, and the 3DFPE of a
-//! body walking forward lies ahead of its COM.
+//! the swing's target as it is re-placed ends where the footstep lands, the 3DFPE of a
+//! body walking forward lies ahead of its COM, and swinging arms' torques are plotted.
 #![cfg(feature = "rerun")]
 
 use gaitlab::record::Recorder;
@@ -61,5 +61,35 @@ fn a_recorded_walk_shows_where_each_swing_goes_and_the_fpe_ahead() {
         n += 1;
     }
     assert!(n > 100, "the FPE was shown in {n} control steps of the walk");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_recorded_walk_with_swinging_arms_plots_their_shoulder_torques() {
+    let dir = std::env::temp_dir().join(format!("gaitlab-record-walk3d-arms-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("walk3d-arms.rrd");
+    let rec = Recorder::to_file("gaitlab test", &path).unwrap();
+    let model = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/humanoid3d-arms.urdf"));
+    let opts = Walk3dOptions {
+        model: Some(model),
+        command: WalkCommand { speed: 0.8, ..WalkCommand::default() },
+        steps: 3,
+        ..Walk3dOptions::default()
+    };
+    let mut applied = Vec::new();
+    run_with(&opts, |world, h, w| {
+        log_walk(&rec, world, h, w).unwrap();
+        let j = h.actuated.iter().position(|a| a.name == "shoulder_l").expect("a left shoulder");
+        applied.push((world.time(), w.last_torques[j]));
+    })
+    .unwrap();
+    rec.finish().unwrap();
+    let series = common::rrd::read_series(&path, "/walk/torque/shoulder_l");
+    assert_eq!(series.len(), applied.len(), "one sample per control step");
+    for ((t, v), (ts, vs)) in series.iter().zip(&applied) {
+        assert!((t - ts).abs() < 1e-6 && (v - vs).abs() <= 1e-6 * vs.abs().max(1.0), "{t}: {v} vs {ts}: {vs}");
+    }
+    assert!(applied.iter().any(|(_, v)| v.abs() > 1.0), "the shoulder works as the arm swings");
     std::fs::remove_dir_all(&dir).ok();
 }

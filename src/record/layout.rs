@@ -73,7 +73,7 @@ pub fn layout(app: &str) -> Option<Layout> {
                     ),
                     ("heading: walked and commanded (°)", vec!["/walk/heading_deg", "/walk/commanded_heading_deg"]),
                     ("vertical ground force per foot (N)", vec!["/walk/grf"]),
-                    ("hip, knee and ankle torques (N m)", vec!["/walk/torque"]),
+                    ("hip, knee and ankle torques, and swinging shoulders' (N m)", vec!["/walk/torque"]),
                 ],
                 vec![],
             ),

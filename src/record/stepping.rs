@@ -116,7 +116,8 @@ pub fn log_skeleton(rec: &Recorder, world: &World, h: &Humanoid) -> Result<(), R
 /// body), the COP commanded, the COM, the swing's target as it is re-placed
 /// (`world/steps/next`, cleared outside a swing), every footstep's target and placed pads
 /// (`world/steps/…`), and the series `walk/grf/{left,right}_n` (each foot's vertical
-/// force), `walk/torque/<joint>` (the legs' hip, knee and ankle pitch torques commanded),
+/// force), `walk/torque/<joint>` (the legs' hip, knee and ankle pitch torques commanded, and the
+/// swinging arms' shoulders'),
 /// `walk/speed_mps` (COM speed along the heading),
 /// `walk/commanded_speed_mps`, `walk/gait_speed_mps`, `walk/heading_deg` and
 /// `walk/commanded_heading_deg` (the heading the walker steers to).
@@ -147,9 +148,10 @@ pub fn log_walk(rec: &Recorder, world: &World, h: &Humanoid, w: &crate::stepping
     for foot in 0..2 {
         rec.scalar(["walk/grf/left_n", "walk/grf/right_n"][foot], h.foot_load(world, foot))?;
     }
-    // The sagittal joints of the legs: what carries the body forward.
-    for (a, tau) in h.actuated.iter().zip(&w.last_torques) {
-        if ["hip_pitch", "knee", "ankle_pitch"].iter().any(|j| a.name.starts_with(j)) {
+    // The sagittal joints of the legs, what carries the body forward, and the swinging arms'.
+    for (j, (a, tau)) in h.actuated.iter().zip(&w.last_torques).enumerate() {
+        let arm = h.arms.iter().any(|arm| arm.swings && arm.pitch.actuated == j);
+        if arm || ["hip_pitch", "knee", "ankle_pitch"].iter().any(|k| a.name.starts_with(k)) {
             rec.scalar(&format!("walk/torque/{}", a.name), *tau)?;
         }
     }

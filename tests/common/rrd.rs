@@ -16,3 +16,16 @@ pub fn for_each_chunk(path: &std::path::Path, entity: &str, mut each: impl FnMut
         }
     }
 }
+
+/// (time, value) samples of one scalar entity, in time order.
+#[allow(dead_code)] // not every recording test reads a series
+pub fn read_series(path: &std::path::Path, entity: &str) -> Vec<(f64, f64)> {
+    let component = rerun::Scalars::descriptor_scalars().component;
+    let mut out = Vec::new();
+    for_each_chunk(path, entity, |chunk, times| {
+        let values = chunk.iter_component::<rerun::components::Scalar>(component);
+        out.extend(times.into_iter().zip(values).map(|(t, v)| (t, v[0].0.0)));
+    });
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
