@@ -337,11 +337,16 @@ impl Walker3d {
         self.ramp_command(world.dt());
         let timing = self.timing(c.z - ground);
         let xi = xy(&c) + Vector2::new(cv.x, cv.y) / timing.omega;
-        if !matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) {
+        // The weight shift before the first step is made standing: the heading turns from
+        // the first lift-off (turning through the shift too, 20 and 30°/s at 1.0 m/s from
+        // standing fell after 5 and 1 steps on humanoid3d;
+        // docs/experiments/2026-12-25-walk3d-turns.md).
+        let turning = matches!(self.phase, WalkPhase::Swing { .. } | WalkPhase::Transfer { .. } | WalkPhase::Settle { .. });
+        if turning {
             self.heading += self.walking.turn_rate * world.dt();
         }
         self.stance.torso_target = UnitQuaternion::from_euler_angles(0.0, 0.0, self.heading);
-        self.stance.yaw_rate_target = if matches!(self.phase, WalkPhase::Stand | WalkPhase::Fallen) { 0.0 } else { self.walking.turn_rate };
+        self.stance.yaw_rate_target = if turning { self.walking.turn_rate } else { 0.0 };
         let feet = Feet { h, k: &k, world, margin: self.params.cop_margin };
         self.transition(world, &feet, t, xi, &timing)?;
 
@@ -494,7 +499,7 @@ impl Walker3d {
                     // the capture point to the first single stance's start over it.
                     let stance = if self.command.sideways > 0.0 { 1 } else { 0 };
                     self.planted = [feet.planted(0, self.heading), feet.planted(1, self.heading)];
-                    let goal = self.planned_start(self.planted[stance].centroid, stance, timing, self.params.shift_time);
+                    let goal = self.planned_start(self.planted[stance].centroid, stance, timing, 0.0);
                     let cop = timing.cop_toward(xi, goal, self.params.shift_time);
                     let cop = clamp_to_polygon(arr(cop), &feet.support(&[0, 1]));
                     self.phase = WalkPhase::Shift { stance, t0: t, cop, xi0: arr(xi) };
