@@ -24,7 +24,8 @@
 //!   command's speeds are reached at [`WalkParams::acceleration`] (a sudden one would be
 //!   taken in one step).
 //! * Start: a double stance of [`WalkParams::shift_time`] whose COP moves the capture point
-//!   to the first step's offset over the first stance foot, then the steps. Stop
+//!   to the first step's offset over the first stance foot, then the steps; the heading
+//!   turns from the first lift-off. Stop
 //!   ([`Walker3d::stop`]): the next foot goes where the capture point then lies midway
 //!   between the feet, and the stance controller stands on both.
 //! * A fall (COM below [`WalkParams::fall_height`] of its standing height, or the torso
