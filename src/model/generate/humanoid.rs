@@ -4,7 +4,7 @@
 use super::super::anthropometry::{de_leva, foot_b1, segment_inertia, strength};
 use super::super::pads::PadParams;
 use super::writer::{Inertial, JointSpec, NEG_Y, POS_X, POS_Z, Urdf, merge, pad_xml, rod_visual};
-use super::{ANKLE_LIMIT, HIP_LIMIT, KNEE_LIMIT, MIDFOOT_LIMIT, foot_geometry, sides};
+use super::{ANKLE_LIMIT, HIP_LIMIT, KNEE_LIMIT, foot_geometry, midfoot_joint, sides};
 
 pub(super) fn humanoid3d(h: f64, m: f64, swinging_arms: bool) -> String {
     use de_leva as dl;
@@ -166,18 +166,7 @@ pub(super) fn humanoid3d(h: f64, m: f64, swinging_arms: bool) -> String {
             Some((-0.4, 0.4)),
             strength::ANKLE_ROLL * m,
         );
-        u.joint(&JointSpec {
-            name: &n("midfoot"),
-            kind: "revolute",
-            parent: &n("hindfoot"),
-            child: &n("forefoot"),
-            xyz: f.tarsal,
-            axis: NEG_Y,
-            limit: Some(MIDFOOT_LIMIT),
-            effort: 0.0,
-            damping: foot_b1::MIDFOOT_DAMPING,
-            spring: foot_b1::MIDFOOT_STIFFNESS,
-        });
+        midfoot_joint(&mut u, &n("midfoot"), &n("hindfoot"), &n("forefoot"), f.tarsal);
     }
     u.finish()
 }

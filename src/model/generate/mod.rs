@@ -104,6 +104,38 @@ const KNEE_LIMIT: (f64, f64) = (-2.3, 0.0);
 const ANKLE_LIMIT: (f64, f64) = (-0.87, 0.52);
 const MIDFOOT_LIMIT: (f64, f64) = (-0.35, 0.35);
 
+/// A joint about −y (the sagittal pitch axis every generated leg joint turns about).
+#[allow(clippy::too_many_arguments)]
+fn pitch_joint(
+    u: &mut writer::Urdf,
+    name: &str,
+    parent: &str,
+    child: &str,
+    xyz: [f64; 3],
+    limit: (f64, f64),
+    effort: f64,
+    damping: f64,
+    spring: f64,
+) {
+    u.joint(&writer::JointSpec {
+        name,
+        kind: "revolute",
+        parent,
+        child,
+        xyz,
+        axis: writer::NEG_Y,
+        limit: Some(limit),
+        effort,
+        damping,
+        spring,
+    });
+}
+
+/// Table B.1's passive midfoot between a hindfoot and its forefoot, at the tarsal point.
+fn midfoot_joint(u: &mut writer::Urdf, name: &str, hindfoot: &str, forefoot: &str, tarsal: [f64; 3]) {
+    pitch_joint(u, name, hindfoot, forefoot, tarsal, MIDFOOT_LIMIT, 0.0, foot_b1::MIDFOOT_DAMPING, foot_b1::MIDFOOT_STIFFNESS);
+}
+
 fn sides() -> [(&'static str, f64); 2] {
     [("l", 1.0), ("r", -1.0)]
 }

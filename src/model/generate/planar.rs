@@ -5,7 +5,7 @@
 use super::super::anthropometry::{foot_b1, lifemod, segment_inertia, strength, winter};
 use super::super::pads::PadParams;
 use super::writer::{Inertial, JointSpec, NEG_Y, POS_X, POS_Z, Urdf, pad_xml, rod_visual};
-use super::{ANKLE_LIMIT, HIP_LIMIT, KNEE_LIMIT, MIDFOOT_LIMIT, foot_geometry, sides};
+use super::{ANKLE_LIMIT, HIP_LIMIT, KNEE_LIMIT, foot_geometry, midfoot_joint, pitch_joint, sides};
 
 /// Out-of-plane moments for a planar segment with sagittal moment `j`: Ixx = j,
 /// Izz = j/4 (placeholders satisfying the triangle inequality; they do not affect
@@ -94,18 +94,7 @@ pub(super) fn peasgood7(h: f64, m: f64, two_segment_feet: bool) -> String {
             let mut fxml = pad_xml(&format!("pad_{side}_forefoot"), b1.fore, b1.fore_radius, &PadParams::FOREFOOT);
             fxml.push_str(&rod_visual([0.0; 3], b1.fore, 0.015));
             u.link(&fore, Some(Inertial { com: b1.fore_com, ..half }), &fxml);
-            u.joint(&JointSpec {
-                name: &format!("midfoot_{side}"),
-                kind: "revolute",
-                parent: &ankle_child,
-                child: &fore,
-                xyz: b1.tarsal,
-                axis: NEG_Y,
-                limit: Some(MIDFOOT_LIMIT),
-                effort: 0.0,
-                damping: foot_b1::MIDFOOT_DAMPING,
-                spring: foot_b1::MIDFOOT_STIFFNESS,
-            });
+            midfoot_joint(&mut u, &format!("midfoot_{side}"), &ankle_child, &fore, b1.tarsal);
         } else {
             let hc = PadParams::HUNT_CROSSLEY;
             let mut pads = pad_xml(&format!("pad_{side}_heel"), [-heel_x, 0.0, -ankle_y], 0.0, &hc);
@@ -123,26 +112,19 @@ pub(super) fn peasgood7(h: f64, m: f64, two_segment_feet: bool) -> String {
             );
         }
         let hip_y = sy * winter::HIP_HALF_WIDTH * h;
-        let j =
-            |name: String, parent: &str, child: &str, xyz, limit, effort| (name, parent.to_string(), child.to_string(), xyz, limit, effort);
-        for (name, parent, child, xyz, limit, effort) in [
-            j(format!("hip_{side}"), "hat", &thigh, [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m),
-            j(format!("knee_{side}"), &thigh, &shank, [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m),
-            j(format!("ankle_{side}"), &shank, &ankle_child, [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m),
-        ] {
-            u.joint(&JointSpec {
-                name: &name,
-                kind: "revolute",
-                parent: &parent,
-                child: &child,
-                xyz,
-                axis: NEG_Y,
-                limit: Some(limit),
-                effort,
-                damping: 0.0,
-                spring: 0.0,
-            });
-        }
+        pitch_joint(&mut u, &format!("hip_{side}"), "hat", &thigh, [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m, 0.0, 0.0);
+        pitch_joint(&mut u, &format!("knee_{side}"), &thigh, &shank, [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m, 0.0, 0.0);
+        pitch_joint(
+            &mut u,
+            &format!("ankle_{side}"),
+            &shank,
+            &ankle_child,
+            [0.0, 0.0, -sl],
+            ANKLE_LIMIT,
+            strength::ANKLE_PITCH * m,
+            0.0,
+            0.0,
+        );
     }
     u.finish()
 }
@@ -192,37 +174,10 @@ pub(super) fn sagittal11(h: f64, m: f64) -> String {
         fxml.push_str(&rod_visual([0.0; 3], f.fore, 0.015));
         u.link(&fore, Some(Inertial { com: f.fore_com, ..half }), &fxml);
         let hip_y = sy * winter::HIP_HALF_WIDTH * h;
-        let rev = |name: String, parent: String, child: String, xyz, limit, effort, damping, spring| {
-            (name, parent, child, xyz, limit, effort, damping, spring)
-        };
-        for (name, parent, child, xyz, limit, effort, damping, spring) in [
-            rev(format!("hip_{side}"), "hat".into(), thigh.clone(), [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m, 0.0, 0.0),
-            rev(format!("knee_{side}"), thigh.clone(), shank.clone(), [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m, 0.0, 0.0),
-            rev(format!("ankle_{side}"), shank.clone(), hind.clone(), [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m, 0.0, 0.0),
-            rev(
-                format!("midfoot_{side}"),
-                hind.clone(),
-                fore.clone(),
-                f.tarsal,
-                MIDFOOT_LIMIT,
-                0.0,
-                foot_b1::MIDFOOT_DAMPING,
-                foot_b1::MIDFOOT_STIFFNESS,
-            ),
-        ] {
-            u.joint(&JointSpec {
-                name: &name,
-                kind: "revolute",
-                parent: &parent,
-                child: &child,
-                xyz,
-                axis: NEG_Y,
-                limit: Some(limit),
-                effort,
-                damping,
-                spring,
-            });
-        }
+        pitch_joint(&mut u, &format!("hip_{side}"), "hat", &thigh, [0.0, hip_y, 0.0], HIP_LIMIT, strength::HIP_PITCH * m, 0.0, 0.0);
+        pitch_joint(&mut u, &format!("knee_{side}"), &thigh, &shank, [0.0, 0.0, -tl], KNEE_LIMIT, strength::KNEE * m, 0.0, 0.0);
+        pitch_joint(&mut u, &format!("ankle_{side}"), &shank, &hind, [0.0, 0.0, -sl], ANKLE_LIMIT, strength::ANKLE_PITCH * m, 0.0, 0.0);
+        midfoot_joint(&mut u, &format!("midfoot_{side}"), &hind, &fore, f.tarsal);
     }
     u.finish()
 }
